@@ -1,0 +1,112 @@
+"""RotorBearing FMU: a rigid rotor on a deep-groove ball bearing (NSK 6002).
+
+A thin adapter over the model core: the core's RK4 kernel runs inside each
+doStep, in substeps of ``solver_step``, the last one shortened to land on
+the communication point.  Inputs are held over the step.
+"""
+import math
+
+from rotorbearing_fmu_loader import load_core
+
+core = load_core(__file__)
+Variable = core.fmi_variables.Variable
+PARAMETER, INPUT, OUTPUT = core.fmi_variables.PARAMETER, core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
+_parameters = core.parameters
+
+#: the model parameters, as the core's dataclass defines them
+_PARAMETER_NAMES = [name for name in _parameters.field_names() if name != "omega"]
+_DEFAULTS = core.RotorBearingParameters()
+_FORCE_DEPS = ("x_start", "y_start", "radial_clearance", "contact_stiffness", "n_balls")
+
+VARIABLES = tuple(
+    Variable(name, PARAMETER, _parameters.unit_of(name), _parameters.doc_of(name), getattr(_DEFAULTS, name),
+             integer=(name == "n_balls"))
+    for name in _PARAMETER_NAMES) + (
+    Variable("omega", INPUT, "rad/s", "rotor speed (the cage follows at omega*R_in/(R_in+R_out))",
+             _DEFAULTS.omega),
+    Variable("F_ext_x", INPUT, "N", "external force fixed in space, x component", 0.0),
+    Variable("F_ext_y", INPUT, "N", "external force fixed in space, y component", 0.0),
+    Variable("F_rot", INPUT, "N", "external force fixed in the rotor, amplitude", 0.0),
+    Variable("F_rot_phase", INPUT, "rad",
+             "direction of F_rot relative to the rotor angle (it acts along rotor_angle + F_rot_phase)", 0.0),
+    Variable("x", OUTPUT, "m", "rotor displacement along the radial load", initial_dependencies=("x_start",)),
+    Variable("y", OUTPUT, "m", "rotor displacement across the radial load", initial_dependencies=("y_start",)),
+    Variable("vx", OUTPUT, "m/s", "rotor velocity along the radial load", initial_dependencies=("vx_start",)),
+    Variable("vy", OUTPUT, "m/s", "rotor velocity across the radial load", initial_dependencies=("vy_start",)),
+    Variable("bearing_force_x", OUTPUT, "N", "restoring force of the balls on the rotor (acting as -F), x",
+             initial_dependencies=_FORCE_DEPS),
+    Variable("bearing_force_y", OUTPUT, "N", "restoring force of the balls on the rotor (acting as -F), y",
+             initial_dependencies=_FORCE_DEPS),
+    Variable("n_loaded_balls", OUTPUT, "", "number of balls in the load zone", integer=True,
+             initial_dependencies=_FORCE_DEPS),
+    Variable("max_ball_load", OUTPUT, "N", "largest single-ball contact load", initial_dependencies=_FORCE_DEPS),
+    Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
+    Variable("cage_angle", OUTPUT, "rad", "cage angle, the integral of the cage speed (unwrapped)"),
+    Variable("f_vc", OUTPUT, "Hz", "varying-compliance (ball-passage) frequency at the current speed",
+             initial_dependencies=("omega", "n_balls", "inner_race_radius", "outer_race_radius")),
+)
+
+
+class RotorBearing(core.fmi_slave.GuardedSlave):
+    VARIABLES = VARIABLES
+    description = ("Rigid rotor on a deep-groove ball bearing (NSK 6002): Hertzian contact, radial "
+                   "clearance, varying compliance, unbalance; fixed-step RK4 inside each doStep")
+    author = "rotorbearing project"
+    version = core.__version__
+    default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=0.1, step_size=1e-4)
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._model = None
+        self._inputs = core.Inputs()
+
+    def _initialize(self):
+        values = self._values
+        params = core.RotorBearingParameters(
+            **{name: values[name] for name in _PARAMETER_NAMES}, omega=values["omega"])
+        self._model = core.RotorBearingModel(params)
+        self._read_inputs()
+        self._update_outputs()
+
+    def _read_inputs(self):
+        inputs, values = self._inputs, self._values
+        inputs.omega, inputs.F_ext_x, inputs.F_ext_y = values["omega"], values["F_ext_x"], values["F_ext_y"]
+        inputs.F_rot, inputs.F_rot_phase = values["F_rot"], values["F_rot_phase"]
+        _parameters.check_field("omega", inputs.omega)
+
+    def _step(self, step_size):
+        self._read_inputs()
+        self._model.advance(step_size, self._inputs)
+        self._update_outputs()
+
+    def _update_outputs(self):
+        model = self._model
+        x, y, vx, vy, rotor_angle, cage_angle = (float(v) for v in model.state)
+        fx, fy, n_loaded, max_load = model.bearing_outputs()
+        self._set_outputs(x=x, y=y, vx=vx, vy=vy, rotor_angle=rotor_angle, cage_angle=cage_angle,
+                          bearing_force_x=float(fx), bearing_force_y=float(fy),
+                          n_loaded_balls=int(n_loaded), max_ball_load=float(max_load),
+                          f_vc=model.f_vc(self._inputs.omega))
+
+    def _model_state(self):
+        if self._model is None:
+            return None
+        return {"state": [float(v) for v in self._model.state], "solver_steps": self._model.solver_steps,
+                "extra_time": self._model.extra_time,
+                "inputs": [self._inputs.omega, self._inputs.F_ext_x, self._inputs.F_ext_y,
+                           self._inputs.F_rot, self._inputs.F_rot_phase]}
+
+    def _restore_model_state(self, data):
+        if data is None:
+            self._model = None
+            return
+        self._initialize()   # parameters come from the restored values
+        state = [float(v) for v in data["state"]]
+        if len(state) != len(self._model.state) or not all(map(math.isfinite, state)):
+            raise ValueError("the state vector is not valid")
+        self._model.state[:] = state
+        self._model.solver_steps = int(data["solver_steps"])
+        self._model.extra_time = float(data["extra_time"])
+        (self._inputs.omega, self._inputs.F_ext_x, self._inputs.F_ext_y, self._inputs.F_rot,
+         self._inputs.F_rot_phase) = (float(v) for v in data["inputs"])
+        self._update_outputs()

@@ -1,0 +1,14 @@
+"""Rotor on a deep-groove ball bearing (NSK 6002) of an EV air-conditioning
+compressor motor: Hertzian contact, radial clearance, varying compliance,
+fixed-step RK4.  The one implementation of the physics."""
+__version__ = "0.1.0"
+
+from .kinematics import cage_ratio, rotation_frequency, varying_compliance_frequency
+from .model import DivergenceError, Inputs, RotorBearingModel, simulate, split_duration
+from .parameters import RPM, ParameterError, RotorBearingParameters
+
+__all__ = [
+    "RPM", "DivergenceError", "Inputs", "ParameterError", "RotorBearingModel",
+    "RotorBearingParameters", "cage_ratio", "rotation_frequency", "simulate", "split_duration",
+    "varying_compliance_frequency",
+]

@@ -1,0 +1,324 @@
+"""The guarded pythonfmu slave that every FMU of this project derives from.
+
+Failures are reported, never silent:
+- every refusal is logged through the FMI logger and, because pythonfmu
+  drops log messages while the host has logging off, also printed on stderr
+  (unless ROTORBEARING_FMU_QUIET=1);
+- the call then fails: pythonfmu 0.7 maps any Python exception to
+  fmi2Fatal (it has no way to return fmi2Error), so the host sees the
+  failure at once, e.g. fmpy raises and ``fmpy simulate`` exits non-zero.
+
+pythonfmu also releases its references to the instance, its class and its
+log list when it catches an exception, and releases them again in
+fmi2FreeInstance: the instance would be freed under the host's feet.  So
+``_refuse`` first takes one extra reference to each of the three; the
+instance then stays valid, a host may go on (read outputs, retry, free it)
+and nothing leaks.
+
+A bad value set by the host is refused and not stored.  A failed
+initialization or a diverged step is a fault: it sticks until fmi2Reset.
+
+Subclasses declare ``VARIABLES`` (see ``fmi_variables``) and implement
+``_initialize``, ``_step``, ``_model_state`` / ``_restore_model_state``.
+"""
+from __future__ import annotations
+
+import ctypes
+import functools
+import json
+import math
+import os
+import sys
+
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.default_experiment import DefaultExperiment
+from pythonfmu.enums import Fmi2Initial, Fmi2Status
+
+from . import fmi_exit_guard
+from .fmi_variables import INPUT, OUTPUT, PARAMETER, Variable
+
+STATE_FORMAT = "rotorbearing-fmu-state"
+STATE_VERSION = 1
+
+#: Set to 1 to keep error messages off stderr (e.g. a master that logs them itself).
+QUIET_ENV = "ROTORBEARING_FMU_QUIET"
+
+_CAUSALITY = {PARAMETER: Fmi2Causality.parameter, INPUT: Fmi2Causality.input, OUTPUT: Fmi2Causality.output}
+
+
+class StepRefused(Exception):
+    """Raised inside a step or initialization to refuse it with a message."""
+
+
+class FMUError(Exception):
+    """What the FMU raises into pythonfmu (which turns it into fmi2Fatal)."""
+
+
+def _entry_point(method):
+    """Wrap a method that pythonfmu calls: any failure becomes a refusal."""
+    @functools.wraps(method)
+    def guarded(self, *args):
+        try:
+            return method(self, *args)
+        except FMUError:
+            raise
+        except Exception as error:   # a bug of ours: still a clear message, still safe
+            self._refuse(f"{method.__name__} failed: {type(error).__name__}: {error}")
+    return guarded
+
+
+class GuardedSlave(Fmi2Slave):
+    VARIABLES: tuple[Variable, ...] = ()
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        # cheap: pythonfmu instantiates the class at build time too
+        self._spec = {v.name: v for v in self.VARIABLES}
+        self._values = {v.name: (int(v.start) if v.integer else float(v.start)) for v in self.VARIABLES}
+        self._phase = "instantiated"        # -> "initialization" -> "stepping"
+        self._fault = None                  # first model fault, sticks until reset
+        self._start_time = 0.0
+        self._time_base = 0.0               # time = _time_base + _n_steps * _step_size
+        self._n_steps = 0
+        self._step_size = 0.0
+        for var in self.VARIABLES:
+            self._register(var)
+        fmi_exit_guard.guard(self.resources, type(self).__name__)
+
+    # -- variables ----------------------------------------------------------
+    def _register(self, var: Variable):
+        kind = Integer if var.integer else Real
+        kwargs = dict(causality=_CAUSALITY[var.causality], description=var.description,
+                      getter=lambda name=var.name: self._values[name],
+                      setter=lambda value, v=var: self._set(v, value))
+        if var.causality == PARAMETER:
+            kwargs.update(variability=Fmi2Variability.fixed, initial=Fmi2Initial.exact)
+        elif var.causality == INPUT:
+            kwargs.update(variability=Fmi2Variability.discrete if var.integer else Fmi2Variability.continuous)
+        else:
+            kwargs.update(variability=Fmi2Variability.discrete if var.integer else Fmi2Variability.continuous,
+                          initial=Fmi2Initial.calculated)
+        self.register_variable(kind(var.name, **kwargs))
+
+    def _set(self, var: Variable, value):
+        self._values[var.name] = self._accepted(var, value)
+
+    def _accepted(self, var: Variable, value):
+        """``value`` as it will be stored, or a refusal naming the variable."""
+        if var.causality == OUTPUT:
+            self._refuse(f"{var.name} is an output and cannot be set (value {value!r} refused)")
+        if var.causality == PARAMETER and self._phase == "stepping":
+            self._refuse(f"{var.name} is a fixed parameter and cannot be set after initialization "
+                         f"(value {value!r} refused; it stays {self._values[var.name]!r})")
+        if var.integer:
+            if isinstance(value, bool) or not isinstance(value, int):
+                self._refuse(f"{var.name} = {value!r} is not allowed: must be an integer")
+            return int(value)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            self._refuse(f"{var.name} = {value!r} is not allowed: must be a finite number [{var.unit}]")
+        return float(value)
+
+    def _set_outputs(self, **values):
+        self._values.update(values)
+
+    # value references come from the host: unknown ones are refused
+    def _names(self, vrs, kind):
+        names = []
+        for vr in vrs:
+            var = self.vars.get(vr)
+            if var is None or not isinstance(var, kind):
+                self._refuse(f"value reference {vr} is not a variable of type {kind.__name__} of "
+                             f"{self.modelName}")
+            names.append(var.name)
+        return names
+
+    @_entry_point
+    def get_real(self, vrs):
+        values = self._values
+        return [values[name] for name in self._names(vrs, Real)]
+
+    @_entry_point
+    def get_integer(self, vrs):
+        values = self._values
+        return [values[name] for name in self._names(vrs, Integer)]
+
+    def _set_many(self, vrs, values, kind):
+        names = self._names(vrs, kind)
+        spec = self._spec
+        # all or nothing: check every value before storing any
+        accepted = [self._accepted(spec[name], value) for name, value in zip(names, values)]
+        self._values.update(zip(names, accepted))
+
+    @_entry_point
+    def set_real(self, vrs, values):
+        self._set_many(vrs, values, Real)
+
+    @_entry_point
+    def set_integer(self, vrs, values):
+        self._set_many(vrs, values, Integer)
+
+    # there are no Boolean or String variables: any reference is refused
+    @_entry_point
+    def get_boolean(self, vrs):
+        return [False] * len(self._names(vrs, type(None)))
+
+    @_entry_point
+    def get_string(self, vrs):
+        return [""] * len(self._names(vrs, type(None)))
+
+    @_entry_point
+    def set_boolean(self, vrs, values):
+        self._names(vrs, type(None))
+
+    @_entry_point
+    def set_string(self, vrs, values):
+        self._names(vrs, type(None))
+
+    # -- messages -----------------------------------------------------------
+    def _fail(self, message: str):
+        """Record a model fault (sticky until reset) and refuse the call."""
+        if self._fault is None:
+            self._fault = message
+        self._refuse(message)
+
+    def _refuse(self, message: str):
+        """Report ``message`` and fail the current FMI call (see the module doc)."""
+        self._report(message)
+        for obj in (self, type(self), self.log_queue):
+            ctypes.pythonapi.Py_IncRef(ctypes.py_object(obj))
+        raise FMUError(message)
+
+    def _report(self, message: str, status=Fmi2Status.error):
+        # the FMI logger takes a printf format: a literal % must be doubled
+        self.log(message.replace("%", "%%"), status)
+        if os.environ.get(QUIET_ENV, "0") in ("", "0"):
+            print(f"{self.modelName} '{self.instance_name}': {message}", file=sys.stderr, flush=True)
+
+    # -- lifecycle ----------------------------------------------------------
+    @_entry_point
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        start_time = float(start_time)
+        if not math.isfinite(start_time):
+            self._refuse(f"startTime = {start_time!r} is not allowed: must be finite [s]")
+        self._start_time = self._time_base = start_time
+
+    @_entry_point
+    def enter_initialization_mode(self):
+        self._phase = "initialization"
+
+    @_entry_point
+    def exit_initialization_mode(self):
+        self._phase = "stepping"
+        try:
+            self._initialize()
+        except (StepRefused, ValueError) as error:
+            self._fail(str(error))
+
+    @property
+    def time(self) -> float:
+        return self._time_base + self._n_steps * self._step_size
+
+    @_entry_point
+    def do_step(self, current_time, step_size):
+        if self._fault is not None:
+            self._refuse(f"doStep at t = {current_time!r} s refused: {self._fault}")
+        if self._phase != "stepping":
+            self._refuse("doStep refused: the FMU is not initialized (call exitInitializationMode first)")
+        if not (math.isfinite(step_size) and step_size > 0.0):
+            self._refuse(f"doStep refused: communicationStepSize = {step_size!r} is not allowed: "
+                         f"must be a finite number > 0 [s]")
+        now = self.time
+        if not (math.isfinite(current_time) and abs(current_time - now) <= 1e-9 * max(1.0, abs(now))):
+            self._refuse(f"doStep refused: currentCommunicationPoint = {current_time!r} s, but the "
+                         f"FMU is at t = {now!r} s")
+        try:
+            self._step(step_size)
+        except (StepRefused, ValueError, ArithmeticError) as error:
+            self._fail(f"doStep from t = {current_time!r} s: {error}")
+        if step_size != self._step_size:
+            self._time_base, self._n_steps, self._step_size = now, 0, step_size
+        self._n_steps += 1
+        return True
+
+    # -- FMU state ----------------------------------------------------------
+    @_entry_point
+    def _get_fmu_state(self):
+        return {"values": dict(self._values), "phase": self._phase, "fault": self._fault,
+                "start_time": self._start_time, "time_base": self._time_base,
+                "n_steps": self._n_steps, "step_size": self._step_size,
+                "model": self._model_state()}
+
+    @_entry_point
+    def _set_fmu_state(self, state):
+        problem = _state_problem(state, self._values)
+        if problem is not None:
+            self._refuse(f"setFMUstate refused: {problem}")
+        self._values = dict(state["values"])
+        self._phase, self._fault = state["phase"], state["fault"]
+        self._start_time, self._time_base = state["start_time"], state["time_base"]
+        self._n_steps, self._step_size = state["n_steps"], state["step_size"]
+        try:
+            self._restore_model_state(state["model"])
+        except Exception as error:
+            self._fail(f"setFMUstate failed, the instance must be reset: {type(error).__name__}: {error}")
+
+    @classmethod
+    def _fmu_state_to_bytes(cls, state) -> bytes:
+        # JSON, not pickle: bytes from outside are data, never code.  Python's
+        # float repr round-trips, so a restored state is bit-identical.
+        return json.dumps({"format": STATE_FORMAT, "version": STATE_VERSION, "model": cls.__name__,
+                           "state": state}, allow_nan=False).encode("utf-8")
+
+    @classmethod
+    def _fmu_state_from_bytes(cls, data: bytes):
+        try:
+            document = json.loads(bytes(data).decode("utf-8"))
+            if not isinstance(document, dict) or document.get("format") != STATE_FORMAT:
+                raise ValueError("not an FMU state of this project")
+            if document.get("version") != STATE_VERSION or document.get("model") != cls.__name__:
+                raise ValueError(f"state of {document.get('model')!r} version {document.get('version')!r}, "
+                                 f"expected {cls.__name__!r} version {STATE_VERSION}")
+            return document["state"]
+        except Exception as error:
+            # handed to _set_fmu_state, which refuses it with this message
+            return {"invalid": f"the serialized state cannot be read: {error}"}
+
+    # -- hooks for subclasses ----------------------------------------------
+    def _initialize(self):
+        raise NotImplementedError
+
+    def _step(self, step_size: float):
+        raise NotImplementedError
+
+    def _model_state(self):
+        return None
+
+    def _restore_model_state(self, data):
+        pass
+
+
+def _state_problem(state, values) -> str | None:
+    """Why ``state`` cannot be restored into an instance with ``values``, or None."""
+    if not isinstance(state, dict):
+        return "not a state of this FMU"
+    if "invalid" in state:
+        return state["invalid"]
+    expected = {"values", "phase", "fault", "start_time", "time_base", "n_steps", "step_size", "model"}
+    if set(state) != expected:
+        return "the state's fields do not match this FMU"
+    stored = state["values"]
+    if not isinstance(stored, dict) or set(stored) != set(values):
+        return "the state's variables do not match this FMU"
+    for name, value in stored.items():
+        if type(value) is not type(values[name]) or (isinstance(value, float) and not math.isfinite(value)):
+            return f"the state's value of {name} is not valid: {value!r}"
+    if state["phase"] not in ("instantiated", "initialization", "stepping"):
+        return "the state's phase is not valid"
+    if not (state["fault"] is None or isinstance(state["fault"], str)):
+        return "the state's fault is not valid"
+    if type(state["n_steps"]) is not int or state["n_steps"] < 0:
+        return "the state's step count is not valid"
+    for name in ("start_time", "time_base", "step_size"):
+        if not isinstance(state[name], float) or not math.isfinite(state[name]):
+            return f"the state's {name} is not valid"
+    return None

@@ -1,0 +1,53 @@
+"""FMU variable declarations: one table per FMU, the single source of truth.
+
+The slave registers its variables from the table, and ``build_fmu.py``
+completes pythonfmu's modelDescription.xml from it (units, the unit
+definitions, ModelStructure).  No pythonfmu import here.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+PARAMETER = "parameter"
+INPUT = "input"
+OUTPUT = "output"
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    causality: str               # PARAMETER, INPUT or OUTPUT
+    unit: str                    # "" for a dimensionless count
+    description: str
+    start: float | int = 0.0     # start value (parameters and inputs)
+    integer: bool = False
+    #: the parameters and inputs an output's initial value is computed from
+    initial_dependencies: tuple[str, ...] = ()
+
+
+#: SI base-unit exponents of every unit the FMUs use (kg, m, s, rad).
+UNITS = {
+    "kg": {"kg": 1},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "N.s/m": {"kg": 1, "s": -1},
+    "N/m1.5": {"kg": 1, "m": -0.5, "s": -2},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
+    "N.m.s": {"kg": 1, "m": 2, "s": -1},
+    "N.m.s2": {"kg": 1, "m": 2},
+    "kg.m": {"kg": 1, "m": 1},
+    "kg.m2": {"kg": 1, "m": 2},
+    "m": {"m": 1},
+    "m/s": {"m": 1, "s": -1},
+    "mm/s": {"m": 1, "s": -1, "factor": 1e-3},
+    "s": {"s": 1},
+    "rad": {"rad": 1},
+    "rad/s": {"rad": 1, "s": -1},
+    "rad/s2": {"rad": 1, "s": -2},
+    "Hz": {"s": -1},
+    "1/s": {"s": -1},
+    "rpm": {"rad": 1, "s": -1, "factor": 0.10471975511965977},
+}
+
+
+def by_name(table) -> dict[str, Variable]:
+    return {v.name: v for v in table}

@@ -1,0 +1,187 @@
+"""Numerical kernel: Hertzian ball-bearing force, equations of motion, RK4.
+
+Pure functions of numbers and arrays, compiled by numba (see ``_jit``).  The
+FMU, the reference runs, the sweeps and the benchmarks all call these.
+
+State vector ``s`` (float64[6]): x, y [m], vx, vy [m/s], rotor angle phi,
+cage angle psi [rad].  The speed ``omega`` and the external forces are held
+constant over one call (zero-order hold between communication points).
+
+Speed-ups that keep the paper's equations exact:
+- ball j sits at theta_j = beta_j + psi with fixed beta_j = 2*pi*(j-1)/N, so
+  the projection x*cos(theta_j) + y*sin(theta_j) equals u*cos(beta_j) +
+  v*sin(beta_j) with (u, v) the displacement in the cage frame: the ball
+  tables are computed once, and each force evaluation needs one rotation;
+- within a step the angles at t+h/2 and t+h come from those at t by fixed
+  rotations, so each RK4 step costs two sin/cos pairs, not six;
+- angles inside a call are phi0 + k*h*omega (integer step counts), never an
+  accumulated sum.
+"""
+import math
+
+import numpy as np
+
+from ._jit import njit
+
+#: ``advance`` status codes
+OK = 0
+NOT_FINITE = 1
+BEYOND_LIMIT = 2
+
+STATE_SIZE = 6
+#: columns of a record row written by ``integrate``
+RECORD_COLUMNS = ("x", "y", "vx", "vy", "rotor_angle", "cage_angle",
+                  "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load")
+
+
+def ball_tables(n_balls: int):
+    """cos and sin of the balls' angles in the cage frame, ball 1 at 0."""
+    beta = 2.0 * np.pi * np.arange(n_balls) / n_balls
+    return np.cos(beta), np.sin(beta)
+
+
+@njit
+def bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin):
+    """Total Hertzian force of the balls on the inner race (eqs. 8-9).
+
+    Returns (Fx, Fy, number of loaded balls, largest ball load) [N, N, 1, N];
+    the force is the restoring force, i.e. it acts on the rotor as -F.
+    """
+    u = x * cpsi + y * spsi
+    v = y * cpsi - x * spsi
+    fu = 0.0
+    fv = 0.0
+    n_loaded = 0
+    max_load = 0.0
+    for j in range(ball_cos.size):
+        deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
+        if deflection > 0.0:
+            load = stiffness * deflection * math.sqrt(deflection)
+            fu += load * ball_cos[j]
+            fv += load * ball_sin[j]
+            n_loaded += 1
+            if load > max_load:
+                max_load = load
+    return fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, n_loaded, max_load
+
+
+@njit
+def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
+                  fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
+    """Eqs. 11a/11b divided by m.  fix_* is the force fixed in space (load and
+    external force); (rot_a, rot_b) the force fixed in the rotor, in rotor axes."""
+    fbx, fby, _, _ = bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin)
+    fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
+    fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
+    return fx * inv_mass, fy * inv_mass
+
+
+@njit
+def advance(s, n_steps, h, h_last, omega, cage_ratio, mass, damping, clearance, stiffness,
+            fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, limit):
+    """Advance ``s`` in place by n_steps RK4 steps of h, then one of h_last (if > 0).
+
+    Returns (status, steps done).  On a fault (non-finite state, or |x| or |y|
+    beyond ``limit``) ``s`` holds the last good state and the count says
+    after how many steps it happened.
+    """
+    x, y, vx, vy, phi0, psi0 = s[0], s[1], s[2], s[3], s[4], s[5]
+    omega_cage = omega * cage_ratio
+    inv_mass = 1.0 / mass
+    rotor_force = rot_a != 0.0 or rot_b != 0.0
+    n_total = n_steps + (1 if h_last > 0.0 else 0)
+    # half-step rotations, recomputed for the short last step
+    step = h
+    c_half_psi, s_half_psi = math.cos(0.5 * step * omega_cage), math.sin(0.5 * step * omega_cage)
+    c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
+    cphi = 1.0
+    sphi = 0.0
+    cphi_m = 1.0
+    sphi_m = 0.0
+    cphi_e = 1.0
+    sphi_e = 0.0
+    for k in range(n_total):
+        if k == n_steps:
+            step = h_last
+            c_half_psi, s_half_psi = math.cos(0.5 * step * omega_cage), math.sin(0.5 * step * omega_cage)
+            c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
+        elapsed = k * h
+        psi = psi0 + omega_cage * elapsed
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
+        spsi_m = spsi * c_half_psi + cpsi * s_half_psi
+        cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
+        spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
+        if rotor_force:
+            phi = phi0 + omega * elapsed
+            cphi, sphi = math.cos(phi), math.sin(phi)
+            cphi_m = cphi * c_half_phi - sphi * s_half_phi
+            sphi_m = sphi * c_half_phi + cphi * s_half_phi
+            cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
+            sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
+        hh = 0.5 * step
+        ax1, ay1 = _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
+                                 stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin)
+        vx2 = vx + hh * ax1
+        vy2 = vy + hh * ay1
+        ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,
+                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                                 ball_cos, ball_sin)
+        vx3 = vx + hh * ax2
+        vy3 = vy + hh * ay2
+        ax3, ay3 = _acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m,
+                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                                 ball_cos, ball_sin)
+        vx4 = vx + step * ax3
+        vy4 = vy + step * ay3
+        ax4, ay4 = _acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e,
+                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                                 ball_cos, ball_sin)
+        sixth = step / 6.0
+        x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
+        y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4)
+        vx_new = vx + sixth * (ax1 + 2.0 * (ax2 + ax3) + ax4)
+        vy_new = vy + sixth * (ay1 + 2.0 * (ay2 + ay3) + ay4)
+        # NaN fails every comparison, so this also catches non-finite values
+        if not (abs(x_new) < limit and abs(y_new) < limit
+                and abs(vx_new) < math.inf and abs(vy_new) < math.inf):
+            finite = (math.isfinite(x_new) and math.isfinite(y_new)
+                      and math.isfinite(vx_new) and math.isfinite(vy_new))
+            s[0], s[1], s[2], s[3] = x, y, vx, vy
+            s[4] = phi0 + omega * elapsed
+            s[5] = psi0 + omega_cage * elapsed
+            return (BEYOND_LIMIT if finite else NOT_FINITE), k
+        x, y, vx, vy = x_new, y_new, vx_new, vy_new
+    duration = n_steps * h + (h_last if h_last > 0.0 else 0.0)
+    s[0], s[1], s[2], s[3] = x, y, vx, vy
+    s[4] = phi0 + omega * duration
+    s[5] = psi0 + omega_cage * duration
+    return OK, n_total
+
+
+@njit
+def integrate(s, n_records, steps_per_record, h, omega, cage_ratio, mass, damping, clearance,
+              stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, limit, record):
+    """Run ``n_records`` output intervals at constant speed and forces,
+    writing the state and bearing outputs after each into ``record``
+    (shape (n_records, len(RECORD_COLUMNS))).  Returns (status, rows written)."""
+    for i in range(n_records):
+        status, _ = advance(s, steps_per_record, h, 0.0, omega, cage_ratio, mass, damping,
+                            clearance, stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, limit)
+        if status != OK:
+            return status, i
+        write_record(s, clearance, stiffness, ball_cos, ball_sin, record[i])
+    return OK, n_records
+
+
+@njit
+def write_record(s, clearance, stiffness, ball_cos, ball_sin, row):
+    """One row of RECORD_COLUMNS for state ``s``."""
+    fbx, fby, n_loaded, max_load = bearing_force(s[0], s[1], math.cos(s[5]), math.sin(s[5]),
+                                                 clearance, stiffness, ball_cos, ball_sin)
+    for j in range(STATE_SIZE):
+        row[j] = s[j]
+    row[6] = fbx
+    row[7] = fby
+    row[8] = n_loaded
+    row[9] = max_load

@@ -1,0 +1,151 @@
+"""The rotor–bearing model as a steppable object, and a recorded run.
+
+``RotorBearingModel`` owns the state and advances it by any duration with
+the inputs held constant (what an FMU's doStep needs); ``simulate`` records a
+run at constant speed (what tests, sweeps and benchmarks need).  Both call
+the same kernel.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernel
+from .kinematics import cage_ratio, varying_compliance_frequency
+from .parameters import ParameterError, RotorBearingParameters
+
+
+class DivergenceError(RuntimeError):
+    """The state left the physical range (or became non-finite) during a step."""
+
+
+def split_duration(duration: float, solver_step: float) -> tuple[int, float]:
+    """(full RK4 steps, length of a last shortened step) covering ``duration``.
+
+    A duration within 1e-9 of a whole number of steps counts as whole, so a
+    communication step of 1e-4 s with solver steps of 1e-5 s makes exactly 10.
+    """
+    n = round(duration / solver_step)
+    if n >= 1 and math.isclose(n * solver_step, duration, rel_tol=1e-9, abs_tol=0.0):
+        return n, 0.0
+    n = int(math.floor(duration / solver_step))
+    rest = duration - n * solver_step
+    if rest <= 1e-9 * solver_step:
+        return n, 0.0
+    return n, rest
+
+
+@dataclass
+class Inputs:
+    """What drives the rotor over a step (held constant during it)."""
+    omega: float = 5500 * 2.0 * math.pi / 60.0   # rad/s
+    F_ext_x: float = 0.0      # N, fixed in space
+    F_ext_y: float = 0.0      # N, fixed in space
+    F_rot: float = 0.0        # N, fixed in the rotor
+    F_rot_phase: float = 0.0  # rad, relative to the rotor angle
+
+
+class RotorBearingModel:
+    """State and stepping of the rotor on its bearing."""
+
+    def __init__(self, params: RotorBearingParameters | None = None):
+        self.params = params if params is not None else RotorBearingParameters()
+        p = self.params
+        self._ball_cos, self._ball_sin = kernel.ball_tables(p.n_balls)
+        self._cage_ratio = cage_ratio(p.inner_race_radius, p.outer_race_radius)
+        self.state = np.array([p.x_start, p.y_start, p.vx_start, p.vy_start, 0.0, 0.0])
+        self.solver_steps = 0       # whole RK4 steps done
+        self.extra_time = 0.0       # s, sum of shortened last steps (usually 0)
+
+    @property
+    def time_since_start(self) -> float:
+        return self.solver_steps * self.params.solver_step + self.extra_time
+
+    def _forces(self, inputs: Inputs):
+        p = self.params
+        unbalance_force = p.unbalance * inputs.omega * inputs.omega
+        rot_a = unbalance_force + inputs.F_rot * math.cos(inputs.F_rot_phase)
+        rot_b = inputs.F_rot * math.sin(inputs.F_rot_phase)
+        return p.radial_load + inputs.F_ext_x, inputs.F_ext_y, rot_a, rot_b
+
+    def advance(self, duration: float, inputs: Inputs) -> None:
+        """Advance by ``duration`` [s]; raise DivergenceError if the run leaves
+        the physical range (the state then stays at the last good step)."""
+        if not (duration > 0.0 and math.isfinite(duration)):
+            raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
+        p = self.params
+        n_steps, h_last = split_duration(duration, p.solver_step)
+        fix_x, fix_y, rot_a, rot_b = self._forces(inputs)
+        status, done = kernel.advance(
+            self.state, n_steps, p.solver_step, h_last, inputs.omega, self._cage_ratio, p.rotor_mass,
+            p.damping, p.radial_clearance, p.contact_stiffness, fix_x, fix_y, rot_a, rot_b,
+            self._ball_cos, self._ball_sin, p.displacement_limit)
+        if status != kernel.OK:
+            t_fail = self.time_since_start + min(done, n_steps) * p.solver_step
+            self.solver_steps += min(done, n_steps)
+            raise DivergenceError(self._divergence_message(status, t_fail))
+        self.solver_steps += n_steps
+        self.extra_time += h_last
+
+    def _divergence_message(self, status: int, t_fail: float) -> str:
+        p = self.params
+        x, y = self.state[0], self.state[1]
+        why = ("the state became non-finite" if status == kernel.NOT_FINITE else
+               f"the displacement exceeded displacement_limit = {p.displacement_limit:.6g} m")
+        return (f"the run diverged {t_fail:.9g} s after the start: {why} "
+                f"(last good state x = {x:.6g} m, y = {y:.6g} m; radial_clearance = "
+                f"{p.radial_clearance:.6g} m). A larger solver_step than the dynamics allow, or an "
+                f"excessive load or unbalance, causes this.")
+
+    def bearing_outputs(self):
+        """(Fx, Fy, loaded balls, largest ball load) at the current state."""
+        p = self.params
+        return kernel.bearing_force(self.state[0], self.state[1], math.cos(self.state[5]),
+                                    math.sin(self.state[5]), p.radial_clearance, p.contact_stiffness,
+                                    self._ball_cos, self._ball_sin)
+
+    def f_vc(self, omega: float) -> float:
+        p = self.params
+        return varying_compliance_frequency(omega, p.n_balls, p.inner_race_radius, p.outer_race_radius)
+
+
+def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.0,
+             output_interval: float = 1e-4, inputs: Inputs | None = None) -> np.ndarray:
+    """Run at constant speed and forces; return a structured array with
+    ``time`` then kernel.RECORD_COLUMNS, one row per output point, t = 0 first.
+
+    ``inputs.omega`` defaults to ``params.omega``.
+    """
+    params = params if params is not None else RotorBearingParameters()
+    if inputs is None:
+        inputs = Inputs(omega=params.omega)
+    model = RotorBearingModel(params)
+    steps_per_record, rest = split_duration(output_interval, params.solver_step)
+    if rest != 0.0 or steps_per_record < 1:
+        raise ParameterError(
+            f"output_interval = {output_interval!r} is not allowed: must be a whole multiple of "
+            f"solver_step = {params.solver_step!r} [s]")
+    n_records = int(round(stop_time / output_interval))
+    if n_records < 1 or not math.isclose(n_records * output_interval, stop_time, rel_tol=1e-9):
+        raise ParameterError(
+            f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
+            f"output_interval = {output_interval!r} [s]")
+    record = np.empty((n_records + 1, len(kernel.RECORD_COLUMNS)))
+    kernel.write_record(model.state, params.radial_clearance, params.contact_stiffness,
+                        model._ball_cos, model._ball_sin, record[0])
+    fix_x, fix_y, rot_a, rot_b = model._forces(inputs)
+    status, rows = kernel.integrate(
+        model.state, n_records, steps_per_record, params.solver_step, inputs.omega, model._cage_ratio,
+        params.rotor_mass, params.damping, params.radial_clearance, params.contact_stiffness,
+        fix_x, fix_y, rot_a, rot_b, model._ball_cos, model._ball_sin, params.displacement_limit,
+        record[1:])
+    if status != kernel.OK:
+        raise DivergenceError(model._divergence_message(status, rows * output_interval))
+    dtype = [("time", "f8")] + [(name, "f8") for name in kernel.RECORD_COLUMNS]
+    result = np.empty(n_records + 1, dtype=dtype)
+    result["time"] = np.arange(n_records + 1) * (steps_per_record * params.solver_step)
+    for j, name in enumerate(kernel.RECORD_COLUMNS):
+        result[name] = record[:, j]
+    return result

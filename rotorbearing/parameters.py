@@ -1,0 +1,166 @@
+"""The rotor–bearing parameters: one frozen dataclass, SI units, validated here.
+
+Defaults are the paper's Table 1 (NSK 6002 deep-groove ball bearing, 11 balls,
+5500 rpm).  The contact stiffness is the Hertzian coefficient in N/m^1.5 (the
+paper's table prints N/mm^1.5, but its nomenclature and Hertz theory for a
+6002 give N/m^1.5: with N/m^1.5 the static deflection is about 2.8 µm under
+6 N, as the paper's time responses show).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from dataclasses import dataclass, field
+
+RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
+
+#: Largest ball count accepted; a deep-groove bearing has far fewer.
+MAX_BALLS = 100
+
+
+class ParameterError(ValueError):
+    """A parameter value outside its allowed range (the message names both)."""
+
+
+def _meta(unit: str, doc: str) -> dict:
+    return {"unit": unit, "doc": doc}
+
+
+@dataclass(frozen=True)
+class RotorBearingParameters:
+    """Rigid rotor on a deep-groove ball bearing, two degrees of freedom."""
+
+    rotor_mass: float = field(default=1.2, metadata=_meta("kg", "rotor mass m"))
+    damping: float = field(default=200.0, metadata=_meta("N.s/m", "equivalent viscous damping c"))
+    radial_load: float = field(default=6.0, metadata=_meta("N", "constant radial load W along +x"))
+    contact_stiffness: float = field(
+        default=7.055e9, metadata=_meta("N/m1.5", "Hertzian contact stiffness K (F = K*delta^1.5)"))
+    n_balls: int = field(default=11, metadata=_meta("", "number of balls N"))
+    inner_race_radius: float = field(default=9.37e-3, metadata=_meta("m", "inner race radius R_in"))
+    outer_race_radius: float = field(default=14.43e-3, metadata=_meta("m", "outer race radius R_out"))
+    ball_diameter: float = field(default=4.762e-3, metadata=_meta("m", "ball diameter D"))
+    radial_clearance: float = field(default=2e-6, metadata=_meta("m", "radial internal clearance gamma"))
+    unbalance: float = field(
+        default=0.0, metadata=_meta("kg.m", "rotor unbalance (mass x eccentricity); force = unbalance*omega^2"))
+    omega: float = field(default=5500 * RPM, metadata=_meta("rad/s", "rotor speed"))
+    solver_step: float = field(default=1e-5, metadata=_meta("s", "fixed RK4 step"))
+    x_start: float = field(default=1e-6, metadata=_meta("m", "initial displacement along the load"))
+    y_start: float = field(default=1e-6, metadata=_meta("m", "initial displacement across the load"))
+    vx_start: float = field(default=0.0, metadata=_meta("m/s", "initial velocity along the load"))
+    vy_start: float = field(default=0.0, metadata=_meta("m/s", "initial velocity across the load"))
+    displacement_limit: float = field(
+        default=1e-4, metadata=_meta("m", "a displacement beyond this stops the run as diverged"))
+
+    def __post_init__(self):
+        validate(self)
+
+    # -- derived quantities -------------------------------------------------
+    @property
+    def speed_rpm(self) -> float:
+        return self.omega / RPM
+
+    def replace(self, **changes) -> "RotorBearingParameters":
+        """A copy with some fields changed (validated again)."""
+        unknown = sorted(set(changes) - set(field_names()))
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter {unknown[0]!r}; known parameters: {', '.join(field_names())}")
+        return dataclasses.replace(self, **changes)
+
+
+def field_names() -> list[str]:
+    return [f.name for f in dataclasses.fields(RotorBearingParameters)]
+
+
+def unit_of(name: str) -> str:
+    return _FIELDS[name].metadata["unit"]
+
+
+def doc_of(name: str) -> str:
+    return _FIELDS[name].metadata["doc"]
+
+
+# -- validation ---------------------------------------------------------------
+# name -> (lower, lower inclusive, upper, upper inclusive)
+RANGES = {
+    "rotor_mass": (0.0, False, 1e4, True),
+    "damping": (0.0, True, 1e7, True),
+    "radial_load": (-1e6, True, 1e6, True),
+    "contact_stiffness": (0.0, False, 1e14, True),
+    "inner_race_radius": (0.0, False, 1.0, True),
+    "outer_race_radius": (0.0, False, 1.0, True),
+    "ball_diameter": (0.0, False, 0.5, True),
+    "radial_clearance": (0.0, True, 1e-3, True),
+    "unbalance": (0.0, True, 1.0, True),
+    "omega": (-1e5, True, 1e5, True),
+    "solver_step": (0.0, False, 1e-3, True),
+    "x_start": (-1e-3, True, 1e-3, True),
+    "y_start": (-1e-3, True, 1e-3, True),
+    "vx_start": (-10.0, True, 10.0, True),
+    "vy_start": (-10.0, True, 10.0, True),
+    "displacement_limit": (0.0, False, 1e-2, True),
+}
+
+
+def _describe_range(lo, lo_inc, hi, hi_inc) -> str:
+    return f"a finite number in {'[' if lo_inc else '('}{lo:g}, {hi:g}{']' if hi_inc else ')'}"
+
+
+def check_real(name: str, value, lo, lo_inc, hi, hi_inc, unit: str) -> float:
+    """Return ``value`` as float, or raise ParameterError naming it."""
+    allowed = _describe_range(lo, lo_inc, hi, hi_inc)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{name} = {value!r} is not allowed: must be {allowed} [{unit}]")
+    value = float(value)
+    ok = math.isfinite(value) and (value > lo or (lo_inc and value == lo)) \
+        and (value < hi or (hi_inc and value == hi))
+    if not ok:
+        raise ParameterError(f"{name} = {value!r} is not allowed: must be {allowed} [{unit}]")
+    return value
+
+
+def check_int(name: str, value, lo: int, hi: int) -> int:
+    """Return ``value`` as int (an integral float is accepted), or raise ParameterError."""
+    integral = isinstance(value, numbers.Integral) or (
+        isinstance(value, numbers.Real) and math.isfinite(value) and float(value).is_integer())
+    if isinstance(value, bool) or not integral or not lo <= value <= hi:
+        raise ParameterError(f"{name} = {value!r} is not allowed: must be an integer in [{lo}, {hi}]")
+    return int(value)
+
+
+def check_field(name: str, value):
+    """Check one field against its own range (not the relations between fields)."""
+    if name == "n_balls":
+        return check_int(name, value, 1, MAX_BALLS)
+    lo, lo_inc, hi, hi_inc = RANGES[name]
+    return check_real(name, value, lo, lo_inc, hi, hi_inc, unit_of(name))
+
+
+def validate(p: RotorBearingParameters) -> None:
+    """Check every field and the geometry; raise ParameterError on the first fault."""
+    for name in RANGES:
+        object.__setattr__(p, name, check_field(name, getattr(p, name)))
+    object.__setattr__(p, "n_balls", check_field("n_balls", p.n_balls))
+
+    if p.outer_race_radius <= p.inner_race_radius:
+        raise ParameterError(
+            f"outer_race_radius = {p.outer_race_radius!r} is not allowed: must be greater than "
+            f"inner_race_radius = {p.inner_race_radius!r} [m]")
+    # Balls sit on the pitch circle; neighbours must not overlap.
+    pitch_radius = 0.5 * (p.inner_race_radius + p.outer_race_radius)
+    spacing = 2.0 * pitch_radius * math.sin(math.pi / p.n_balls) if p.n_balls > 1 else math.inf
+    if p.ball_diameter > spacing:
+        max_n = max(n for n in range(1, MAX_BALLS + 1)
+                    if n == 1 or 2.0 * pitch_radius * math.sin(math.pi / n) >= p.ball_diameter)
+        raise ParameterError(
+            f"n_balls = {p.n_balls} is not allowed with ball_diameter = {p.ball_diameter!r} m on a "
+            f"pitch radius of {pitch_radius!r} m: the balls would overlap (at most {max_n} fit)")
+    for name in ("x_start", "y_start"):
+        if abs(getattr(p, name)) >= p.displacement_limit:
+            raise ParameterError(
+                f"{name} = {getattr(p, name)!r} is not allowed: must be smaller in magnitude than "
+                f"displacement_limit = {p.displacement_limit!r} [m]")
+
+
+_FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}

@@ -1,0 +1,67 @@
+"""Parameter defaults (the paper's Table 1) and their validation."""
+import math
+
+import pytest
+
+from rotorbearing import ParameterError, RotorBearingParameters
+from rotorbearing.parameters import field_names
+
+
+def test_defaults_are_the_papers_table_1():
+    p = RotorBearingParameters()
+    assert (p.rotor_mass, p.damping, p.radial_load, p.n_balls) == (1.2, 200.0, 6.0, 11)
+    assert (p.inner_race_radius, p.outer_race_radius, p.ball_diameter) == (9.37e-3, 14.43e-3, 4.762e-3)
+    assert (p.radial_clearance, p.contact_stiffness, p.solver_step) == (2e-6, 7.055e9, 1e-5)
+    assert math.isclose(p.speed_rpm, 5500.0, rel_tol=1e-15)
+    assert (p.x_start, p.y_start, p.vx_start, p.vy_start, p.unbalance) == (1e-6, 1e-6, 0.0, 0.0, 0.0)
+
+
+# (field, bad values): NaN and infinities for every real field, plus the
+# zero/negative values that the physics forbids
+REAL_FIELDS = [f for f in field_names() if f != "n_balls"]
+NOT_POSITIVE = ["rotor_mass", "contact_stiffness", "inner_race_radius", "outer_race_radius",
+                "ball_diameter", "solver_step", "displacement_limit"]
+NEGATIVE = ["damping", "radial_clearance", "unbalance"]
+CASES = ([(f, v) for f in REAL_FIELDS for v in (math.nan, math.inf, -math.inf, 1e300)]
+         + [(f, v) for f in NOT_POSITIVE for v in (0.0, -1e-3)]
+         + [(f, -1e-9) for f in NEGATIVE]
+         + [(f, "1.0") for f in ("rotor_mass", "damping")]
+         + [("n_balls", v) for v in (0, -3, 2.5, math.nan, "11", True, 101)])
+
+
+@pytest.mark.parametrize("name,value", CASES)
+def test_bad_value_is_refused_with_its_name_and_value(name, value):
+    with pytest.raises(ParameterError) as info:
+        RotorBearingParameters(**{name: value})
+    message = str(info.value)
+    assert message.startswith(f"{name} = "), message
+    assert "must be" in message, message
+    shown = repr(value)
+    assert shown in message or repr(value) in message, message
+
+
+def test_geometry_relations_are_checked():
+    with pytest.raises(ParameterError, match="outer_race_radius = 0.009 .* greater than inner_race_radius"):
+        RotorBearingParameters(outer_race_radius=9e-3)
+    # 16 balls of 4.762 mm do not fit on the 6002's pitch circle (radius 11.9 mm); 15 do
+    with pytest.raises(ParameterError, match=r"n_balls = 16 .* overlap \(at most 15 fit\)"):
+        RotorBearingParameters(n_balls=16)
+    assert RotorBearingParameters(n_balls=15).n_balls == 15
+    with pytest.raises(ParameterError, match="x_start = 0.001 .* displacement_limit"):
+        RotorBearingParameters(x_start=1e-3)
+
+
+def test_replace_validates_and_rejects_unknown_names():
+    p = RotorBearingParameters()
+    assert p.replace(n_balls=9).n_balls == 9
+    with pytest.raises(ParameterError, match="rotor_mass = -1"):
+        p.replace(rotor_mass=-1.0)
+    with pytest.raises(ParameterError, match="unknown parameter 'mass'"):
+        p.replace(mass=1.0)
+
+
+def test_numpy_scalars_are_accepted_as_numbers():
+    import numpy as np
+    p = RotorBearingParameters(rotor_mass=np.float64(1.5), n_balls=np.int64(9))
+    assert p.rotor_mass == 1.5 and type(p.rotor_mass) is float
+    assert p.n_balls == 9 and type(p.n_balls) is int

@@ -1,0 +1,324 @@
+"""The RotorBearing FMU: validation, agreement with the core, state, bad input."""
+import json
+import math
+import subprocess
+import sys
+import zipfile
+from xml.etree import ElementTree as ET
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy.fmi2 import FMU2Slave
+from numpy.testing import assert_allclose
+
+import rotorbearing as rb
+
+PARAMETERS = ["rotor_mass", "damping", "radial_load", "contact_stiffness", "n_balls", "inner_race_radius",
+              "outer_race_radius", "ball_diameter", "radial_clearance", "unbalance", "solver_step",
+              "x_start", "y_start", "vx_start", "vy_start"]
+INPUTS = ["omega", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase"]
+OUTPUTS = ["x", "y", "vx", "vy", "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load",
+           "rotor_angle", "cage_angle", "f_vc"]
+
+
+def test_fmpy_validate_finds_no_problem(rotor_bearing_fmu):
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(rotor_bearing_fmu) == []
+
+
+def test_public_variables_units_and_structure(rotor_bearing_fmu):
+    md = fmpy.read_model_description(rotor_bearing_fmu)
+    by_name = {v.name: v for v in md.modelVariables}
+    for name in PARAMETERS:
+        assert by_name[name].causality == "parameter" and by_name[name].variability == "fixed"
+    for name in INPUTS:
+        assert by_name[name].causality == "input"
+    for name in OUTPUTS:
+        assert by_name[name].causality == "output"
+    assert by_name["n_balls"].type == "Integer" and by_name["n_loaded_balls"].type == "Integer"
+    assert float(by_name["omega"].start) == 575.9586531581288
+    units = {"rotor_mass": "kg", "damping": "N.s/m", "contact_stiffness": "N/m1.5", "unbalance": "kg.m",
+             "solver_step": "s", "x": "m", "vx": "m/s", "omega": "rad/s", "f_vc": "Hz", "F_rot_phase": "rad"}
+    for name, unit in units.items():
+        assert by_name[name].unit == unit, name
+    assert all(v.description for v in md.modelVariables)
+    assert {u.name for u in md.unitDefinitions} >= set(units.values())
+    assert [u.variable.name for u in md.outputs] == OUTPUTS
+    assert all(u.dependencies == [] for u in md.outputs)        # no direct feedthrough
+    initial = {u.variable.name: {d.name for d in u.dependencies} for u in md.initialUnknowns}
+    assert initial["x"] == {"x_start"} and "omega" in initial["f_vc"]
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    assert md.defaultExperiment.stopTime == "0.1" and md.defaultExperiment.stepSize == "0.0001"
+
+
+def test_core_module_is_bundled_under_a_unique_name(rotor_bearing_fmu):
+    with zipfile.ZipFile(rotor_bearing_fmu) as z:
+        name = json.loads(z.read("resources/core.json"))["module"]
+        files = z.namelist()
+    assert name.startswith("rotorbearing_") and len(name) == len("rotorbearing_") + 12
+    assert f"resources/core/{name}/kernel.py" in files
+    assert "resources/core/rotorbearing/kernel.py" not in files
+
+
+def test_fmu_reproduces_the_core_trajectory(rotor_bearing_fmu):
+    r = fmpy.simulate_fmu(rotor_bearing_fmu, stop_time=0.2, output_interval=1e-4,
+                          start_values={"n_balls": 9})
+    core = rb.simulate(rb.RotorBearingParameters(n_balls=9), stop_time=0.2, output_interval=1e-4)
+    assert_allclose(r["time"], core["time"], rtol=0, atol=1e-12)
+    for name in ("x", "y", "vx", "vy", "bearing_force_x", "bearing_force_y", "max_ball_load",
+                 "rotor_angle", "cage_angle"):
+        scale = np.abs(core[name]).max()
+        assert_allclose(r[name], core[name], rtol=0, atol=1e-12 * scale, err_msg=name)
+    assert np.array_equal(r["n_loaded_balls"], core["n_loaded_balls"].astype(int))
+
+
+def test_fmu_run_of_the_issue_oscillates_at_f_vc_about_2_78_um(rotor_bearing_fmu):
+    r = fmpy.simulate_fmu(rotor_bearing_fmu, stop_time=1.0, output_interval=1e-4,
+                          start_values={"n_balls": 9})
+    x = r["x"][r["time"] >= 0.5]
+    assert_allclose(x.mean(), 2.78e-6, rtol=0.005)
+    spectrum = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size)))
+    f = np.fft.rfftfreq(x.size, 1e-4)
+    assert abs(f[np.argmax(spectrum)] - 324.8) <= 2.0     # 2 Hz bins over 0.5 s
+    assert_allclose(r["f_vc"][-1], 324.8004, rtol=1e-6)
+
+
+def capturing_callbacks(messages):
+    from ctypes import byref
+    from fmpy.fmi1 import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+
+    def logger(component, instance, status, category, message):
+        messages.append(message.decode())
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))     # formats the printf-style message like a C host
+    callbacks._keep = logger
+    return callbacks
+
+
+def open_slave(path, name="rb", logging=True):
+    md = fmpy.read_model_description(path)
+    unzipped = fmpy.extract(path)
+    messages = []
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName=name)
+    fmu.instantiate(loggingOn=logging, callbacks=capturing_callbacks(messages))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    return fmu, vr, messages
+
+
+@pytest.fixture
+def slave(rotor_bearing_fmu):
+    fmu, vr, _ = open_slave(rotor_bearing_fmu)
+    yield fmu, vr
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def start(fmu, t0=0.0):
+    fmu.setupExperiment(startTime=t0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+
+
+def outputs(fmu, vr):
+    return np.array(fmu.getReal([vr[n] for n in OUTPUTS if n != "n_loaded_balls"]))
+
+
+def test_state_save_restore_and_serialization_are_bit_exact(slave):
+    fmu, vr = slave
+    start(fmu)
+    fmu.setReal([vr["F_rot"], vr["F_rot_phase"]], [0.3, 0.7])
+    t = 0.0
+    for _ in range(50):
+        fmu.doStep(t, 1e-4)
+        t += 1e-4
+    saved = fmu.getFMUstate()
+    serialized = fmu.serializeFMUstate(saved)
+    reference = []
+    for k in range(30):
+        fmu.doStep(t + k * 1e-4, 1e-4)
+        reference.append(outputs(fmu, vr))
+    for state in (saved, fmu.deSerializeFMUstate(serialized)):
+        fmu.setFMUstate(state)
+        replay = []
+        for k in range(30):
+            fmu.doStep(t + k * 1e-4, 1e-4)
+            replay.append(outputs(fmu, vr))
+        assert np.array_equal(np.array(replay), np.array(reference))
+    fmu.freeFMUstate(saved)
+
+
+def test_reset_returns_to_the_start_values(slave):
+    fmu, vr = slave
+    fmu.setInteger([vr["n_balls"]], [9])
+    start(fmu)
+    first = outputs(fmu, vr)
+    for k in range(20):
+        fmu.doStep(k * 1e-4, 1e-4)
+    fmu.reset()
+    start(fmu)
+    again = outputs(fmu, vr)
+    assert fmu.getInteger([vr["n_balls"]]) == [11]
+    assert not np.array_equal(first, again)      # f_vc changed with n_balls back to 11
+    assert again[OUTPUTS.index("x")] == 1e-6
+
+
+def test_odd_communication_steps_and_start_time(slave):
+    fmu, vr = slave
+    start(fmu, t0=2.0)
+    t = 2.0
+    for h in (3.3e-5, 1e-4, 7e-6, 1e-3):
+        fmu.doStep(t, h)
+        t += h
+    core = rb.RotorBearingModel(rb.RotorBearingParameters())
+    for h in (3.3e-5, 1e-4, 7e-6, 1e-3):
+        core.advance(h, rb.Inputs())
+    assert_allclose(fmu.getReal([vr["x"], vr["rotor_angle"]]), [core.state[0], core.state[4]], rtol=1e-13)
+
+
+@pytest.mark.parametrize("name,value", [("rotor_mass", math.nan), ("rotor_mass", -1.0), ("damping", math.inf),
+                                        ("solver_step", 0.0), ("radial_clearance", -1e-6),
+                                        ("n_balls", 0), ("contact_stiffness", 0.0)])
+def test_bad_parameter_is_refused_with_a_message_naming_it(rotor_bearing_fmu, name, value):
+    fmu, vr, messages = open_slave(rotor_bearing_fmu)
+    try:
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            # a non-finite value is refused when set, a finite one out of range at initialization
+            if name == "n_balls":
+                fmu.setInteger([vr[name]], [value])
+            else:
+                fmu.setReal([vr[name]], [value])
+            fmu.exitInitializationMode()
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            fmu.doStep(0.0, 1e-4)
+        assert any(m.startswith(f"{name} = ") or f" {name} = " in m for m in messages), messages
+        assert all(math.isfinite(v) for v in outputs(fmu, vr))
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", INPUTS)
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_non_finite_input_is_refused(rotor_bearing_fmu, name, value):
+    fmu, vr, messages = open_slave(rotor_bearing_fmu)
+    try:
+        start(fmu)
+        fmu.doStep(0.0, 1e-4)
+        before = outputs(fmu, vr)
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            fmu.setReal([vr[name]], [value])
+        assert any(f"{name} = {value!r}" in m for m in messages), messages
+        assert np.array_equal(outputs(fmu, vr), before)
+        fmu.doStep(1e-4, 1e-4)        # the refused value was not stored: the run goes on
+        assert all(math.isfinite(v) for v in outputs(fmu, vr))
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
+def test_wrong_current_time_and_bad_step_are_refused(slave):
+    fmu, vr = slave
+    start(fmu)
+    for t, h in ((0.5, 1e-4), (0.0, 0.0), (0.0, -1e-4), (0.0, math.nan)):
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            fmu.doStep(t, h)
+    fmu.doStep(0.0, 1e-4)      # a refused call is not a fault: the FMU goes on
+    assert fmu.getReal([vr["x"]])[0] != 1e-6
+
+
+def test_divergence_stops_with_a_message_and_no_nan(rotor_bearing_fmu):
+    fmu, vr, messages = open_slave(rotor_bearing_fmu)
+    try:
+        fmu.setReal([vr["solver_step"]], [1e-3])
+        start(fmu)
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            for k in range(100):
+                fmu.doStep(k * 1e-2, 1e-2)
+        assert any("diverged" in m and "displacement_limit" in m for m in messages), messages
+        assert all(math.isfinite(v) for v in outputs(fmu, vr))
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
+def test_message_reaches_the_user_with_logging_off(rotor_bearing_fmu, tmp_path):
+    # a bare fmpy run (logging off): the reason still appears on stderr
+    script = ("import fmpy, sys\n"
+              f"fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.01, start_values={{'rotor_mass': -2.0}})\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert run.returncode != 0
+    assert "rotor_mass = -2.0 is not allowed" in run.stderr
+    assert "Traceback" in run.stderr and "fmi2ExitInitializationMode failed" in run.stderr
+
+
+def test_bare_fmpy_cli_run_exits_cleanly(rotor_bearing_fmu, tmp_path):
+    # Under the default experiment; also checks the FMU leaves the host
+    # process able to exit (pythonfmu's exit-time crash is guarded against).
+    out = tmp_path / "out.csv"
+    for _ in range(3):
+        run = subprocess.run([sys.executable, "-m", "fmpy.cli", "simulate", rotor_bearing_fmu,
+                              "--output-file", str(out)], capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+    r = fmpy.util.read_csv(str(out))
+    assert r["time"][-1] == pytest.approx(0.1) and len(r) == 1001
+    assert np.ptp(r["x"][r["time"] > 0.05]) > 1e-8
+
+
+def test_jit_switch_runs_the_same_code_as_plain_python():
+    script = ("import rotorbearing as rb, rotorbearing._jit as j, json\n"
+              "r = rb.simulate(rb.RotorBearingParameters(), stop_time=0.002, output_interval=1e-4)\n"
+              "print(json.dumps([j.JIT_DISABLED, list(r['x'])]))\n")
+    values = {}
+    for flag in ("0", "1"):
+        run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                             env={**__import__("os").environ, "ROTORBEARING_DISABLE_JIT": flag})
+        assert run.returncode == 0, run.stderr
+        disabled, x = json.loads(run.stdout)
+        assert disabled == (flag == "1")
+        values[flag] = np.array(x)
+    assert_allclose(values["1"], values["0"], rtol=1e-13)
+
+
+def test_refusals_keep_the_host_process_healthy(rotor_bearing_fmu):
+    # pythonfmu releases the instance's references when a call fails; the
+    # slave compensates. Many failed calls and free cycles in one process
+    # must leave reference counts balanced and the process able to exit.
+    script = f"""
+import sys, math, fmpy
+from fmpy.fmi2 import FMU2Slave
+path = {rotor_bearing_fmu!r}
+md = fmpy.read_model_description(path); d = fmpy.extract(path)
+vr = {{v.name: v.valueReference for v in md.modelVariables}}
+counts = []
+for cycle in range(60):
+    f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier='RotorBearing', instanceName='i%d' % cycle)
+    f.instantiate()
+    f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+    for bad in (lambda: f.setReal([vr['omega']], [math.nan]), lambda: f.doStep(5.0, 1e-4),
+                lambda: f.setReal([vr['rotor_mass']], [2.0]), lambda: f.getReal([9999])):
+        try:
+            bad()
+        except Exception:
+            pass
+    f.doStep(0.0, 1e-4)
+    assert math.isfinite(f.getReal([vr['x']])[0])
+    f.terminate(); f.freeInstance()
+    module = [m for n, m in sys.modules.items() if n == 'RotorBearing'][0]
+    counts.append(sys.getrefcount(module.RotorBearing))
+print(counts[5], counts[-1])
+assert counts[-1] <= counts[5] + 1, counts
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
+                         env={**__import__("os").environ, "ROTORBEARING_FMU_QUIET": "1"})
+    assert run.returncode == 0, run.stderr[-2000:]
