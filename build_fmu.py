@@ -27,7 +27,7 @@ CORE = ROOT / "rotorbearing"
 FMU_SRC = ROOT / "fmu_src"
 LOADER = FMU_SRC / "rotorbearing_fmu_loader.py"
 #: FMU name -> slave script; the class in the script has the FMU's name
-FMUS = {"RotorBearing": FMU_SRC / "RotorBearing.py"}
+FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "Unbalance")}
 
 
 class BuildError(Exception):
@@ -113,8 +113,9 @@ def complete_model_description(xml_text: bytes, variables, parameter_bounds) -> 
     if outputs:
         node = ET.SubElement(structure, "Outputs")
         for v in outputs:
-            # outputs come from the state at the last communication point: no direct feedthrough
-            ET.SubElement(node, "Unknown", index=str(index[v.name]), dependencies="")
+            # most outputs come from the state at the last communication point (no feedthrough)
+            deps = " ".join(str(index[d]) for d in sorted(v.output_dependencies, key=index.get))
+            ET.SubElement(node, "Unknown", index=str(index[v.name]), dependencies=deps)
         node = ET.SubElement(structure, "InitialUnknowns")
         for v in sorted(outputs, key=lambda v: index[v.name]):
             deps = " ".join(str(index[d]) for d in sorted(v.initial_dependencies, key=index.get))
@@ -135,6 +136,10 @@ def build(name: str, dest: Path) -> Path:
     from pythonfmu.builder import FmuBuilder
     from rotorbearing import parameters
 
+    if not FmuBuilder.has_binary():
+        import pythonfmu
+        raise BuildError(f"pythonfmu at {Path(pythonfmu.__file__).parent} has no export library for this "
+                         f"platform (is it the copy embedded in an FMU, loaded by this process?)")
     script = FMUS[name]
     module = _load_slave_module(script)
     variables = getattr(module, name).VARIABLES
@@ -185,7 +190,21 @@ def main(argv=None) -> int:
             print(f"build_fmu: building {name} failed: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
         print(f"built {path}")
+    if set(names) == set(FMUS):
+        try:
+            path = build_system(args.dest)
+        except Exception as error:
+            print(f"build_fmu: building the SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
+            return 1
+        print(f"built {path}")
     return 0
+
+
+def build_system(dest: Path) -> Path:
+    """dist/EVCompressor.ssp: the built-in system with its three FMUs."""
+    from harness.ssp import write_ssp
+    from harness.system import SSP_NAME, builtin_system
+    return write_ssp(builtin_system(dest), dest / SSP_NAME)
 
 
 if __name__ == "__main__":

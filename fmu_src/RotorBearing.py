@@ -10,20 +10,19 @@ from rotorbearing_fmu_loader import load_core
 
 core = load_core(__file__)
 Variable = core.fmi_variables.Variable
-PARAMETER, INPUT, OUTPUT = core.fmi_variables.PARAMETER, core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
+INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
 _parameters = core.parameters
 
-#: the model parameters, as the core's dataclass defines them
-_PARAMETER_NAMES = [name for name in _parameters.field_names() if name != "omega"]
-_DEFAULTS = core.RotorBearingParameters()
+#: the model parameters, as the core's dataclass defines them (the speed is an input)
+_PARAMETERS = core.fmi_variables.parameters_of(core.RotorBearingParameters, exclude=("omega",))
+_PARAMETER_NAMES = [v.name for v in _PARAMETERS]
 _FORCE_DEPS = ("x_start", "y_start", "radial_clearance", "contact_stiffness", "n_balls")
 
-VARIABLES = tuple(
-    Variable(name, PARAMETER, _parameters.unit_of(name), _parameters.doc_of(name), getattr(_DEFAULTS, name),
-             integer=(name == "n_balls"))
-    for name in _PARAMETER_NAMES) + (
-    Variable("omega", INPUT, "rad/s", "rotor speed (the cage follows at omega*R_in/(R_in+R_out))",
-             _DEFAULTS.omega),
+VARIABLES = _PARAMETERS + (
+    Variable("omega", INPUT, "rad/s", "rotor speed at the start of the step (the cage follows at "
+             "omega*R_in/(R_in+R_out))", core.RotorBearingParameters().omega),
+    Variable("alpha", INPUT, "rad/s2", "angular acceleration: over a step the speed is omega + alpha*t "
+             "(0 holds the speed; a motor's alpha makes a ramp exact)", 0.0),
     Variable("F_ext_x", INPUT, "N", "external force fixed in space, x component", 0.0),
     Variable("F_ext_y", INPUT, "N", "external force fixed in space, y component", 0.0),
     Variable("F_rot", INPUT, "N", "external force fixed in the rotor, amplitude", 0.0),
@@ -66,17 +65,21 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
             **{name: values[name] for name in _PARAMETER_NAMES}, omega=values["omega"])
         self._model = core.RotorBearingModel(params)
         self._read_inputs()
+        self._speed = self._inputs.omega
         self._update_outputs()
 
     def _read_inputs(self):
         inputs, values = self._inputs, self._values
-        inputs.omega, inputs.F_ext_x, inputs.F_ext_y = values["omega"], values["F_ext_x"], values["F_ext_y"]
+        inputs.omega, inputs.alpha = values["omega"], values["alpha"]
+        inputs.F_ext_x, inputs.F_ext_y = values["F_ext_x"], values["F_ext_y"]
         inputs.F_rot, inputs.F_rot_phase = values["F_rot"], values["F_rot_phase"]
         _parameters.check_field("omega", inputs.omega)
+        _parameters.check_real("alpha", inputs.alpha, -1e7, True, 1e7, True, "rad/s2")
 
     def _step(self, step_size):
         self._read_inputs()
         self._model.advance(step_size, self._inputs)
+        self._speed = self._inputs.omega + self._inputs.alpha * step_size
         self._update_outputs()
 
     def _update_outputs(self):
@@ -86,14 +89,14 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._set_outputs(x=x, y=y, vx=vx, vy=vy, rotor_angle=rotor_angle, cage_angle=cage_angle,
                           bearing_force_x=float(fx), bearing_force_y=float(fy),
                           n_loaded_balls=int(n_loaded), max_ball_load=float(max_load),
-                          f_vc=model.f_vc(self._inputs.omega))
+                          f_vc=model.f_vc(self._speed))
 
     def _model_state(self):
         if self._model is None:
             return None
         return {"state": [float(v) for v in self._model.state], "solver_steps": self._model.solver_steps,
-                "extra_time": self._model.extra_time,
-                "inputs": [self._inputs.omega, self._inputs.F_ext_x, self._inputs.F_ext_y,
+                "extra_time": self._model.extra_time, "speed": self._speed,
+                "inputs": [self._inputs.omega, self._inputs.alpha, self._inputs.F_ext_x, self._inputs.F_ext_y,
                            self._inputs.F_rot, self._inputs.F_rot_phase]}
 
     def _restore_model_state(self, data):
@@ -107,6 +110,7 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._model.state[:] = state
         self._model.solver_steps = int(data["solver_steps"])
         self._model.extra_time = float(data["extra_time"])
-        (self._inputs.omega, self._inputs.F_ext_x, self._inputs.F_ext_y, self._inputs.F_rot,
-         self._inputs.F_rot_phase) = (float(v) for v in data["inputs"])
+        self._speed = float(data["speed"])
+        (self._inputs.omega, self._inputs.alpha, self._inputs.F_ext_x, self._inputs.F_ext_y,
+         self._inputs.F_rot, self._inputs.F_rot_phase) = (float(v) for v in data["inputs"])
         self._update_outputs()

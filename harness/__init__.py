@@ -1,0 +1,33 @@
+"""Co-simulation harness on fmpy: couples the FMUs, runs studies, post-processes."""
+from __future__ import annotations
+
+import tempfile
+
+from .errors import FMUCallError, HarnessError, UserError
+from .master import ALGORITHMS, co_simulate
+from .ssp import read_system
+from .system import DEFAULT_STEP, DEFAULT_STOP_TIME, default_ssp
+
+__all__ = ["ALGORITHMS", "FMUCallError", "HarnessError", "UserError", "read_system", "simulate"]
+
+
+def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_STEP,
+             parameters: dict | None = None, outputs: list[str] | None = None, algorithm: str = "jacobi",
+             out=None, progress: bool = False):
+    """Co-simulate ``system`` (an .ssp or .ssd path; None = the built-in
+    EV-compressor system) and return the structured result array.
+
+    ``parameters`` maps ``"Component.variable"`` to a value; ``outputs`` lists
+    the ``"Component.variable"`` columns to record (default: every output).
+    With ``out`` the result is also written to ``out/result.csv`` and
+    ``out/result.npz``.
+    """
+    from .results import write_results
+    path = default_ssp() if system is None else system
+    with tempfile.TemporaryDirectory(prefix="harness-") as work:
+        sys_ = read_system(path, workdir=work)
+        stop = stop_time if stop_time is not None else (sys_.stop_time or DEFAULT_STOP_TIME)
+        result = co_simulate(sys_, stop, step, parameters, outputs, algorithm, progress=progress)
+    if out is not None:
+        write_results(result, out)
+    return result

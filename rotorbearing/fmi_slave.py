@@ -148,6 +148,11 @@ class GuardedSlave(Fmi2Slave):
         # all or nothing: check every value before storing any
         accepted = [self._accepted(spec[name], value) for name, value in zip(names, values)]
         self._values.update(zip(names, accepted))
+        if self._phase == "stepping" and self._fault is None:
+            try:
+                self._inputs_changed()
+            except (StepRefused, ValueError, ArithmeticError) as error:
+                self._refuse(str(error))
 
     @_entry_point
     def set_real(self, vrs, values):
@@ -289,6 +294,9 @@ class GuardedSlave(Fmi2Slave):
 
     def _step(self, step_size: float):
         raise NotImplementedError
+
+    def _inputs_changed(self):
+        """Recompute outputs that depend directly on inputs (feedthrough)."""
 
     def _model_state(self):
         return None

@@ -23,6 +23,8 @@ class Variable:
     integer: bool = False
     #: the parameters and inputs an output's initial value is computed from
     initial_dependencies: tuple[str, ...] = ()
+    #: the inputs an output depends on directly (feedthrough); none for most
+    output_dependencies: tuple[str, ...] = ()
 
 
 #: SI base-unit exponents of every unit the FMUs use (kg, m, s, rad).
@@ -51,3 +53,13 @@ UNITS = {
 
 def by_name(table) -> dict[str, Variable]:
     return {v.name: v for v in table}
+
+
+def parameters_of(dataclass_type, exclude=()) -> tuple[Variable, ...]:
+    """FMU parameters from a parameter dataclass: its defaults, units and docs."""
+    import dataclasses
+    defaults = dataclass_type()
+    return tuple(
+        Variable(f.name, PARAMETER, f.metadata["unit"], f.metadata["doc"], getattr(defaults, f.name),
+                 integer=(f.type in (int, "int")))
+        for f in dataclasses.fields(dataclass_type) if f.name not in exclude)

@@ -4,8 +4,8 @@ Pure functions of numbers and arrays, compiled by numba (see ``_jit``).  The
 FMU, the reference runs, the sweeps and the benchmarks all call these.
 
 State vector ``s`` (float64[6]): x, y [m], vx, vy [m/s], rotor angle phi,
-cage angle psi [rad].  The speed ``omega`` and the external forces are held
-constant over one call (zero-order hold between communication points).
+cage angle psi [rad].  Over one call the external forces are held constant
+and the speed is ``omega + alpha*t`` (a ramp is exact; alpha = 0 holds it).
 
 Speed-ups that keep the paper's equations exact:
 - ball j sits at theta_j = beta_j + psi with fixed beta_j = 2*pi*(j-1)/N, so
@@ -14,8 +14,8 @@ Speed-ups that keep the paper's equations exact:
   tables are computed once, and each force evaluation needs one rotation;
 - within a step the angles at t+h/2 and t+h come from those at t by fixed
   rotations, so each RK4 step costs two sin/cos pairs, not six;
-- angles inside a call are phi0 + k*h*omega (integer step counts), never an
-  accumulated sum.
+- angles inside a call are phi0 + omega*t + alpha*t^2/2 with t = k*h
+  (integer step counts), never an accumulated sum.
 """
 import math
 
@@ -77,65 +77,94 @@ def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clear
 
 
 @njit
-def advance(s, n_steps, h, h_last, omega, cage_ratio, mass, damping, clearance, stiffness,
-            fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, limit):
+def unbalance_force(unbalance, omega, alpha):
+    """Reaction of an unbalance on the rotor, in rotor axes (along and ahead of
+    the unbalance): U*(omega^2, -alpha).  The mass at angle theta accelerates
+    by e*(alpha*t_hat - omega^2*r_hat); the rotor feels minus that."""
+    return unbalance * omega * omega, -unbalance * alpha
+
+
+@njit
+def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clearance, stiffness,
+            fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit):
     """Advance ``s`` in place by n_steps RK4 steps of h, then one of h_last (if > 0).
+
+    Over the call the speed is omega + alpha*tau (tau from the call's start),
+    the forces fixed in space (fix_*) and in the rotor (rot_*) are constant,
+    and the unbalance adds its own force at the current speed.
 
     Returns (status, steps done).  On a fault (non-finite state, or |x| or |y|
     beyond ``limit``) ``s`` holds the last good state and the count says
     after how many steps it happened.
     """
     x, y, vx, vy, phi0, psi0 = s[0], s[1], s[2], s[3], s[4], s[5]
-    omega_cage = omega * cage_ratio
     inv_mass = 1.0 / mass
-    rotor_force = rot_a != 0.0 or rot_b != 0.0
     n_total = n_steps + (1 if h_last > 0.0 else 0)
-    # half-step rotations, recomputed for the short last step
+    accelerating = alpha != 0.0
+    ua, ub = unbalance_force(unbalance, omega, alpha)
+    ra = rot_a + ua   # constant unless accelerating
+    rb = rot_b + ub
+    rotor_force = ra != 0.0 or rb != 0.0 or (accelerating and unbalance != 0.0)
+    # half-step rotations (constant speed only), recomputed for the short last step
     step = h
-    c_half_psi, s_half_psi = math.cos(0.5 * step * omega_cage), math.sin(0.5 * step * omega_cage)
+    c_half_psi, s_half_psi = math.cos(0.5 * step * omega * cage_ratio), math.sin(0.5 * step * omega * cage_ratio)
     c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
-    cphi = 1.0
-    sphi = 0.0
-    cphi_m = 1.0
-    sphi_m = 0.0
-    cphi_e = 1.0
-    sphi_e = 0.0
+    cphi = cphi_m = cphi_e = 1.0
+    sphi = sphi_m = sphi_e = 0.0
+    ra_m = ra_e = ra
     for k in range(n_total):
         if k == n_steps:
             step = h_last
-            c_half_psi, s_half_psi = math.cos(0.5 * step * omega_cage), math.sin(0.5 * step * omega_cage)
+            c_half_psi, s_half_psi = (math.cos(0.5 * step * omega * cage_ratio),
+                                      math.sin(0.5 * step * omega * cage_ratio))
             c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
-        elapsed = k * h
-        psi = psi0 + omega_cage * elapsed
-        cpsi, spsi = math.cos(psi), math.sin(psi)
-        cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
-        spsi_m = spsi * c_half_psi + cpsi * s_half_psi
-        cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
-        spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
-        if rotor_force:
-            phi = phi0 + omega * elapsed
-            cphi, sphi = math.cos(phi), math.sin(phi)
-            cphi_m = cphi * c_half_phi - sphi * s_half_phi
-            sphi_m = sphi * c_half_phi + cphi * s_half_phi
-            cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
-            sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
         hh = 0.5 * step
+        tau = k * h
+        if accelerating:
+            # the angles at the three stage times directly: phi0 + omega*t + alpha*t^2/2
+            a0 = omega * tau + 0.5 * alpha * tau * tau
+            am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
+            ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
+            cpsi, spsi = math.cos(psi0 + cage_ratio * a0), math.sin(psi0 + cage_ratio * a0)
+            cpsi_m, spsi_m = math.cos(psi0 + cage_ratio * am), math.sin(psi0 + cage_ratio * am)
+            cpsi_e, spsi_e = math.cos(psi0 + cage_ratio * ae), math.sin(psi0 + cage_ratio * ae)
+            if rotor_force:
+                cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
+                cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
+                cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
+                ra = rot_a + unbalance_force(unbalance, omega + alpha * tau, alpha)[0]
+                ra_m = rot_a + unbalance_force(unbalance, omega + alpha * (tau + hh), alpha)[0]
+                ra_e = rot_a + unbalance_force(unbalance, omega + alpha * (tau + step), alpha)[0]
+        else:
+            psi = psi0 + omega * cage_ratio * tau
+            cpsi, spsi = math.cos(psi), math.sin(psi)
+            cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
+            spsi_m = spsi * c_half_psi + cpsi * s_half_psi
+            cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
+            spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
+            if rotor_force:
+                phi = phi0 + omega * tau
+                cphi, sphi = math.cos(phi), math.sin(phi)
+                cphi_m = cphi * c_half_phi - sphi * s_half_phi
+                sphi_m = sphi * c_half_phi + cphi * s_half_phi
+                cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
+                sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
         ax1, ay1 = _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
-                                 stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin)
+                                 stiffness, fix_x, fix_y, ra, rb, ball_cos, ball_sin)
         vx2 = vx + hh * ax1
         vy2 = vy + hh * ay1
         ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,
-                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_m, rb,
                                  ball_cos, ball_sin)
         vx3 = vx + hh * ax2
         vy3 = vy + hh * ay2
         ax3, ay3 = _acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m,
-                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_m, rb,
                                  ball_cos, ball_sin)
         vx4 = vx + step * ax3
         vy4 = vy + step * ay3
         ax4, ay4 = _acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e,
-                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_e, rb,
                                  ball_cos, ball_sin)
         sixth = step / 6.0
         x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
@@ -148,26 +177,29 @@ def advance(s, n_steps, h, h_last, omega, cage_ratio, mass, damping, clearance, 
             finite = (math.isfinite(x_new) and math.isfinite(y_new)
                       and math.isfinite(vx_new) and math.isfinite(vy_new))
             s[0], s[1], s[2], s[3] = x, y, vx, vy
-            s[4] = phi0 + omega * elapsed
-            s[5] = psi0 + omega_cage * elapsed
+            turned = omega * tau + 0.5 * alpha * tau * tau
+            s[4] = phi0 + turned
+            s[5] = psi0 + cage_ratio * turned
             return (BEYOND_LIMIT if finite else NOT_FINITE), k
         x, y, vx, vy = x_new, y_new, vx_new, vy_new
     duration = n_steps * h + (h_last if h_last > 0.0 else 0.0)
+    turned = omega * duration + 0.5 * alpha * duration * duration
     s[0], s[1], s[2], s[3] = x, y, vx, vy
-    s[4] = phi0 + omega * duration
-    s[5] = psi0 + omega_cage * duration
+    s[4] = phi0 + turned
+    s[5] = psi0 + cage_ratio * turned
     return OK, n_total
 
 
 @njit
 def integrate(s, n_records, steps_per_record, h, omega, cage_ratio, mass, damping, clearance,
-              stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, limit, record):
+              stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, record):
     """Run ``n_records`` output intervals at constant speed and forces,
     writing the state and bearing outputs after each into ``record``
     (shape (n_records, len(RECORD_COLUMNS))).  Returns (status, rows written)."""
     for i in range(n_records):
-        status, _ = advance(s, steps_per_record, h, 0.0, omega, cage_ratio, mass, damping,
-                            clearance, stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, limit)
+        status, _ = advance(s, steps_per_record, h, 0.0, omega, 0.0, cage_ratio, mass, damping,
+                            clearance, stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos,
+                            ball_sin, limit)
         if status != OK:
             return status, i
         write_record(s, clearance, stiffness, ball_cos, ball_sin, record[i])

@@ -40,7 +40,8 @@ def split_duration(duration: float, solver_step: float) -> tuple[int, float]:
 @dataclass
 class Inputs:
     """What drives the rotor over a step (held constant during it)."""
-    omega: float = 5500 * 2.0 * math.pi / 60.0   # rad/s
+    omega: float = 5500 * 2.0 * math.pi / 60.0   # rad/s, at the start of the step
+    alpha: float = 0.0        # rad/s2, the speed is omega + alpha*t over the step
     F_ext_x: float = 0.0      # N, fixed in space
     F_ext_y: float = 0.0      # N, fixed in space
     F_rot: float = 0.0        # N, fixed in the rotor
@@ -64,11 +65,10 @@ class RotorBearingModel:
         return self.solver_steps * self.params.solver_step + self.extra_time
 
     def _forces(self, inputs: Inputs):
-        p = self.params
-        unbalance_force = p.unbalance * inputs.omega * inputs.omega
-        rot_a = unbalance_force + inputs.F_rot * math.cos(inputs.F_rot_phase)
+        """Forces fixed in space and (external part) fixed in the rotor."""
+        rot_a = inputs.F_rot * math.cos(inputs.F_rot_phase)
         rot_b = inputs.F_rot * math.sin(inputs.F_rot_phase)
-        return p.radial_load + inputs.F_ext_x, inputs.F_ext_y, rot_a, rot_b
+        return self.params.radial_load + inputs.F_ext_x, inputs.F_ext_y, rot_a, rot_b
 
     def advance(self, duration: float, inputs: Inputs) -> None:
         """Advance by ``duration`` [s]; raise DivergenceError if the run leaves
@@ -79,9 +79,9 @@ class RotorBearingModel:
         n_steps, h_last = split_duration(duration, p.solver_step)
         fix_x, fix_y, rot_a, rot_b = self._forces(inputs)
         status, done = kernel.advance(
-            self.state, n_steps, p.solver_step, h_last, inputs.omega, self._cage_ratio, p.rotor_mass,
-            p.damping, p.radial_clearance, p.contact_stiffness, fix_x, fix_y, rot_a, rot_b,
-            self._ball_cos, self._ball_sin, p.displacement_limit)
+            self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha, self._cage_ratio,
+            p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness, fix_x, fix_y, rot_a, rot_b,
+            p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
         if status != kernel.OK:
             t_fail = self.time_since_start + min(done, n_steps) * p.solver_step
             self.solver_steps += min(done, n_steps)
@@ -136,11 +136,14 @@ def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.
     kernel.write_record(model.state, params.radial_clearance, params.contact_stiffness,
                         model._ball_cos, model._ball_sin, record[0])
     fix_x, fix_y, rot_a, rot_b = model._forces(inputs)
+    if inputs.alpha != 0.0:
+        raise ParameterError("simulate runs at constant speed: inputs.alpha must be 0 "
+                             "(step a RotorBearingModel for a varying speed)")
     status, rows = kernel.integrate(
         model.state, n_records, steps_per_record, params.solver_step, inputs.omega, model._cage_ratio,
         params.rotor_mass, params.damping, params.radial_clearance, params.contact_stiffness,
-        fix_x, fix_y, rot_a, rot_b, model._ball_cos, model._ball_sin, params.displacement_limit,
-        record[1:])
+        fix_x, fix_y, rot_a, rot_b, params.unbalance, model._ball_cos, model._ball_sin,
+        params.displacement_limit, record[1:])
     if status != kernel.OK:
         raise DivergenceError(model._divergence_message(status, rows * output_interval))
     dtype = [("time", "f8")] + [(name, "f8") for name in kernel.RECORD_COLUMNS]

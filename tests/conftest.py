@@ -11,9 +11,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 @pytest.fixture(scope="session")
 def fmu_dir(tmp_path_factory):
     """The project's FMUs, built once per test session into a temporary folder."""
-    import build_fmu
+    # in a process of its own: a process that has loaded one of the FMUs has
+    # pythonfmu's embedded copy (without its binaries) first on sys.path
+    import subprocess
     dest = tmp_path_factory.mktemp("dist")
-    assert build_fmu.main(["--dest", str(dest)]) == 0
+    run = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dest)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
     return dest
 
 

@@ -28,3 +28,33 @@ def dop853(p: RotorBearingParameters, t_eval, omega=None, rtol=1e-11):
                     args=(p, omega), rtol=rtol, atol=[1e-20, 1e-20, 1e-17, 1e-17])
     assert sol.success, sol.message
     return sol.y
+
+
+def coupled_rhs(t, s, p: RotorBearingParameters, motor, unbalance):
+    """Drive + unbalance + rotor, transcribed independently of the package:
+    state x, y, vx, vy, rotor angle, speed, PI integral."""
+    x, y, vx, vy, phi, omega, integral = s
+    rpm = 2 * np.pi / 60
+    if motor.ramp_time > 0:
+        frac = np.clip((t - motor.ramp_start) / motor.ramp_time, 0.0, 1.0)
+        ref = (motor.speed_start_rpm + frac * (motor.speed_end_rpm - motor.speed_start_rpm)) * rpm
+    else:
+        ref = motor.speed_rpm * rpm
+    e = ref - omega
+    demand = motor.speed_gain * e + motor.speed_integral_gain * integral
+    torque = np.clip(demand, -motor.torque_limit, motor.torque_limit)
+    frozen = (demand > motor.torque_limit and e > 0) or (demand < -motor.torque_limit and e < 0)
+    load = motor.load_torque_constant * np.tanh(omega) + motor.load_torque_coefficient * omega * abs(omega)
+    alpha = (torque - load) / motor.inertia
+    # point mass at theta = phi + phase: the rotor feels -U * d2/dt2 (cos, sin)(theta)
+    theta = phi + unbalance.phase
+    u = unbalance.effective_unbalance
+    fux = u * (omega ** 2 * np.cos(theta) + alpha * np.sin(theta))
+    fuy = u * (omega ** 2 * np.sin(theta) - alpha * np.cos(theta))
+    cage = phi * p.inner_race_radius / (p.inner_race_radius + p.outer_race_radius)
+    theta_j = 2 * np.pi / p.n_balls * np.arange(p.n_balls) + cage
+    delta = x * np.cos(theta_j) + y * np.sin(theta_j) - p.radial_clearance
+    ball = p.contact_stiffness * np.where(delta > 0, delta, 0.0) ** 1.5
+    ax = (p.radial_load + fux - p.damping * vx - np.sum(ball * np.cos(theta_j))) / p.rotor_mass
+    ay = (fuy - p.damping * vy - np.sum(ball * np.sin(theta_j))) / p.rotor_mass
+    return [vx, vy, ax, ay, omega, alpha, 0.0 if frozen else e]

@@ -295,7 +295,7 @@ def test_refusals_keep_the_host_process_healthy(rotor_bearing_fmu):
     # slave compensates. Many failed calls and free cycles in one process
     # must leave reference counts balanced and the process able to exit.
     script = f"""
-import sys, math, fmpy
+import sys, math, gc, fmpy
 from fmpy.fmi2 import FMU2Slave
 path = {rotor_bearing_fmu!r}
 md = fmpy.read_model_description(path); d = fmpy.extract(path)
@@ -315,9 +315,11 @@ for cycle in range(60):
     assert math.isfinite(f.getReal([vr['x']])[0])
     f.terminate(); f.freeInstance()
     module = [m for n, m in sys.modules.items() if n == 'RotorBearing'][0]
+    gc.collect()
     counts.append(sys.getrefcount(module.RotorBearing))
-print(counts[5], counts[-1])
-assert counts[-1] <= counts[5] + 1, counts
+print(counts)
+# 4 refused calls a cycle: without the slave's compensation the count falls by 4 per cycle
+assert max(counts[5:]) - min(counts[5:]) <= 2, counts
 """
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
                          env={**__import__("os").environ, "ROTORBEARING_FMU_QUIET": "1"})

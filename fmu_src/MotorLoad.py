@@ -1,0 +1,74 @@
+"""MotorLoad FMU: the e-compressor drive that sets the rotor's speed.
+
+Inertia, a PI speed controller with a torque limit following a speed
+profile (constant, or a ramp), and the compressor's load torque; see the
+core's ``motor`` module for the equations and the defaults (which start at,
+and hold, 5500 rpm).
+"""
+from rotorbearing_fmu_loader import load_core
+
+core = load_core(__file__)
+Variable = core.fmi_variables.Variable
+INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
+motor = core.motor
+
+_PARAMETERS = core.fmi_variables.parameters_of(motor.MotorParameters)
+_PARAMETER_NAMES = [v.name for v in _PARAMETERS]
+_PROFILE = ("speed_rpm", "speed_start_rpm", "ramp_time", "use_speed_command", "speed_command")
+
+VARIABLES = _PARAMETERS + (
+    Variable("speed_command", INPUT, "rad/s",
+             "speed to follow instead of the profile (used when use_speed_command = 1)", 0.0),
+    Variable("omega", OUTPUT, "rad/s", "rotor speed", initial_dependencies=_PROFILE),
+    Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
+    Variable("alpha", OUTPUT, "rad/s2", "angular acceleration", initial_dependencies=tuple(_PARAMETER_NAMES) + ("speed_command",)),
+    Variable("torque", OUTPUT, "N.m", "motor torque", initial_dependencies=tuple(_PARAMETER_NAMES) + ("speed_command",)),
+    Variable("load_torque", OUTPUT, "N.m", "compressor load torque",
+             initial_dependencies=_PROFILE + ("load_torque_constant", "load_torque_coefficient")),
+    Variable("speed_rpm_out", OUTPUT, "rpm", "rotor speed in rpm", initial_dependencies=_PROFILE),
+)
+
+
+class MotorLoad(core.fmi_slave.GuardedSlave):
+    VARIABLES = VARIABLES
+    description = ("Mechanical side of an EV e-compressor drive: inertia, PI speed control with a torque "
+                   "limit following a constant or ramped speed profile, compressor load T0 + k*omega^2")
+    author = "rotorbearing project"
+    version = core.__version__
+    default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=1e-3)
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._model = None
+
+    def _initialize(self):
+        params = motor.MotorParameters(**{name: self._values[name] for name in _PARAMETER_NAMES})
+        self._model = motor.MotorLoadModel(params, start_time=self.time, command=self._command())
+        self._update_outputs(self.time)
+
+    def _command(self):
+        return core.parameters.check_real("speed_command", self._values["speed_command"], -1e5, True, 1e5,
+                                          True, "rad/s")
+
+    def _step(self, step_size):
+        t0 = self.time
+        command = self._command()
+        self._model.advance(t0, step_size, command)
+        self._update_outputs(t0 + step_size, command)
+
+    def _update_outputs(self, t, command=None):
+        command = self._command() if command is None else command
+        omega, angle, alpha, torque, load = self._model.outputs(t, command)
+        self._set_outputs(omega=omega, rotor_angle=angle, alpha=alpha, torque=torque, load_torque=load,
+                          speed_rpm_out=omega / core.RPM)
+
+    def _model_state(self):
+        return None if self._model is None else [float(v) for v in self._model.state]
+
+    def _restore_model_state(self, data):
+        if data is None:
+            self._model = None
+            return
+        self._initialize()
+        self._model.state[:] = [float(v) for v in data]
+        self._update_outputs(self.time)

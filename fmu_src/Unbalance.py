@@ -1,0 +1,68 @@
+"""Unbalance FMU: the rotor's unbalance as a force for the RotorBearing FMU.
+
+Given directly (kg.m) or as an ISO 21940-11 balance grade.  The force is
+handed over in the rotor frame (F_rot, F_rot_phase: a slowly varying
+amplitude and direction relative to the rotor angle, so the coupling error
+does not grow with the rotation per communication step) and, for hosts that
+wire fixed-frame forces, in the bearing's axes (F_x, F_y).  Outputs follow
+the inputs at once (direct feedthrough).
+"""
+from rotorbearing_fmu_loader import load_core
+
+core = load_core(__file__)
+Variable = core.fmi_variables.Variable
+INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
+unbalance = core.unbalance
+
+_PARAMETERS = core.fmi_variables.parameters_of(unbalance.UnbalanceParameters)
+_PARAMETER_NAMES = [v.name for v in _PARAMETERS]
+_ROTOR_FRAME = ("omega", "alpha")
+_FIXED_FRAME = ("omega", "alpha", "rotor_angle")
+
+VARIABLES = _PARAMETERS + (
+    Variable("omega", INPUT, "rad/s", "rotor speed", 5500 * core.RPM),
+    Variable("alpha", INPUT, "rad/s2", "angular acceleration", 0.0),
+    Variable("rotor_angle", INPUT, "rad", "rotor angle", 0.0),
+    Variable("F_rot", OUTPUT, "N", "unbalance force amplitude, unbalance*sqrt(omega^4 + alpha^2)",
+             initial_dependencies=tuple(_PARAMETER_NAMES) + _ROTOR_FRAME, output_dependencies=_ROTOR_FRAME),
+    Variable("F_rot_phase", OUTPUT, "rad",
+             "direction of the force relative to the rotor angle, phase - atan2(alpha, omega^2)",
+             initial_dependencies=("phase",) + _ROTOR_FRAME, output_dependencies=_ROTOR_FRAME),
+    Variable("F_x", OUTPUT, "N", "unbalance force in the bearing's x axis",
+             initial_dependencies=tuple(_PARAMETER_NAMES) + _FIXED_FRAME, output_dependencies=_FIXED_FRAME),
+    Variable("F_y", OUTPUT, "N", "unbalance force in the bearing's y axis",
+             initial_dependencies=tuple(_PARAMETER_NAMES) + _FIXED_FRAME, output_dependencies=_FIXED_FRAME),
+    Variable("unbalance_used", OUTPUT, "kg.m", "the unbalance in effect (given, or from the balance grade)",
+             initial_dependencies=tuple(_PARAMETER_NAMES)),
+)
+
+
+class Unbalance(core.fmi_slave.GuardedSlave):
+    VARIABLES = VARIABLES
+    description = ("Rotor unbalance (kg.m, or an ISO 21940-11 balance grade) as a force in the rotor frame "
+                   "(F_rot, F_rot_phase) and in the fixed frame (F_x, F_y)")
+    author = "rotorbearing project"
+    version = core.__version__
+    default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=0.01, step_size=1e-4)
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._params = None
+
+    def _initialize(self):
+        self._params = unbalance.UnbalanceParameters(**{name: self._values[name] for name in _PARAMETER_NAMES})
+        self._inputs_changed()
+
+    def _inputs_changed(self):
+        v = self._values
+        u, phase = self._params.effective_unbalance, self._params.phase
+        amplitude, direction = unbalance.rotor_frame_force(u, phase, v["omega"], v["alpha"])
+        fx, fy = unbalance.fixed_frame_force(u, phase, v["omega"], v["alpha"], v["rotor_angle"])
+        self._set_outputs(F_rot=amplitude, F_rot_phase=direction, F_x=fx, F_y=fy, unbalance_used=u)
+
+    def _step(self, step_size):
+        self._inputs_changed()
+
+    def _restore_model_state(self, data):
+        if self._phase == "stepping" and self._fault is None:
+            self._initialize()

@@ -1,0 +1,186 @@
+"""One FMU instance in the master: fmpy's FMU2Slave with the master's needs.
+
+- log messages are captured per instance (through fmpy's printf proxy) and
+  passed to Python's ``logging``; a failed call becomes ``FMUCallError``
+  carrying what the FMU said;
+- value references are resolved once, and each batch of values is read or
+  written with one FMI call into preallocated ctypes buffers (no Python
+  objects per value per step);
+- ``close`` (or leaving the ``with`` block) always terminates and frees.
+"""
+from __future__ import annotations
+
+import ctypes
+import logging
+import shutil
+import tempfile
+from dataclasses import dataclass
+
+import fmpy
+import numpy as np
+from fmpy.fmi1 import FMICallException, calloc, free
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+from .errors import FMUCallError, UserError
+
+log = logging.getLogger("harness.fmu")
+STATUS = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
+
+
+@dataclass(frozen=True)
+class VariableInfo:
+    name: str
+    value_reference: int
+    type: str            # "Real" or "Integer" (others are not used by the master)
+    causality: str
+    variability: str
+    feedthrough: bool    # an output that depends directly on inputs
+
+
+class Batch:
+    """A fixed list of variables of one type, read or written in one call."""
+
+    def __init__(self, fmu, infos, kind):
+        self.fmu, self.kind, self.infos = fmu, kind, list(infos)
+        n = len(self.infos)
+        self._vr = (ctypes.c_uint * n)(*[i.value_reference for i in self.infos])
+        ctype = ctypes.c_double if kind == "Real" else ctypes.c_int
+        self._buffer = (ctype * n)()
+        self.values = np.frombuffer(self._buffer, dtype=np.float64 if kind == "Real" else np.int32)
+        self._n = n
+
+    def read(self) -> np.ndarray:
+        if self._n:
+            getter = self.fmu.slave.fmi2GetReal if self.kind == "Real" else self.fmu.slave.fmi2GetInteger
+            self.fmu.call("get" + self.kind, getter, self.fmu.slave.component, self._vr, self._n, self._buffer)
+        return self.values
+
+    def write(self, values) -> None:
+        if self._n:
+            self.values[:] = values
+            setter = self.fmu.slave.fmi2SetReal if self.kind == "Real" else self.fmu.slave.fmi2SetInteger
+            self.fmu.call("set" + self.kind, setter, self.fmu.slave.component, self._vr, self._n, self._buffer)
+
+
+class FMUInstance:
+    def __init__(self, path, instance_name: str):
+        self.name = instance_name
+        self.path = str(path)
+        try:
+            self.model_description = fmpy.read_model_description(self.path)
+        except Exception as error:
+            raise UserError(f"{instance_name}: {self.path} is not a readable FMU: {error}") from None
+        md = self.model_description
+        if md.coSimulation is None:
+            raise UserError(f"{instance_name}: {self.path} is not a co-simulation FMU")
+        feedthrough = {u.variable.name for u in md.outputs if u.dependencies}
+        self.variables = {
+            v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
+                                 v.name in feedthrough)
+            for v in md.modelVariables}
+        self.messages: list[tuple[int, str]] = []
+        self._unzipped = tempfile.mkdtemp(prefix=f"fmu-{instance_name}-")
+        self.slave = None
+        self._initialized = False
+        try:
+            fmpy.extract(self.path, self._unzipped)
+            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self._unzipped,
+                                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
+            self._callbacks = self._make_callbacks()
+            self.call("instantiate", self.slave.instantiate, loggingOn=True, callbacks=self._callbacks)
+        except BaseException:
+            self.close()
+            raise
+
+    # -- messages ---------------------------------------------------------------
+    def _make_callbacks(self):
+        def logger(component, instance, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            self.messages.append((status, text))
+            # errors end in a failed call, whose FMUCallError carries them: shown with -v only
+            level = logging.WARNING if status in (1, 2) else logging.INFO if status >= 3 else logging.DEBUG
+            log.log(level, "%s [%s] %s", self.name, STATUS[status] if 0 <= status < 6 else status, text)
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:   # fmpy's C proxy formats the printf-style message before it reaches Python
+            from fmpy.logging import addLoggerProxy
+            addLoggerProxy(ctypes.byref(callbacks))
+        except Exception:
+            pass
+        self._logger_ref = logger
+        return callbacks
+
+    def call(self, what: str, function, *args, **kwargs):
+        """Call an FMI function; a failure raises FMUCallError with the FMU's messages."""
+        start = len(self.messages)
+        try:
+            return function(*args, **kwargs)
+        except FMICallException as error:
+            said = [m for s, m in self.messages[start:] if s >= 2] or \
+                   [m for s, m in self.messages[-3:] if s >= 2]
+            reason = said[0] if said else f"status {STATUS[error.status]}, no message"
+            raise FMUCallError(f"{self.name}: {what} failed: {reason}") from None
+        except Exception as error:
+            if self.slave is None or isinstance(error, (UserError, FMUCallError)):
+                raise
+            raise FMUCallError(f"{self.name}: {what} failed: {error}") from None
+
+    # -- variables ----------------------------------------------------------------
+    def info(self, name: str) -> VariableInfo:
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise UserError(f"{self.name} has no variable {name!r}") from None
+
+    def batch(self, names, kind) -> Batch:
+        return Batch(self, [self.info(n) for n in names], kind)
+
+    def set_value(self, name: str, value) -> None:
+        info = self.info(name)
+        if info.type not in ("Real", "Integer"):
+            raise UserError(f"{self.name}.{name} is of type {info.type}; only Real and Integer can be set")
+        if info.type == "Integer":
+            if isinstance(value, bool) or not float(value).is_integer():
+                raise UserError(f"{self.name}.{name} = {value!r} is not allowed: it is an Integer")
+            value = int(value)
+        self.batch([name], info.type).write([value])
+
+    # -- lifecycle ----------------------------------------------------------------
+    def setup(self, start_time: float, stop_time: float | None):
+        self.call("setupExperiment", self.slave.setupExperiment, startTime=start_time, stopTime=stop_time)
+        self.call("enterInitializationMode", self.slave.enterInitializationMode)
+
+    def exit_initialization(self):
+        self.call("exitInitializationMode", self.slave.exitInitializationMode)
+        self._initialized = True
+
+    def do_step(self, t: float, h: float):
+        self.call("doStep", self.slave.fmi2DoStep, self.slave.component, t, h, 1)
+
+    def close(self):
+        """Terminate (if initialized) and free; never raises."""
+        if self.slave is not None:
+            if self._initialized:
+                try:
+                    self.slave.terminate()
+                except Exception as error:
+                    log.debug("%s: terminate failed: %s", self.name, error)
+            try:
+                if self.slave.component is not None:
+                    self.slave.freeInstance()
+                else:
+                    self.slave.freeLibrary()
+            except Exception as error:
+                log.debug("%s: freeInstance failed: %s", self.name, error)
+            self.slave = None
+        shutil.rmtree(self._unzipped, ignore_errors=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

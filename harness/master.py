@@ -1,0 +1,247 @@
+"""The co-simulation master: FMUs coupled at a fixed communication step.
+
+Algorithms:
+- ``jacobi``: at each communication point t_n the connection values are
+  propagated through the components in dependency order (so an output with
+  direct feedthrough, like the Unbalance force, is current), then every FMU
+  steps from t_n on those inputs;
+- ``gauss-seidel``: the FMUs step one after another in dependency order,
+  each on its upstream components' outputs at the *end* of the step.
+
+The built-in system defaults to ``jacobi``: the RotorBearing FMU extends the
+speed it receives at t_n with the motor's acceleration over the step, which
+is exact for a ramp when the speed is the one at t_n; Gauss-Seidel hands it
+the speed at t_n+1 and so shifts the rotor angle by alpha*H per step (the
+note in the README's coupling table gives the figures).
+
+Time is t_n = t0 + n*H (an integer count of steps, never a running sum); a
+stop time that is not a whole number of steps ends with one shorter step.
+"""
+from __future__ import annotations
+
+import math
+import os
+from contextlib import ExitStack
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import UserError
+from .fmu_instance import FMUInstance
+from .progress import Progress
+from .ssp import System
+
+ALGORITHMS = ("jacobi", "gauss-seidel")
+
+
+def dependency_order(system: System) -> list[str]:
+    """Components sorted so that every connection runs from earlier to later
+    (Kahn's algorithm; declaration order breaks ties and cycles)."""
+    names = system.names
+    upstream = {n: {c.start_element for c in system.connections if c.end_element == n and c.start_element != n}
+                for n in names}
+    order = []
+    while len(order) < len(names):
+        ready = [n for n in names if n not in order and upstream[n] <= set(order)]
+        order.append(ready[0] if ready else next(n for n in names if n not in order))
+    return order
+
+
+@dataclass
+class _Plan:
+    """What the master moves for one component, resolved once."""
+    instance: FMUInstance
+    inputs: dict          # kind -> (Batch of input variables, signal indices feeding them)
+    outputs: dict         # kind -> Batch of the component's variables that are read each step
+    feedthrough: bool     # some read output depends directly on inputs
+
+
+def parse_assignment(text: str):
+    """'Component.variable=value' -> (component, variable, float)."""
+    if "=" not in text:
+        raise UserError(f"--set {text!r}: expected Component.variable=VALUE")
+    key, value = text.split("=", 1)
+    try:
+        number = float(value)
+    except ValueError:
+        raise UserError(f"--set {key}={value!r}: the value is not a number") from None
+    return key.strip(), number
+
+
+def _split_name(key: str, system: System):
+    component, dot, variable = key.partition(".")
+    if not dot or not variable:
+        raise UserError(f"{key!r} is not of the form Component.variable")
+    system.component(component)
+    return component, variable
+
+
+def _check_value(key, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise UserError(f"{key} = {value!r} is not allowed: must be a finite number")
+
+
+def co_simulate(system: System, stop_time: float, step: float, parameters: dict | None = None,
+                outputs: list[str] | None = None, algorithm: str = "jacobi", start_time: float | None = None,
+                progress: bool = False) -> np.ndarray:
+    """Run ``system``; return a structured array: ``time``, then one column per
+    recorded ``Component.variable``, one row per communication point."""
+    if algorithm not in ALGORITHMS:
+        raise UserError(f"algorithm = {algorithm!r} is not allowed: must be one of {', '.join(ALGORITHMS)}")
+    t0 = system.start_time if start_time is None else float(start_time)
+    for name, value in (("stop_time", stop_time), ("step", step)):
+        _check_value(name, value)
+    if not step > 0.0:
+        raise UserError(f"step = {step!r} is not allowed: must be > 0 [s]")
+    if not stop_time > t0:
+        raise UserError(f"stop_time = {stop_time!r} is not allowed: must be after the start time {t0!r} [s]")
+    n_full = int(math.floor((stop_time - t0) / step * (1 + 1e-12)))
+    last = (stop_time - t0) - n_full * step
+    last = 0.0 if last <= 1e-9 * step else last
+    n_rows = n_full + (1 if last else 0) + 1
+
+    overrides = {}
+    for key, value in (parameters or {}).items():
+        _check_value(key, value)
+        overrides[_split_name(key, system)] = value
+
+    order = dependency_order(system)
+    quiet_before = os.environ.get("ROTORBEARING_FMU_QUIET")
+    os.environ["ROTORBEARING_FMU_QUIET"] = "1"   # messages reach the user through the master
+    try:
+        with ExitStack() as stack:
+            instances = {}
+            for comp in system.components:
+                instances[comp.name] = stack.enter_context(FMUInstance(comp.fmu_path, comp.name))
+            for (comp, var) in overrides:
+                info = instances[comp].info(var)
+                if info.causality not in ("parameter", "input"):
+                    raise UserError(f"{comp}.{var} is an {info.causality}; only parameters and inputs can be set")
+            recorded = _recorded(outputs, system, instances)
+            plans, signals = _plan(system, instances, recorded, order)
+            return _run(system, instances, plans, signals, recorded, overrides, order, algorithm, t0, step,
+                        n_full, last, n_rows, stop_time, progress)
+    finally:
+        if quiet_before is None:
+            os.environ.pop("ROTORBEARING_FMU_QUIET", None)
+        else:
+            os.environ["ROTORBEARING_FMU_QUIET"] = quiet_before
+
+
+def _recorded(outputs, system, instances):
+    if outputs is None:
+        return [(c.name, v.name) for c in system.components
+                for v in instances[c.name].variables.values()
+                if v.causality == "output" and v.type in ("Real", "Integer")]
+    recorded = []
+    for key in outputs:
+        comp, var = _split_name(key, system)
+        info = instances[comp].info(var)
+        if info.type not in ("Real", "Integer"):
+            raise UserError(f"{key} is of type {info.type}; only Real and Integer can be recorded")
+        recorded.append((comp, var))
+    return recorded
+
+
+def _plan(system, instances, recorded, order):
+    """Resolve every connection and recorded column to batches and indices."""
+    sources = []                       # (component, variable): the signal vector's layout
+    for con in system.connections:
+        start = instances[con.start_element].info(con.start_connector)
+        end = instances[con.end_element].info(con.end_connector)
+        if start.causality != "output":
+            raise UserError(f"connection {con}: {con.start_element}.{con.start_connector} is not an output")
+        if end.causality != "input":
+            raise UserError(f"connection {con}: {con.end_element}.{con.end_connector} is not an input")
+        if start.type != end.type:
+            raise UserError(f"connection {con}: {start.type} -> {end.type}")
+        if (con.start_element, con.start_connector) not in sources:
+            sources.append((con.start_element, con.start_connector))
+    wanted = list(dict.fromkeys(sources + recorded))
+    signals = {key: i for i, key in enumerate(wanted)}
+    plans = {}
+    for name in order:
+        inst = instances[name]
+        outputs, inputs = {}, {}
+        for kind in ("Real", "Integer"):
+            mine = [var for (comp, var) in wanted if comp == name and inst.info(var).type == kind]
+            outputs[kind] = (inst.batch(mine, kind), [signals[(name, v)] for v in mine])
+            cons = [c for c in system.connections if c.end_element == name
+                    and inst.info(c.end_connector).type == kind]
+            inputs[kind] = (inst.batch([c.end_connector for c in cons], kind),
+                            [signals[(c.start_element, c.start_connector)] for c in cons])
+        feedthrough = any(inst.info(v).feedthrough for (comp, v) in wanted if comp == name)
+        plans[name] = _Plan(inst, inputs, outputs, feedthrough)
+    return plans, len(wanted)
+
+
+def _set_inputs(plan, values):
+    for batch, index in plan.inputs.values():
+        if index:
+            batch.write(values[index])
+
+
+def _read_outputs(plan, values):
+    for batch, index in plan.outputs.values():
+        if index:
+            values[index] = batch.read()
+
+
+def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
+         n_rows, stop_time, progress):
+    signal_of = {}
+    for plan in plans.values():
+        for batch, index in plan.outputs.values():
+            for info, i in zip(batch.infos, index):
+                signal_of[(plan.instance.name, info.name)] = i
+    columns = [signal_of[key] for key in recorded]
+    values = np.zeros(n_signals)
+    table = np.empty((n_rows, len(columns)))
+
+    # initialization: parameters (the SSD's, then the overrides), then each
+    # component leaves initialization mode in dependency order on its inputs
+    for comp in system.components:
+        instances[comp.name].setup(t0, stop_time)
+        for var, value in comp.parameters.items():
+            instances[comp.name].set_value(var, value)
+    for (comp, var), value in overrides.items():
+        instances[comp].set_value(var, value)
+    for name in order:
+        _set_inputs(plans[name], values)
+        plans[name].instance.exit_initialization()
+        _read_outputs(plans[name], values)
+    table[0] = values[columns]
+
+    bar = Progress(n_rows - 1, enabled=progress)
+    for n in range(n_rows - 1):
+        t = t0 + n * step
+        h = step if n < n_full else last
+        if algorithm == "gauss-seidel":
+            for name in order:
+                plan = plans[name]
+                _set_inputs(plan, values)
+                plan.instance.do_step(t, h)
+                _read_outputs(plan, values)
+        else:
+            for name in order:
+                plan = plans[name]
+                _set_inputs(plan, values)
+                if plan.feedthrough:
+                    _read_outputs(plan, values)
+            for name in order:
+                plans[name].instance.do_step(t, h)
+            for name in order:
+                _read_outputs(plans[name], values)
+        table[n + 1] = values[columns]
+        bar.update(n + 1, t + h)
+    bar.close()
+
+    dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if instances[c].info(v).type == "Real" else "i8")
+                                for c, v in recorded]
+    result = np.empty(n_rows, dtype=dtype)
+    result["time"] = t0 + np.arange(n_rows) * step
+    if last:
+        result["time"][-1] = stop_time
+    for j, (c, v) in enumerate(recorded):
+        result[f"{c}.{v}"] = table[:, j]
+    return result

@@ -1,0 +1,74 @@
+"""The co-simulation is shown right: against the monolithic reference, by its
+convergence in the communication step, and the same physics two ways."""
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+
+import harness
+import rotorbearing as rb
+from paper_reference import coupled_rhs
+from rotorbearing.coupled import simulate_coupled
+from rotorbearing.motor import MotorParameters
+from rotorbearing.unbalance import UnbalanceParameters
+
+RUN_UP = dict(speed_start_rpm=3000.0, speed_end_rpm=6000.0, ramp_start=0.05, ramp_time=0.4)
+UNBALANCE = 2e-6      # kg.m: 0.79 N at 6000 rpm, beside the 6 N load
+STOP = 0.5
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return simulate_coupled(rb.RotorBearingParameters(unbalance=0.0), MotorParameters(**RUN_UP),
+                            UnbalanceParameters(unbalance=UNBALANCE), stop_time=STOP, output_interval=4e-4)
+
+
+def test_monolithic_reference_matches_an_independent_dop853_run():
+    p, motor, unb = rb.RotorBearingParameters(unbalance=0.0), MotorParameters(**RUN_UP), UnbalanceParameters(unbalance=UNBALANCE)
+    ref = simulate_coupled(p, motor, unb, stop_time=0.1, output_interval=4e-4)
+    omega0 = 3000 * rb.RPM
+    load0 = motor.load_torque_constant * np.tanh(omega0) + motor.load_torque_coefficient * omega0 ** 2
+    s0 = [p.x_start, p.y_start, 0.0, 0.0, 0.0, omega0, load0 / motor.speed_integral_gain]   # in equilibrium
+    sol = solve_ivp(coupled_rhs, (0, 0.1), s0, method="DOP853", t_eval=ref["time"], args=(p, motor, unb),
+                    rtol=1e-11, atol=[1e-20, 1e-20, 1e-17, 1e-17, 1e-12, 1e-10, 1e-12], max_step=2e-5)
+    assert sol.success
+    assert_allclose(ref["omega"], sol.y[5], rtol=1e-10)
+    # the ramp's corner at 0.05 s is a kink in omega; RK4 steps straddle no corner (0.05 = 5000 h)
+    assert np.abs(ref["x"] - sol.y[0]).max() < 1e-11
+
+
+def coupling_error(reference, step, algorithm):
+    params = {f"MotorLoad.{k}": v for k, v in RUN_UP.items()}
+    params["Unbalance.unbalance"] = UNBALANCE
+    r = harness.simulate(stop_time=STOP, step=step, parameters=params, algorithm=algorithm,
+                         outputs=["RotorBearing.x", "MotorLoad.omega"])
+    every = int(round(4e-4 / step))
+    x = r["RotorBearing.x"][::every]
+    assert_allclose(r["time"][::every], reference["time"], atol=1e-12)
+    return np.sqrt(np.mean((x - reference["x"]) ** 2)) / np.ptp(reference["x"])
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_coupled_run_up_agrees_with_the_monolithic_reference(reference, algorithm):
+    errors = [coupling_error(reference, h, algorithm) for h in (4e-4, 2e-4, 1e-4)]
+    print(algorithm, "rms error / p2p at 4e-4, 2e-4, 1e-4 s:", errors)
+    assert errors[-1] < 0.01          # default step 1e-4 s: within 1 % of the peak-to-peak
+    ratios = np.array(errors[:-1]) / np.array(errors[1:])
+    assert np.all(ratios > 1.8), ratios   # falls at least linearly with the step
+
+
+def test_jacobi_is_the_more_accurate_for_this_system(reference):
+    # RotorBearing extends the speed it gets at t_n by alpha over the step:
+    # exact on a ramp with Jacobi; Gauss-Seidel hands it the speed at t_n+1
+    assert coupling_error(reference, 1e-4, "jacobi") < 0.01 * coupling_error(reference, 1e-4, "gauss-seidel")
+
+
+def test_same_physics_two_ways_internal_unbalance_and_unbalance_fmu():
+    alone = rb.simulate(rb.RotorBearingParameters(unbalance=UNBALANCE, n_balls=10), stop_time=0.2,
+                        output_interval=1e-4)
+    coupled = harness.simulate(stop_time=0.2, parameters={"Unbalance.unbalance": UNBALANCE,
+                                                          "RotorBearing.n_balls": 10},
+                               outputs=["RotorBearing.x", "RotorBearing.y"])
+    for axis in ("x", "y"):
+        error = np.sqrt(np.mean((coupled[f"RotorBearing.{axis}"] - alone[axis]) ** 2)) / np.ptp(alone[axis])
+        assert error < 1e-9, (axis, error)
