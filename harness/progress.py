@@ -16,20 +16,27 @@ class Progress:
         if not self.enabled:
             return
         now = time.perf_counter()
-        if now - self._last < 0.25 and done < self.total:
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        # a terminal gets a redrawn line; a log file a line per quarter
+        if tty and now - self._last < 0.25 and done < self.total:
             return
+        if not tty:
+            quarter = int(4 * done / self.total)
+            if quarter == getattr(self, "_quarter", 0):
+                return
+            self._quarter = quarter
         self._last = now
         fraction = done / self.total
         bar = "#" * int(30 * fraction)
         elapsed = now - self._start
         eta = elapsed / fraction - elapsed if fraction > 0 else 0.0
         where = f" t = {t:.4g} s" if t is not None else ""
-        self.stream.write(f"\r{self.label} [{bar:<30}] {100 * fraction:5.1f}%{where}  {elapsed:5.1f} s, "
-                          f"{eta:5.1f} s left ")
+        line = f"{self.label} [{bar:<30}] {100 * fraction:5.1f}%{where}  {elapsed:5.1f} s, {eta:5.1f} s left "
+        self.stream.write(f"\r{line}" if tty else f"{line}\n")
         self.stream.flush()
         self._shown = True
 
     def close(self):
-        if self.enabled and self._shown:
+        if self.enabled and self._shown and getattr(self.stream, "isatty", lambda: False)():
             self.stream.write("\n")
             self.stream.flush()

@@ -1,0 +1,247 @@
+"""Post-processing: spectra, peaks and their names, Poincaré sections, the
+classification of motion.  Pure functions: arrays in, arrays and
+dataclasses out, nothing drawn or written."""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from .errors import UserError
+
+
+def settled_mask(time: np.ndarray, transient: float) -> np.ndarray:
+    """Samples after the transient cut; refuses a cut that leaves too little."""
+    mask = time >= time[0] + transient
+    if mask.sum() < 16:
+        raise UserError(f"transient = {transient!r} s leaves {int(mask.sum())} samples of a run of "
+                        f"{time[-1] - time[0]:.6g} s: too few to analyse")
+    return mask
+
+
+# -- spectrum ---------------------------------------------------------------------
+@dataclass
+class Spectrum:
+    frequency: np.ndarray      # Hz
+    amplitude: np.ndarray      # same unit as the signal: a sine of amplitude A reads A
+    resolution: float          # Hz, 1/(window length), before zero padding
+
+
+def amplitude_spectrum(time, signal, transient: float = 0.0, pad: int = 1) -> Spectrum:
+    """One-sided amplitude spectrum of the settled part of ``signal``.
+
+    The mean is removed, a Hann window applied and its coherent gain
+    (sum of the window) divided out, so a sine of amplitude A at a bin reads
+    A.  ``pad`` > 1 zero-pads to pad times the length (finer frequency grid,
+    same resolution).
+    """
+    time, signal = np.asarray(time, float), np.asarray(signal, float)
+    mask = settled_mask(time, transient)
+    t, s = time[mask], signal[mask]
+    dt = np.diff(t)
+    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
+        raise UserError("the spectrum needs equally spaced samples")
+    if pad < 1 or int(pad) != pad:
+        raise UserError(f"pad = {pad!r} is not allowed: must be an integer >= 1")
+    window = np.hanning(s.size)
+    n = int(pad) * s.size
+    spectrum = np.fft.rfft((s - s.mean()) * window, n=n)
+    amplitude = 2.0 * np.abs(spectrum) / window.sum()
+    amplitude[0] /= 2.0
+    return Spectrum(np.fft.rfftfreq(n, dt[0]), amplitude, 1.0 / (s.size * dt[0]))
+
+
+# -- peaks and their names --------------------------------------------------------
+@dataclass
+class Peak:
+    f_hz: float
+    amp: float
+    label: str
+
+
+def _name(fraction: Fraction, base: str) -> str:
+    p, q = fraction.numerator, fraction.denominator
+    head = "" if p == 1 else f"{p} "
+    return f"{head}{base}" + (f"/{q}" if q > 1 else "")
+
+
+def label_frequency(f: float, f_rot: float | None, f_vc: float | None, tolerance: float,
+                    max_denominator: int = 6) -> str:
+    """Name ``f`` as the simplest multiple p/q of f_vc or f_rot, or combination
+    m f_vc ± k f_rot, within ``tolerance`` (Hz): e.g. 'f_vc', '2 f_vc',
+    '8 f_vc/5', '3 f_rot', 'f_vc + 2 f_rot'; '' if nothing simple fits.
+    Simplest means the smallest p + q (or m + k + 1); f_vc before f_rot."""
+    candidates = []     # (complexity, f_rot-based, label)
+    for base_name, base in (("f_vc", f_vc), ("f_rot", f_rot)):
+        if not base:
+            continue
+        for q in range(1, max_denominator + 1):
+            p = round(f / base * q)
+            if p >= 1 and math.gcd(p, q) == 1 and abs(f - p * base / q) <= tolerance:
+                candidates.append((p + q, base_name != "f_vc", _name(Fraction(p, q), base_name)))
+    if f_vc and f_rot:
+        for m in range(1, 4):
+            for k in range(1, 4):
+                for sign in (+1, -1):
+                    if abs(f - (m * f_vc + sign * k * f_rot)) <= tolerance:
+                        vc = "f_vc" if m == 1 else f"{m} f_vc"
+                        rot = "f_rot" if k == 1 else f"{k} f_rot"
+                        candidates.append((m + k + 1, False, f"{vc} {'+' if sign > 0 else '-'} {rot}"))
+    return min(candidates)[2] if candidates else ""
+
+
+def find_peaks(spectrum: Spectrum, f_rot=None, f_vc=None, count: int = 5, f_min: float | None = None) -> list[Peak]:
+    """The ``count`` largest local maxima, refined by parabolic interpolation,
+    each labelled (see ``label_frequency``, tolerance 1.5 resolution bins)."""
+    from scipy.signal import find_peaks as local_maxima
+    f, a = spectrum.frequency, spectrum.amplitude
+    f_min = spectrum.resolution * 2 if f_min is None else f_min
+    step = f[1] - f[0]
+    # a peak must stand out by 1 % of the largest; within 3 resolution bins
+    # only the larger one counts (the Hann window's sidelobes lie there, at -31 dB)
+    index, _ = local_maxima(a, prominence=0.01 * a[f >= f_min].max() if np.any(f >= f_min) else 0.0,
+                            distance=max(1, int(round(3 * spectrum.resolution / step))))
+    index = [i for i in index if f[i] >= f_min and 0 < i < len(a) - 1]
+    peaks = []
+    for i in sorted(index, key=lambda i: -a[i])[:count]:
+        y0, y1, y2 = a[i - 1], a[i], a[i + 1]
+        denominator = y0 - 2 * y1 + y2
+        shift = 0.5 * (y0 - y2) / denominator if denominator < 0 else 0.0
+        freq = f[i] + shift * step
+        amp = y1 - 0.25 * (y0 - y2) * shift
+        peaks.append(Peak(float(freq), float(amp), label_frequency(freq, f_rot, f_vc, 1.5 * spectrum.resolution)))
+    return peaks
+
+
+def amplitude_at(spectrum: Spectrum, frequency: float) -> float:
+    """Largest amplitude within one resolution bin of ``frequency``."""
+    near = np.abs(spectrum.frequency - frequency) <= spectrum.resolution
+    return float(spectrum.amplitude[near].max())
+
+
+# -- Poincaré sections -----------------------------------------------------------
+@dataclass
+class Section:
+    time: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+
+
+def _hermite(p0, m0, p1, m1, s, h):
+    s2, s3 = s * s, s * s * s
+    value = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * m1
+    slope = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * h * m0 + (-6 * s2 + 6 * s) * p1
+             + (3 * s2 - 2 * s) * h * m1) / h
+    return value, slope
+
+
+def poincare_section(time, x, y, vx, vy, angle, period: float = 2 * math.pi, angle_rate=None,
+                     transient: float = 0.0) -> Section:
+    """Samples where ``angle`` crosses k*period (k integer), interpolated.
+
+    The crossing instant is found on the angle (cubic Hermite with
+    ``angle_rate``, e.g. the speed, when given; linear otherwise), and the
+    state there by cubic Hermite interpolation of x, y with their velocities:
+    right for a varying speed and independent of the sampling step.
+    """
+    time, angle = np.asarray(time, float), np.asarray(angle, float)
+    mask = settled_mask(time, transient)
+    cycles = np.floor(angle / period)
+    k = np.nonzero(mask[1:] & (cycles[1:] > cycles[:-1]))[0]
+    if len(k) and np.any(cycles[k + 1] - cycles[k] > 1):
+        raise UserError("the angle advances by more than one section period between samples: "
+                        "record more often")
+    target = cycles[k + 1] * period
+    h = time[k + 1] - time[k]
+    a0, a1 = angle[k], angle[k + 1]
+    s = (target - a0) / (a1 - a0)
+    if angle_rate is not None:
+        w0, w1 = np.asarray(angle_rate, float)[k], np.asarray(angle_rate, float)[k + 1]
+        for _ in range(4):    # Newton on the Hermite angle
+            value, slope = _hermite(a0, w0, a1, w1, s, h)
+            s = np.clip(s - (value - target) / (slope * h), 0.0, 1.0)
+    out = [time[k] + s * h]
+    for position, velocity in ((x, vx), (y, vy)):
+        p, v = np.asarray(position, float), np.asarray(velocity, float)
+        value, slope = _hermite(p[k], v[k], p[k + 1], v[k + 1], s, h)
+        out += [value, slope]
+    t_s, xs, vxs, ys, vys = out
+    return Section(t_s, xs, ys, vxs, vys)
+
+
+# -- classification (Table 2) ---------------------------------------------------------
+@dataclass
+class MotionClass:
+    motion_class: str            # synchronous, nT-periodic, quasi-periodic, chaotic
+    n_points: int
+    n_distinct: int              # distinct points at the tolerance (capped at max_period + 1)
+    tolerance: float             # absolute, in the signal's unit
+    k_01: float | None = None    # Gottwald-Melbourne 0-1 test (None when periodic)
+    extra: dict = field(default_factory=dict)
+
+    def as_dict(self):
+        return asdict(self)
+
+
+def zero_one_test(phi, n_c: int = 100, seed: int = 1) -> float:
+    """Gottwald & Melbourne's 0-1 test for chaos (the modified, regression-free
+    version with the correlation method): about 0 for regular (periodic or
+    quasi-periodic) dynamics, about 1 for chaotic, from a scalar sequence."""
+    phi = np.asarray(phi, float)
+    n_total = phi.size
+    if n_total < 100:
+        raise UserError(f"the 0-1 test needs at least 100 samples, got {n_total}")
+    n_cut = n_total // 10
+    mean = phi.mean()
+    j = np.arange(1, n_total + 1)
+    n = np.arange(1, n_cut + 1)
+    rng = np.random.default_rng(seed)
+    values = []
+    for c in rng.uniform(math.pi / 5, 4 * math.pi / 5, n_c):
+        p = np.cumsum(phi * np.cos(j * c))
+        q = np.cumsum(phi * np.sin(j * c))
+        m = np.array([np.mean((p[k:] - p[:-k]) ** 2 + (q[k:] - q[:-k]) ** 2) for k in n])
+        d = m - mean ** 2 * (1 - np.cos(n * c)) / (1 - math.cos(c))
+        if np.std(d) == 0.0:
+            values.append(0.0)
+            continue
+        values.append(np.corrcoef(n, d)[0, 1])
+    return float(np.median(values))
+
+
+def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_period: int = 16) -> MotionClass:
+    """Classify section points (rows (x, y), in sequence) as the paper's Table 2:
+    one point: synchronous; n points visited in turn: nT-periodic; otherwise
+    the 0-1 test tells quasi-periodic (K < 0.5) from chaotic."""
+    points = np.atleast_2d(np.asarray(points, float))
+    if len(points) < 2:
+        raise UserError(f"{len(points)} section points: too few to classify")
+    tol = rel_tol * orbit_size if orbit_size > 0 else 1e-30
+    centres, labels = [], []
+    for pt in points:
+        for i, c in enumerate(centres):
+            if np.max(np.abs(pt - c)) <= tol:
+                labels.append(i)
+                break
+        else:
+            if len(centres) > max_period:
+                labels = None
+                break
+            centres.append(pt)
+            labels.append(len(centres) - 1)
+    n_distinct = len(centres) if labels is not None else max_period + 1
+    if labels is not None:
+        if n_distinct == 1:
+            return MotionClass("synchronous", len(points), 1, tol)
+        period = n_distinct
+        seq = np.array(labels)
+        if len(seq) > 2 * period and np.all(seq[period:] == seq[:-period]):
+            return MotionClass(f"{period}T-periodic", len(points), n_distinct, tol)
+    k = zero_one_test(points[:, 0]) if len(points) >= 100 else None
+    if k is None:
+        return MotionClass("undetermined (too few points for the 0-1 test)", len(points), n_distinct, tol)
+    return MotionClass("chaotic" if k > 0.5 else "quasi-periodic", len(points), n_distinct, tol, k)

@@ -1,0 +1,78 @@
+"""``python -m harness analyze``: the study's post-processing on any result
+file with time, x, y (and, if present, velocities, rotor and cage angles),
+e.g. one exported by another tool."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .errors import UserError
+from .results import _atomic, read_result
+
+DEFAULT_RADII = (9.37e-3, 14.43e-3)   # the NSK 6002's race radii [m]
+
+
+def _column(data, name, required=True):
+    """``name`` or ``<Component>.name`` (the first such column)."""
+    names = data.dtype.names
+    if name in names:
+        return np.asarray(data[name], float)
+    matches = [n for n in names if n.split(".")[-1] == name]
+    if matches:
+        return np.asarray(data[matches[0]], float)
+    if required:
+        raise UserError(f"the result has no column {name!r} (nor Component.{name}); it has {', '.join(names)}")
+    return None
+
+
+def normalise(data, n_balls: int, speed_rpm: float | None = None):
+    """A result with the columns the analysis expects, under RotorBearing.* and MotorLoad.omega."""
+    t = _column(data, "time")
+    if np.any(np.diff(t) <= 0):
+        raise UserError("the time column must increase strictly")
+    x, y = _column(data, "x"), _column(data, "y")
+    vx = _column(data, "vx", False)
+    vy = _column(data, "vy", False)
+    vx = np.gradient(x, t) if vx is None else vx      # velocities only refine the section's interpolation
+    vy = np.gradient(y, t) if vy is None else vy
+    angle = _column(data, "rotor_angle", False)
+    omega = _column(data, "omega", False)
+    if angle is None:
+        if speed_rpm is None:
+            raise UserError("the result has no rotor_angle column: give --speed-rpm for a constant speed")
+        omega = np.full_like(t, speed_rpm * 2 * math.pi / 60)
+        angle = omega * (t - t[0])
+    if omega is None:
+        omega = np.gradient(angle, t)
+    r_in, r_out = DEFAULT_RADII
+    cage = _column(data, "cage_angle", False)
+    cage = angle * r_in / (r_in + r_out) if cage is None else cage
+    f_vc = _column(data, "f_vc", False)
+    f_vc = n_balls * np.abs(omega) * r_in / (r_in + r_out) / (2 * math.pi) if f_vc is None else f_vc
+    names = ["time", "RotorBearing.x", "RotorBearing.y", "RotorBearing.vx", "RotorBearing.vy",
+             "RotorBearing.rotor_angle", "RotorBearing.cage_angle", "RotorBearing.f_vc", "MotorLoad.omega"]
+    out = np.empty(len(t), dtype=[(n, "f8") for n in names])
+    for n, v in zip(names, (t, x, y, vx, vy, angle, cage, f_vc, omega)):
+        out[n] = v
+    return out
+
+
+def analyze_file(path, out, n_balls: int = 11, speed_rpm: float | None = None, transient: float = 0.5,
+                 figure: bool = True) -> dict:
+    from .paper import analyse_case
+    if not (isinstance(n_balls, int) and 1 <= n_balls <= 100):
+        raise UserError(f"n_balls = {n_balls!r} is not allowed: must be an integer in [1, 100]")
+    data = normalise(read_result(path), n_balls, speed_rpm)
+    case = analyse_case(data, n_balls, transient)
+    report = case.report()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    if figure:
+        from .figures import case_figure, close
+        fig = case_figure(case, out / "analysis.png")
+        close(fig)
+    _atomic(out / "analysis_report.json", lambda f: f.write(json.dumps(report, indent=2).encode()))
+    return report

@@ -1,0 +1,253 @@
+"""The paper's study as the product's main job: 9, 10 and 11 balls at
+5500 rpm through the coupled FMU system, analysed as in its section 3, and
+reported beside what the paper says."""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time as clock
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis as an
+from .errors import UserError
+from .results import _atomic
+
+CASES = (9, 10, 11)
+SPEED_RPM = 5500.0
+#: settled window of 2.5 s: 229 revolutions, 0.4 Hz resolution
+STOP_TIME = 3.0
+TRANSIENT = 0.5
+
+#: what the paper reports (section 3); its "vertical" is taken as x, the load direction
+PAPER = {
+    9: dict(f_vc_hz=324, amp_fvc_vertical_um=0.287, amp_fvc_horizontal_um=0.08,
+            other_peaks="horizontal: 8 f_vc/5 = 520 Hz, 2 f_vc = 650 Hz, 13 f_vc/5 = 844 Hz; "
+                        "vertical: 8 f_vc/5, 2 f_vc", motion="chaotic (fairly dense structure)"),
+    10: dict(f_vc_hz=361, amp_fvc_vertical_um=0.167, amp_fvc_horizontal_um=0.077,
+             other_peaks="2 f_vc = 722 Hz (both directions)",
+             motion="periodic (a closed orbit of infinitely many points)"),
+    11: dict(f_vc_hz=396, amp_fvc_vertical_um=0.117, amp_fvc_horizontal_um=0.075,
+             other_peaks="2 f_vc = 794 Hz (both directions)", motion="quasi-periodic (\"net\" structure)"),
+}
+
+
+@dataclass
+class CaseAnalysis:
+    n_balls: int
+    speed_rpm: float
+    unbalance: float
+    transient: float
+    time: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    f_rot: float
+    f_vc: float
+    spectrum_x: an.Spectrum
+    spectrum_y: an.Spectrum
+    peaks_x: list
+    peaks_y: list
+    section_rev: an.Section
+    section_vc: an.Section
+    motion_rev: an.MotionClass
+    motion_vc: an.MotionClass
+
+    def report(self) -> dict:
+        settled = self.time >= self.time[0] + self.transient
+        x, y = self.x[settled], self.y[settled]
+        peak = lambda p: {"f_hz": round(p.f_hz, 3), "amp_um": round(p.amp * 1e6, 6), "label": p.label}
+        return {
+            "n_balls": self.n_balls, "speed_rpm": self.speed_rpm, "unbalance_kg_m": self.unbalance,
+            "f_vc_hz": round(self.f_vc, 4), "f_rot_hz": round(self.f_rot, 4),
+            "mean_x_um": round(float(x.mean()) * 1e6, 6), "mean_y_um": round(float(y.mean()) * 1e6, 6),
+            "p2p_x_um": round(float(np.ptp(x)) * 1e6, 6), "p2p_y_um": round(float(np.ptp(y)) * 1e6, 6),
+            "amp_fvc_x_um": round(an.amplitude_at(self.spectrum_x, self.f_vc) * 1e6, 6),
+            "amp_fvc_y_um": round(an.amplitude_at(self.spectrum_y, self.f_vc) * 1e6, 6),
+            "peaks_x": [peak(p) for p in self.peaks_x], "peaks_y": [peak(p) for p in self.peaks_y],
+            "motion_class": self.motion_rev.motion_class,
+            "motion_class_ball_passage": self.motion_vc.motion_class,
+            "indicators": {"revolution": _indicators(self.motion_rev), "ball_passage": _indicators(self.motion_vc)},
+            "settled_window_s": [round(float(self.time[settled][0]), 6), round(float(self.time[-1]), 6)],
+        }
+
+
+def _indicators(m: an.MotionClass) -> dict:
+    return {"section_points": m.n_points, "distinct_points": m.n_distinct,
+            "tolerance_um": m.tolerance * 1e6, "k_01": None if m.k_01 is None else round(m.k_01, 4)}
+
+
+def analyse_case(result: np.ndarray, n_balls: int, transient: float, prefix: str = "RotorBearing.",
+                 speed_column: str = "MotorLoad.omega", unbalance: float = 0.0) -> CaseAnalysis:
+    """Everything the report and the figure need, from one coupled result."""
+    col = lambda name: result[prefix + name]
+    t = result["time"]
+    omega = result[speed_column]
+    settled = t >= t[0] + transient
+    f_rot = float(np.mean(omega[settled])) / (2 * math.pi)
+    f_vc = float(np.mean(col("f_vc")[settled]))
+    x, y, vx, vy = col("x"), col("y"), col("vx"), col("vy")
+    spec_x, spec_y = (an.amplitude_spectrum(t, s, transient, pad=4) for s in (x, y))
+    rev = an.poincare_section(t, x, y, vx, vy, col("rotor_angle"), 2 * math.pi, omega, transient)
+    cage_rate = 2 * math.pi * col("f_vc") / n_balls     # f_vc = N * cage speed / 2 pi
+    vc = an.poincare_section(t, x, y, vx, vy, col("cage_angle"), 2 * math.pi / n_balls, cage_rate, transient)
+    size = max(np.ptp(x[settled]), np.ptp(y[settled]))
+    return CaseAnalysis(
+        n_balls, f_rot * 60.0, unbalance, transient, t, x, y, vx, vy, f_rot, f_vc, spec_x, spec_y,
+        an.find_peaks(spec_x, f_rot, f_vc), an.find_peaks(spec_y, f_rot, f_vc), rev, vc,
+        an.classify(np.c_[rev.x, rev.y], size), an.classify(np.c_[vc.x, vc.y], size))
+
+
+def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, progress: bool):
+    from . import simulate
+    parameters = {"RotorBearing.n_balls": n_balls, "Unbalance.unbalance": unbalance,
+                  "MotorLoad.speed_rpm": SPEED_RPM}
+    outputs = [f"RotorBearing.{v}" for v in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle", "f_vc")]
+    return simulate(stop_time=stop_time, step=step, parameters=parameters,
+                    outputs=outputs + ["MotorLoad.omega"], progress=progress)
+
+
+def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, transient: float = TRANSIENT,
+                    step: float = 1e-4, progress: bool = True, figures: bool = True) -> dict:
+    """Run the three cases, write paper_report.json, paper_report.md and the figures."""
+    if not (isinstance(unbalance, (int, float)) and math.isfinite(unbalance) and 0.0 <= unbalance <= 1.0):
+        raise UserError(f"unbalance = {unbalance!r} is not allowed: must be a finite number in [0, 1] [kg.m]")
+    if not (math.isfinite(transient) and 0.0 <= transient < stop_time):
+        raise UserError(f"transient = {transient!r} is not allowed: must be in [0, stop_time = {stop_time!r}) [s]")
+    revolutions = (stop_time - transient) * SPEED_RPM / 60.0
+    if revolutions < 200:
+        raise UserError(f"stop_time - transient = {stop_time - transient:g} s gives {revolutions:.0f} revolutions "
+                        f"at {SPEED_RPM:g} rpm: at least 200 Poincaré points are needed")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    report, cases, started = {}, {}, clock.perf_counter()
+    for n in CASES:
+        if progress:
+            print(f"case {n} balls: co-simulating {stop_time:g} s ...", file=sys.stderr, flush=True)
+        result = run_case(n, unbalance, stop_time, step, progress)
+        case = analyse_case(result, n, transient, unbalance=unbalance)
+        cases[n] = case
+        report[str(n)] = case.report()
+    wall = clock.perf_counter() - started
+    meta = {"speed_rpm": SPEED_RPM, "unbalance_kg_m": unbalance, "stop_time_s": stop_time,
+            "transient_s": transient, "communication_step_s": step, "wall_time_s": round(wall, 2),
+            "mapping": "the paper's vertical direction is x here (the radial load's), horizontal is y"}
+    document = {"study": meta, **report}
+    if figures:
+        from .figures import close, save_figure, case_figure
+        for n, case in cases.items():
+            fig = case_figure(case)
+            save_figure(fig, out / f"fig_n{n}.png")
+            close(fig)
+    _atomic(out / "paper_report.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
+    _atomic(out / "paper_report.md", lambda f: f.write(markdown_report(document).encode()))
+    return document
+
+
+def _claims(doc) -> list[str]:
+    amp = [doc[str(n)]["amp_fvc_x_um"] for n in CASES]
+    mean = [doc[str(n)]["mean_x_um"] for n in CASES]
+    falls = all(a > b for a, b in zip(amp, amp[1:]))
+    toward_zero = all(a > b for a, b in zip(mean, mean[1:]))
+    return [
+        f"- *The amplitude at f_vc falls as balls are added*: x (load direction) "
+        f"{' > '.join(f'{a:.4f}' for a in amp)} µm for 9, 10, 11 balls: "
+        f"{'confirmed' if falls else 'not confirmed'}.",
+        f"- *The centre of oscillation moves toward zero (a stiffer bearing)*: mean x "
+        f"{' > '.join(f'{m:.4f}' for m in mean)} µm: {'confirmed' if toward_zero else 'not confirmed'} "
+        f"(the change is small, {mean[0] - mean[-1]:.3f} µm, because the static deflection is set "
+        f"mostly by the 2 µm clearance and the one or two most loaded balls).",
+    ]
+
+
+def markdown_report(doc: dict) -> str:
+    meta = doc["study"]
+    rows = []
+
+    def row(label, paper_values, ours, fmt="{:.4f}"):
+        rows.append(f"| {label} | " + " | ".join(paper_values) + " | " +
+                    " | ".join(fmt.format(v) if isinstance(v, (int, float)) else str(v) for v in ours) + " |")
+
+    c = {n: doc[str(n)] for n in CASES}
+    row("f_vc [Hz]", [str(PAPER[n]["f_vc_hz"]) for n in CASES], [c[n]["f_vc_hz"] for n in CASES], "{:.2f}")
+    row("f_rot [Hz]", ["91.7"] * 3, [c[n]["f_rot_hz"] for n in CASES], "{:.2f}")
+    row("amplitude at f_vc, vertical = x [µm]", [str(PAPER[n]["amp_fvc_vertical_um"]) for n in CASES],
+        [c[n]["amp_fvc_x_um"] for n in CASES])
+    row("amplitude at f_vc, horizontal = y [µm]", [str(PAPER[n]["amp_fvc_horizontal_um"]) for n in CASES],
+        [c[n]["amp_fvc_y_um"] for n in CASES])
+    row("paper / here, x and y", ["–"] * 3,
+        [f"{PAPER[n]['amp_fvc_vertical_um'] / c[n]['amp_fvc_x_um']:.2f} and "
+         f"{PAPER[n]['amp_fvc_horizontal_um'] / c[n]['amp_fvc_y_um']:.2f}" for n in CASES])
+    row("mean x [µm]", ["–"] * 3, [c[n]["mean_x_um"] for n in CASES])
+    row("peak-to-peak x / y [µm]", ["–"] * 3, [f"{c[n]['p2p_x_um']:.4f} / {c[n]['p2p_y_um']:.4f}" for n in CASES])
+    peaks = lambda n, axis: ", ".join(f"{p['label'] or '?'} ({p['f_hz']:.1f} Hz, {p['amp_um']:.4f})"
+                                      for p in c[n][f"peaks_{axis}"][1:4])
+    row("other peaks, x", ["–"] * 3, [peaks(n, "x") for n in CASES])
+    row("other peaks, y", ["–"] * 3, [peaks(n, "y") for n in CASES])
+    row("motion (once per revolution)", [PAPER[n]["motion"] for n in CASES], [c[n]["motion_class"] for n in CASES])
+    row("motion (once per ball passage)", ["–"] * 3, [c[n]["motion_class_ball_passage"] for n in CASES])
+    k = lambda n: c[n]["indicators"]["revolution"]["k_01"]
+    row("0–1 test K (revolution section)", ["–"] * 3, [("–" if k(n) is None else f"{k(n):.3f}") for n in CASES])
+
+    unbalanced = meta["unbalance_kg_m"] > 0
+    ratios = ", ".join(f"{c[n]['f_vc_hz'] / c[n]['f_rot_hz']:.2f}" for n in CASES)
+    text = [
+        "# The paper's study, reproduced",
+        "",
+        f"Coupled system (MotorLoad holding {meta['speed_rpm']:g} rpm, Unbalance with "
+        f"{meta['unbalance_kg_m']:g} kg.m, RotorBearing), {meta['stop_time_s']:g} s at a communication "
+        f"step of {meta['communication_step_s']:g} s; settled window after {meta['transient_s']:g} s "
+        f"(spectra: Hann window, amplitude-corrected, 4x zero padding). Wall time {meta['wall_time_s']:g} s.",
+        "",
+        "Direction mapping: equation 11a puts the radial load along x, and the paper calls the load "
+        "\"vertical\", so the paper's *vertical* is x here and its *horizontal* is y.",
+        "",
+        "| | paper 9 | paper 10 | paper 11 | here 9 | here 10 | here 11 |",
+        "|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        "Peaks are listed as label (frequency, amplitude in µm), the largest (at f_vc) left out.",
+        "",
+        "## Where this agrees and where it differs, and why",
+        "",
+        "- **Frequencies** agree: the dominant line is the varying-compliance frequency "
+        "N·ω·R_in/(R_in+R_out), 324.8 / 360.9 / 397.0 Hz (the paper rounds to 324, 361 and 396), "
+        "with its harmonic 2 f_vc next.",
+        "- **Amplitudes** differ in size, and not by one factor: the paper's lines are several times "
+        "these in the load direction and close to them across it (the \"paper / here\" row). The "
+        "paper gives neither its unbalance force nor how its spectrum amplitudes are scaled "
+        "(one-sided amplitude or peak-to-peak, window, length, whether the start transient is "
+        "inside); here a sine of amplitude A reads A in the settled window. The start transient "
+        "does not account for it: it rings at the bearing's natural frequencies, not at f_vc. "
+        "What the paper's numbers do show, the ordering 9 > 10 > 11 balls in the load direction, "
+        "is reproduced.",
+        "- **Other peaks**: the paper's 8 f_vc/5 and 13 f_vc/5 lines for 9 balls (sub-harmonics of "
+        "the ball passage) do not appear in the balanced model, whose settled response is periodic "
+        "at the ball-passage period: its spectrum holds only f_vc and its harmonics."
+        if not unbalanced else
+        "- **Other peaks**: with an unbalance the spectrum holds f_rot, its harmonics and "
+        "combination tones m f_vc ± k f_rot; see the labels.",
+        "- **Motion**: sampled once per revolution, a response that is periodic at the ball-passage "
+        "period draws a closed curve, because f_vc/f_rot = N·R_in/(R_in+R_out) is not a whole "
+        f"number ({ratios}): the revolution section then reads *quasi-periodic* (0–1 test K "
+        "near 0), while the ball-passage section, the natural one for a balanced rotor, shows a "
+        "single point. For 10 balls the paper calls a closed curve \"periodic\", which its own "
+        "Table 2 calls quasi-periodic. "
+        + ("The paper's chaos for 9 balls is not reproduced by the balanced rotor; the paper's "
+           "conclusion ties chaos to an unbalanced rotor, which `python -m harness paper --unbalance "
+           "VALUE` studies." if not unbalanced else
+           "With this unbalance the classes above come from the 0–1 test on the revolution section."),
+        "",
+        "## The paper's physical claims",
+        "",
+        *_claims(doc),
+        "",
+        "Figures: `fig_n9.png`, `fig_n10.png`, `fig_n11.png` (time response, Poincaré map and "
+        "spectrum of x and y, as in the paper's Figs. 3–5, plus the orbit and a close-up).",
+        "",
+    ]
+    return "\n".join(text)

@@ -1,0 +1,96 @@
+"""The post-processing on signals whose answer is known."""
+import json
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+
+from harness import analysis as an
+
+
+def test_sine_amplitude_and_frequency():
+    t = np.arange(0.0, 3.0, 1e-4)
+    for f0, a0 in ((123.4, 0.3), (397.0, 2e-8)):
+        s = an.amplitude_spectrum(t, a0 * np.sin(2 * np.pi * f0 * t + 0.7) + 5.0, transient=0.5, pad=4)
+        peak = an.find_peaks(s, count=1)[0]
+        assert_allclose(peak.amp, a0, rtol=0.01)
+        assert abs(peak.f_hz - f0) <= s.resolution
+        assert s.resolution == pytest.approx(1 / 2.5, rel=1e-3)
+        assert_allclose(an.amplitude_at(s, f0), a0, rtol=0.01)     # the grid point nearest, padded 4x
+
+
+def test_peak_labels_on_a_synthetic_mixture():
+    f_vc, f_rot = 324.8, 91.67
+    t = np.arange(0.0, 2.0, 1e-4)
+    parts = {"f_vc": (f_vc, 1.0), "2 f_vc": (2 * f_vc, 0.5), "8 f_vc/5": (1.6 * f_vc, 0.3),
+             "13 f_vc/5": (2.6 * f_vc, 0.2), "f_rot": (f_rot, 0.4), "f_vc + 2 f_rot": (f_vc + 2 * f_rot, 0.1)}
+    x = sum(a * np.sin(2 * np.pi * f * t + i) for i, (f, a) in enumerate(parts.values()))
+    peaks = an.find_peaks(an.amplitude_spectrum(t, x, 0.0, pad=4), f_rot, f_vc, count=6)
+    assert {p.label for p in peaks} == set(parts)
+    for p in peaks:
+        assert_allclose(p.amp, parts[p.label][1], rtol=0.01)
+    assert an.label_frequency(137.0, f_rot, f_vc, 0.5) == ""
+
+
+def test_poincare_section_of_an_analytic_orbit_with_a_varying_speed():
+    # angle = w0 t + a t^2/2; x = cos(3.3 angle)... sampled coarsely; the
+    # section must land on the exact crossings whatever the sampling step
+    w0, acc = 300.0, 400.0
+    for dt in (2e-4, 5e-5):
+        t = np.arange(0.0, 1.0, dt)
+        angle, rate = w0 * t + 0.5 * acc * t ** 2, w0 + acc * t
+        x = np.cos(1.37 * angle) * 1e-6
+        vx = -1.37 * rate * np.sin(1.37 * angle) * 1e-6
+        y, vy = np.sin(0.5 * angle) * 1e-6, 0.5 * rate * np.cos(0.5 * angle) * 1e-6
+        sec = an.poincare_section(t, x, y, vx, vy, angle, angle_rate=rate)
+        k = np.arange(1, len(sec.time) + 1)
+        exact_t = (-w0 + np.sqrt(w0 ** 2 + 2 * acc * 2 * np.pi * k)) / acc
+        assert_allclose(sec.time, exact_t, atol=1e-9)
+        assert_allclose(sec.x, np.cos(1.37 * 2 * np.pi * k) * 1e-6, atol=2e-3 * 1e-6)
+        assert_allclose(sec.y, np.sin(0.5 * 2 * np.pi * k) * 1e-6, atol=1e-3 * 1e-6)
+
+
+def section_of(signal, velocity, w, t):
+    return an.poincare_section(t, signal, 0 * signal, velocity, 0 * velocity, w * t, angle_rate=np.full_like(t, w))
+
+
+T = np.arange(0.0, 40.0, 2e-4)
+W = 2 * np.pi * 25
+
+
+def test_classifier_on_a_sine_period_3_and_two_tones():
+    sine = section_of(np.sin(W * T), W * np.cos(W * T), W, T)
+    c = an.classify(np.c_[sine.x, sine.vx], 2.0)
+    assert c.motion_class == "synchronous" and c.n_distinct == 1
+    x3 = np.sin(W * T) + 0.5 * np.cos(W / 3 * T)
+    v3 = W * np.cos(W * T) - 0.5 * W / 3 * np.sin(W / 3 * T)
+    c = an.classify(np.c_[section_of(x3, v3, W, T).x, section_of(x3, v3, W, T).vx], 3.0)
+    assert c.motion_class == "3T-periodic"
+    r = math.sqrt(2)
+    xq = np.sin(W * T) + 0.5 * np.sin(r * W * T)
+    vq = W * np.cos(W * T) + 0.5 * r * W * np.cos(r * W * T)
+    sec = section_of(xq, vq, W, T)
+    c = an.classify(np.c_[sec.x, sec.vx], 3.0)
+    assert c.motion_class == "quasi-periodic" and abs(c.k_01) < 0.2
+
+
+def test_classifier_on_chaotic_maps_and_flows():
+    xh, yh, pts = 0.1, 0.1, []
+    for _ in range(2500):                    # Hénon map at a = 1.4, b = 0.3
+        xh, yh = 1 - 1.4 * xh * xh + yh, 0.3 * xh
+        pts.append((xh, yh))
+    c = an.classify(np.array(pts[500:]), 2.0)
+    assert c.motion_class == "chaotic" and c.k_01 > 0.9
+    # Ueda's Duffing oscillator x'' + 0.05 x' + x^3 = 7.5 cos t, strobed once per forcing period
+    periods = 700
+    sol = solve_ivp(lambda t, s: [s[1], -0.05 * s[1] - s[0] ** 3 + 7.5 * math.cos(t)], (0, 2 * math.pi * periods),
+                    [3.0, 4.0], t_eval=2 * math.pi * np.arange(100, periods), rtol=1e-9, atol=1e-9)
+    c = an.classify(sol.y.T, 8.0)
+    assert c.motion_class == "chaotic" and c.k_01 > 0.8
+
+
+def test_zero_one_test_needs_enough_samples():
+    with pytest.raises(an.UserError, match="at least 100 samples"):
+        an.zero_one_test(np.arange(50.0))
