@@ -83,13 +83,13 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._update_outputs()
 
     def _update_outputs(self):
-        model = self._model
-        x, y, vx, vy, rotor_angle, cage_angle = (float(v) for v in model.state)
+        model, values = self._model, self._values
+        (values["x"], values["y"], values["vx"], values["vy"], values["rotor_angle"],
+         values["cage_angle"]) = model.state.tolist()
         fx, fy, n_loaded, max_load = model.bearing_outputs()
-        self._set_outputs(x=x, y=y, vx=vx, vy=vy, rotor_angle=rotor_angle, cage_angle=cage_angle,
-                          bearing_force_x=float(fx), bearing_force_y=float(fy),
-                          n_loaded_balls=int(n_loaded), max_ball_load=float(max_load),
-                          f_vc=model.f_vc(self._speed))
+        values["bearing_force_x"], values["bearing_force_y"] = fx, fy
+        values["n_loaded_balls"], values["max_ball_load"] = n_loaded, max_load
+        values["f_vc"] = model.f_vc(self._speed)
 
     def _model_state(self):
         if self._model is None:

@@ -61,7 +61,7 @@ class Unbalance(core.fmi_slave.GuardedSlave):
         self._set_outputs(F_rot=amplitude, F_rot_phase=direction, F_x=fx, F_y=fy, unbalance_used=u)
 
     def _step(self, step_size):
-        self._inputs_changed()
+        pass    # algebraic: the outputs were updated when the inputs were set
 
     def _restore_model_state(self, data):
         if self._phase == "stepping" and self._fault is None:

@@ -49,18 +49,21 @@ class Batch:
         self._buffer = (ctype * n)()
         self.values = np.frombuffer(self._buffer, dtype=np.float64 if kind == "Real" else np.int32)
         self._n = n
+        self._get, self._set = "fmi2Get" + kind, "fmi2Set" + kind
 
     def read(self) -> np.ndarray:
         if self._n:
-            getter = self.fmu.slave.fmi2GetReal if self.kind == "Real" else self.fmu.slave.fmi2GetInteger
-            self.fmu.call("get" + self.kind, getter, self.fmu.slave.component, self._vr, self._n, self._buffer)
+            self.fmu.raw(self._get, self._vr, self._n, self._buffer)
         return self.values
 
     def write(self, values) -> None:
+        self.values[:] = values
+        self.write_buffer()
+
+    def write_buffer(self) -> None:
+        """Send what ``values`` holds now."""
         if self._n:
-            self.values[:] = values
-            setter = self.fmu.slave.fmi2SetReal if self.kind == "Real" else self.fmu.slave.fmi2SetInteger
-            self.fmu.call("set" + self.kind, setter, self.fmu.slave.component, self._vr, self._n, self._buffer)
+            self.fmu.raw(self._set, self._vr, self._n, self._buffer)
 
 
 class FMUInstance:
@@ -89,6 +92,8 @@ class FMUInstance:
                                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
             self._callbacks = self._make_callbacks()
             self.call("instantiate", self.slave.instantiate, loggingOn=True, callbacks=self._callbacks)
+            self._raw = {name: self.slave._functions[name] for name in
+                         ("fmi2GetReal", "fmi2GetInteger", "fmi2SetReal", "fmi2SetInteger", "fmi2DoStep")}
         except BaseException:
             self.close()
             raise
@@ -120,14 +125,24 @@ class FMUInstance:
         try:
             return function(*args, **kwargs)
         except FMICallException as error:
-            said = [m for s, m in self.messages[start:] if s >= 2] or \
-                   [m for s, m in self.messages[-3:] if s >= 2]
-            reason = said[0] if said else f"status {STATUS[error.status]}, no message"
-            raise FMUCallError(f"{self.name}: {what} failed: {reason}") from None
+            self._failed(what, error.status, start)
         except Exception as error:
             if self.slave is None or isinstance(error, (UserError, FMUCallError)):
                 raise
             raise FMUCallError(f"{self.name}: {what} failed: {error}") from None
+
+    def raw(self, function: str, *args):
+        """Call an FMI function straight through ctypes (the per-step path):
+        fmpy's wrapper costs microseconds a call; the status is checked here."""
+        status = self._raw[function](self.slave.component, *args)
+        if status > 1:
+            self._failed(function[4:], status)
+
+    def _failed(self, what: str, status: int, start: int | None = None):
+        said = [m for s, m in self.messages[start or 0:] if s >= 2] if start is not None else []
+        said = said or [m for s, m in self.messages[-3:] if s >= 2]
+        reason = said[0] if said else f"status {STATUS[status]}, no message"
+        raise FMUCallError(f"{self.name}: {what} failed: {reason}")
 
     # -- variables ----------------------------------------------------------------
     def info(self, name: str) -> VariableInfo:
@@ -159,7 +174,7 @@ class FMUInstance:
         self._initialized = True
 
     def do_step(self, t: float, h: float):
-        self.call("doStep", self.slave.fmi2DoStep, self.slave.component, t, h, 1)
+        self.raw("fmi2DoStep", t, h, 1)
 
     def close(self):
         """Terminate (if initialized) and free; never raises."""

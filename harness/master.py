@@ -1,10 +1,10 @@
 """The co-simulation master: FMUs coupled at a fixed communication step.
 
 Algorithms:
-- ``jacobi``: at each communication point t_n the connection values are
-  propagated through the components in dependency order (so an output with
-  direct feedthrough, like the Unbalance force, is current), then every FMU
-  steps from t_n on those inputs;
+- ``jacobi``: every FMU steps from t_n on its inputs of t_n; then the
+  values are propagated through the components in dependency order (so an
+  output with direct feedthrough, like the Unbalance force, is current at
+  t_n+1 when it is recorded and passed on);
 - ``gauss-seidel``: the FMUs step one after another in dependency order,
   each on its upstream components' outputs at the *end* of the step.
 
@@ -54,6 +54,11 @@ class _Plan:
     inputs: dict          # kind -> (Batch of input variables, signal indices feeding them)
     outputs: dict         # kind -> Batch of the component's variables that are read each step
     feedthrough: bool     # some read output depends directly on inputs
+
+    def __post_init__(self):
+        # the non-empty moves, with index arrays, for the step loop
+        self.input_moves = [(b, np.asarray(i, dtype=np.intp)) for b, i in self.inputs.values() if i]
+        self.output_moves = [(b, np.asarray(i, dtype=np.intp)) for b, i in self.outputs.values() if i]
 
 
 def parse_assignment(text: str):
@@ -176,15 +181,17 @@ def _plan(system, instances, recorded, order):
 
 
 def _set_inputs(plan, values):
-    for batch, index in plan.inputs.values():
-        if index:
-            batch.write(values[index])
+    for batch, index in plan.input_moves:
+        if batch.kind == "Real":
+            np.take(values, index, out=batch.values, mode="clip")   # no temporaries on the per-step path
+        else:
+            batch.values[:] = values[index]
+        batch.write_buffer()
 
 
 def _read_outputs(plan, values):
-    for batch, index in plan.outputs.values():
-        if index:
-            values[index] = batch.read()
+    for batch, index in plan.output_moves:
+        values.put(index, batch.read())
 
 
 def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
@@ -194,7 +201,7 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
         for batch, index in plan.outputs.values():
             for info, i in zip(batch.infos, index):
                 signal_of[(plan.instance.name, info.name)] = i
-    columns = [signal_of[key] for key in recorded]
+    columns = np.asarray([signal_of[key] for key in recorded], dtype=np.intp)
     values = np.zeros(n_signals)
     table = np.empty((n_rows, len(columns)))
 
@@ -213,6 +220,7 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
     table[0] = values[columns]
 
     bar = Progress(n_rows - 1, enabled=progress)
+    stateful = [plans[name] for name in order if not plans[name].feedthrough]
     for n in range(n_rows - 1):
         t = t0 + n * step
         h = step if n < n_full else last
@@ -224,15 +232,17 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
                 _read_outputs(plan, values)
         else:
             for name in order:
+                plans[name].instance.do_step(t, h)
+            for plan in stateful:
+                _read_outputs(plan, values)
+            # propagate at t_n+1 in dependency order: the inputs of the next step, and
+            # feedthrough outputs that are current when recorded
+            for name in order:
                 plan = plans[name]
                 _set_inputs(plan, values)
                 if plan.feedthrough:
                     _read_outputs(plan, values)
-            for name in order:
-                plans[name].instance.do_step(t, h)
-            for name in order:
-                _read_outputs(plans[name], values)
-        table[n + 1] = values[columns]
+        np.take(values, columns, out=table[n + 1])
         bar.update(n + 1, t + h)
     bar.close()
 

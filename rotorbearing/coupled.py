@@ -15,7 +15,8 @@ import numpy as np
 from . import kernel
 from ._jit import njit
 from .kinematics import cage_ratio
-from .model import DivergenceError, split_duration
+from .model import DivergenceError
+from .split import split_duration
 from .motor import MotorParameters, drive, load_torque
 from .parameters import ParameterError, RotorBearingParameters
 from .unbalance import UnbalanceParameters

@@ -63,7 +63,7 @@ def _entry_point(method):
         except FMUError:
             raise
         except Exception as error:   # a bug of ours: still a clear message, still safe
-            self._refuse(f"{method.__name__} failed: {type(error).__name__}: {error}")
+            self._bug(method.__name__, error)
     return guarded
 
 
@@ -74,6 +74,7 @@ class GuardedSlave(Fmi2Slave):
         super().__init__(**kwargs)
         # cheap: pythonfmu instantiates the class at build time too
         self._spec = {v.name: v for v in self.VARIABLES}
+        self._resolved = {}
         self._values = {v.name: (int(v.start) if v.integer else float(v.start)) for v in self.VARIABLES}
         self._phase = "instantiated"        # -> "initialization" -> "stepping"
         self._fault = None                  # first model fault, sticks until reset
@@ -114,6 +115,8 @@ class GuardedSlave(Fmi2Slave):
             if isinstance(value, bool) or not isinstance(value, int):
                 self._refuse(f"{var.name} = {value!r} is not allowed: must be an integer")
             return int(value)
+        if type(value) is float and value - value == 0.0:    # finite (inf - inf and NaN are NaN)
+            return value
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             self._refuse(f"{var.name} = {value!r} is not allowed: must be a finite number [{var.unit}]")
         return float(value)
@@ -123,6 +126,13 @@ class GuardedSlave(Fmi2Slave):
 
     # value references come from the host: unknown ones are refused
     def _names(self, vrs, kind):
+        key = (tuple(vrs), kind)
+        names = self._resolved.get(key)      # a host asks for the same lists every step
+        if names is None:
+            names = self._resolved[key] = self._resolve(vrs, kind)
+        return names
+
+    def _resolve(self, vrs, kind):
         names = []
         for vr in vrs:
             var = self.vars.get(vr)
@@ -132,10 +142,14 @@ class GuardedSlave(Fmi2Slave):
             names.append(var.name)
         return names
 
-    @_entry_point
-    def get_real(self, vrs):
-        values = self._values
-        return [values[name] for name in self._names(vrs, Real)]
+    def get_real(self, vrs):   # guarded inline: this is on every step's path
+        try:
+            values = self._values
+            return [values[name] for name in self._names(vrs, Real)]
+        except FMUError:
+            raise
+        except Exception as error:
+            self._bug("get_real", error)
 
     @_entry_point
     def get_integer(self, vrs):
@@ -154,9 +168,13 @@ class GuardedSlave(Fmi2Slave):
             except (StepRefused, ValueError, ArithmeticError) as error:
                 self._refuse(str(error))
 
-    @_entry_point
-    def set_real(self, vrs, values):
-        self._set_many(vrs, values, Real)
+    def set_real(self, vrs, values):   # guarded inline: this is on every step's path
+        try:
+            self._set_many(vrs, values, Real)
+        except FMUError:
+            raise
+        except Exception as error:
+            self._bug("set_real", error)
 
     @_entry_point
     def set_integer(self, vrs, values):
@@ -185,6 +203,9 @@ class GuardedSlave(Fmi2Slave):
         if self._fault is None:
             self._fault = message
         self._refuse(message)
+
+    def _bug(self, where: str, error: Exception):
+        self._refuse(f"{where} failed: {type(error).__name__}: {error}")
 
     def _refuse(self, message: str):
         """Report ``message`` and fail the current FMI call (see the module doc)."""
@@ -223,8 +244,15 @@ class GuardedSlave(Fmi2Slave):
     def time(self) -> float:
         return self._time_base + self._n_steps * self._step_size
 
-    @_entry_point
-    def do_step(self, current_time, step_size):
+    def do_step(self, current_time, step_size):   # guarded inline: the hottest entry point
+        try:
+            return self._do_step(current_time, step_size)
+        except FMUError:
+            raise
+        except Exception as error:
+            self._bug("do_step", error)
+
+    def _do_step(self, current_time, step_size):
         if self._fault is not None:
             self._refuse(f"doStep at t = {current_time!r} s refused: {self._fault}")
         if self._phase != "stepping":

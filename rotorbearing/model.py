@@ -15,26 +15,11 @@ import numpy as np
 from . import kernel
 from .kinematics import cage_ratio, varying_compliance_frequency
 from .parameters import ParameterError, RotorBearingParameters
+from .split import split_duration
 
 
 class DivergenceError(RuntimeError):
     """The state left the physical range (or became non-finite) during a step."""
-
-
-def split_duration(duration: float, solver_step: float) -> tuple[int, float]:
-    """(full RK4 steps, length of a last shortened step) covering ``duration``.
-
-    A duration within 1e-9 of a whole number of steps counts as whole, so a
-    communication step of 1e-4 s with solver steps of 1e-5 s makes exactly 10.
-    """
-    n = round(duration / solver_step)
-    if n >= 1 and math.isclose(n * solver_step, duration, rel_tol=1e-9, abs_tol=0.0):
-        return n, 0.0
-    n = int(math.floor(duration / solver_step))
-    rest = duration - n * solver_step
-    if rest <= 1e-9 * solver_step:
-        return n, 0.0
-    return n, rest
 
 
 @dataclass
@@ -57,6 +42,10 @@ class RotorBearingModel:
         self._ball_cos, self._ball_sin = kernel.ball_tables(p.n_balls)
         self._cage_ratio = cage_ratio(p.inner_race_radius, p.outer_race_radius)
         self.state = np.array([p.x_start, p.y_start, p.vx_start, p.vy_start, 0.0, 0.0])
+        self._splits = {}           # communication step -> (steps, last step), usually one entry
+        # the kernel's constant arguments, packed once (this is on every doStep's path)
+        self._bearing = (p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness)
+        self._tables = (p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
         self.solver_steps = 0       # whole RK4 steps done
         self.extra_time = 0.0       # s, sum of shortened last steps (usually 0)
 
@@ -76,12 +65,12 @@ class RotorBearingModel:
         if not (duration > 0.0 and math.isfinite(duration)):
             raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
         p = self.params
-        n_steps, h_last = split_duration(duration, p.solver_step)
-        fix_x, fix_y, rot_a, rot_b = self._forces(inputs)
-        status, done = kernel.advance(
-            self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha, self._cage_ratio,
-            p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness, fix_x, fix_y, rot_a, rot_b,
-            p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
+        split = self._splits.get(duration)
+        if split is None:
+            split = self._splits[duration] = split_duration(duration, p.solver_step)
+        n_steps, h_last = split
+        status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
+                                      self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables)
         if status != kernel.OK:
             t_fail = self.time_since_start + min(done, n_steps) * p.solver_step
             self.solver_steps += min(done, n_steps)
@@ -101,9 +90,8 @@ class RotorBearingModel:
 
     def bearing_outputs(self):
         """(Fx, Fy, loaded balls, largest ball load) at the current state."""
-        p = self.params
-        return kernel.bearing_force(self.state[0], self.state[1], math.cos(self.state[5]),
-                                    math.sin(self.state[5]), p.radial_clearance, p.contact_stiffness,
+        x, y, cage = self.state[0], self.state[1], self.state[5]
+        return kernel.bearing_force(x, y, math.cos(cage), math.sin(cage), self._bearing[2], self._bearing[3],
                                     self._ball_cos, self._ball_sin)
 
     def f_vc(self, omega: float) -> float:

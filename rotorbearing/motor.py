@@ -25,6 +25,7 @@ import numpy as np
 
 from ._jit import njit
 from .parameters import RPM, ParameterError, check_real
+from .split import split_duration
 
 
 def _meta(unit, doc):
@@ -138,6 +139,13 @@ def motor_advance(s, t0, n_steps, h, h_last, mp, use_command, command):
     s[0], s[1], s[2] = omega, phi, integral
 
 
+@njit
+def motor_outputs(t, s, mp, use_command, command):
+    """(omega, rotor angle, alpha, motor torque, load torque) of state s at time t."""
+    alpha, _, torque = drive(t, s[0], s[2], mp, use_command, command)
+    return s[0], s[1], alpha, torque, load_torque(s[0], mp)
+
+
 class MotorLoadModel:
     """State and stepping of the drive; time is tracked by the caller."""
 
@@ -149,17 +157,19 @@ class MotorLoadModel:
         ki = self.params.speed_integral_gain
         integral0 = float(load_torque(omega0, self._mp)) / ki if ki > 0.0 else 0.0
         self.state = np.array([omega0, 0.0, integral0])
+        self._use_command = bool(self.params.use_speed_command)
+        self._splits = {}
 
     def advance(self, t0: float, duration: float, command: float = 0.0) -> None:
-        from .model import split_duration
-        n_steps, h_last = split_duration(duration, self.params.solver_step)
-        motor_advance(self.state, t0, n_steps, self.params.solver_step, h_last, self._mp,
-                      bool(self.params.use_speed_command), command)
-        if not np.all(np.isfinite(self.state)):
+        split = self._splits.get(duration)
+        if split is None:
+            split = self._splits[duration] = split_duration(duration, self.params.solver_step)
+        motor_advance(self.state, t0, split[0], self.params.solver_step, split[1], self._mp,
+                      self._use_command, command)
+        omega, phi, integral = self.state.tolist()
+        if not (math.isfinite(omega) and math.isfinite(phi) and math.isfinite(integral)):
             raise ArithmeticError("the drive state became non-finite")
 
     def outputs(self, t: float, command: float = 0.0):
         """(omega, rotor angle, alpha, motor torque, load torque) at time t."""
-        omega, phi, integral = self.state
-        alpha, _, torque = drive(t, omega, integral, self._mp, bool(self.params.use_speed_command), command)
-        return float(omega), float(phi), float(alpha), float(torque), float(load_torque(omega, self._mp))
+        return motor_outputs(t, self.state, self._mp, self._use_command, command)

@@ -109,14 +109,15 @@ def _describe_range(lo, lo_inc, hi, hi_inc) -> str:
 
 def check_real(name: str, value, lo, lo_inc, hi, hi_inc, unit: str) -> float:
     """Return ``value`` as float, or raise ParameterError naming it."""
-    allowed = _describe_range(lo, lo_inc, hi, hi_inc)
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ParameterError(f"{name} = {value!r} is not allowed: must be {allowed} [{unit}]")
+    if type(value) is not float and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
+        raise ParameterError(f"{name} = {value!r} is not allowed: must be "
+                             f"{_describe_range(lo, lo_inc, hi, hi_inc)} [{unit}]")
     value = float(value)
     ok = math.isfinite(value) and (value > lo or (lo_inc and value == lo)) \
         and (value < hi or (hi_inc and value == hi))
     if not ok:
-        raise ParameterError(f"{name} = {value!r} is not allowed: must be {allowed} [{unit}]")
+        raise ParameterError(f"{name} = {value!r} is not allowed: must be "
+                             f"{_describe_range(lo, lo_inc, hi, hi_inc)} [{unit}]")
     return value
 
 
