@@ -13,7 +13,7 @@ __all__ = ["ALGORITHMS", "FMUCallError", "HarnessError", "UserError", "read_syst
 
 def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_STEP,
              parameters: dict | None = None, outputs: list[str] | None = None, algorithm: str = "jacobi",
-             out=None, progress: bool = False):
+             out=None, progress: bool = False, timing: dict | None = None):
     """Co-simulate ``system`` (an .ssp or .ssd path; None = the built-in
     EV-compressor system) and return the structured result array.
 
@@ -27,7 +27,7 @@ def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_
     with tempfile.TemporaryDirectory(prefix="harness-") as work:
         sys_ = read_system(path, workdir=work)
         stop = stop_time if stop_time is not None else (sys_.stop_time or DEFAULT_STOP_TIME)
-        result = co_simulate(sys_, stop, step, parameters, outputs, algorithm, progress=progress)
+        result = co_simulate(sys_, stop, step, parameters, outputs, algorithm, progress=progress, timing=timing)
     if out is not None:
         write_results(result, out)
     return result

@@ -11,6 +11,8 @@ import logging
 import sys
 from pathlib import Path
 
+from rotorbearing.parameters import ParameterError
+
 from .errors import FMUCallError, HarnessError, UserError
 
 
@@ -50,6 +52,79 @@ def _analyze(args) -> int:
     print(f"f_vc {report['f_vc_hz']:.2f} Hz, mean x {report['mean_x_um']:.4f} µm, p2p x {report['p2p_x_um']:.4f} µm, "
           f"motion {report['motion_class']} / {report['motion_class_ball_passage']}; "
           f"wrote {args.out}/analysis_report.json and analysis.png")
+    return 0
+
+
+def _sweep(args) -> int:
+    import time
+
+    from .sweep import SweepSettings, parse_set, parse_vary, run_sweep
+    if not args.vary:
+        raise UserError("give at least one --vary NAME=START:STOP:COUNT")
+    varies = [parse_vary(v) for v in args.vary]
+    sets = dict(parse_set(s) for s in args.set)
+    settings = SweepSettings(transient=args.transient, window=args.window, revolutions=args.revolutions,
+                             lyapunov=args.lyapunov, via_fmu=args.via_fmu)
+    started = time.perf_counter()
+    counts = run_sweep(varies, sets, args.out, workers=args.workers, scheduler=args.scheduler,
+                       settings=settings, progress=not args.quiet)
+    wall = time.perf_counter() - started
+    print(f"{counts['points']} points: {counts['computed']} computed, {counts['skipped']} already in "
+          f"{args.out / 'sweep.csv'}, {counts['failed']} failed ({wall:.1f} s)")
+    return 1 if counts["failed"] else 0
+
+
+def _bifurcation(args) -> int:
+    import time
+
+    from .bifurcation import BranchSettings, run_bifurcation
+    from .sweep import parse_set
+    try:
+        balls = [int(b) for b in args.n_balls.split(",")]
+    except ValueError:
+        raise UserError(f"--n-balls {args.n_balls!r}: expected whole numbers separated by commas") from None
+    sets = dict(parse_set(s) for s in args.set)
+    started = time.perf_counter()
+    info = run_bifurcation(args.vary, balls, sets, args.out, workers=args.workers, scheduler=args.scheduler,
+                           settings=BranchSettings(settle=args.settle, revolutions=args.revolutions,
+                                                   section=args.section),
+                           progress=not args.quiet)
+    print(f"{info['branches']} branches x {info['values']} values of {info['parameter']}: wrote "
+          f"{args.out}/bifurcation.csv, response.csv, bifurcation.png ({time.perf_counter() - started:.1f} s)")
+    return 0
+
+
+def _runup(args) -> int:
+    from .runup import run_runup
+    info = run_runup(args.out, start_rpm=args.start_rpm, end_rpm=args.end_rpm, duration=args.duration,
+                     n_balls=args.n_balls, unbalance=args.unbalance, step=args.step, window=args.window,
+                     progress=not args.quiet)
+    print(f"run-up {info['speed_rpm'][0]:.0f} -> {info['speed_rpm'][1]:.0f} rpm, {info['segments']} spectra: wrote "
+          f"{args.out}/runup.png, runup.npz, result.csv, result.npz")
+    return 0
+
+
+def _stiffness(args) -> int:
+    from rotorbearing.hertz import bearing_stiffness, stribeck_ratio
+    exact = bearing_stiffness(args.ball_diameter, args.pitch_diameter, args.conformity_inner, args.conformity_outer,
+                              args.modulus, args.poisson, exact=True)
+    approx = bearing_stiffness(args.ball_diameter, args.pitch_diameter, args.conformity_inner,
+                               args.conformity_outer, args.modulus, args.poisson, exact=False)
+    print(f"contact stiffness K [N/m^1.5]: exact {exact.total:.4g} (inner {exact.inner:.4g}, outer {exact.outer:.4g}); "
+          f"Hamrock-Brewe {approx.total:.4g}; the paper's 7.055e+09")
+    print(f"ellipticity a/b: inner {exact.ellipticity_inner:.3f}, outer {exact.ellipticity_outer:.3f}; "
+          f"Stribeck Z*Q_max/F_r for {args.n_balls} balls, zero clearance: {stribeck_ratio(args.n_balls):.3f}")
+    return 0
+
+
+def _bench(args) -> int:
+    from .bench import run_bench
+    figures = run_bench(args.json, quick=args.quick, progress=not args.quiet)
+    for key, value in figures.items():
+        if key not in ("machine", "quick"):
+            print(f"{key:36s} {value:.4g}" if isinstance(value, float) else f"{key:36s} {value}")
+    if args.json:
+        print(f"wrote {args.json}")
     return 0
 
 
@@ -104,6 +179,72 @@ def build_parser() -> argparse.ArgumentParser:
     analyze.add_argument("--transient", dest="transient", type=float, default=TRANSIENT,
                          help=f"start transient left out [s] (default {TRANSIENT:g})")
     analyze.set_defaults(run=_analyze)
+
+    sweep = commands.add_parser("sweep", help="a parameter sweep on Dask (a local cluster or --scheduler)")
+    sweep.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
+                       help="a parameter to vary (repeat for a grid); speed as speed_rpm")
+    sweep.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE",
+                       help="a parameter held fixed (contact_stiffness=geometry: from Hertz theory)")
+    sweep.add_argument("--out", dest="out", type=Path, default=Path("out/sweep"), help="output folder")
+    sweep.add_argument("--workers", dest="workers", type=int, default=None,
+                       help="processes of the local cluster (default: the machine's cores)")
+    sweep.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS",
+                       help="run on an existing Dask scheduler, e.g. tcp://host:8786")
+    sweep.add_argument("--via-fmu", dest="via_fmu", action="store_true",
+                       help="run each point through the RotorBearing FMU instead of the kernel")
+    sweep.add_argument("--transient", dest="transient", type=float, default=1.0, help="transient left out [s]")
+    sweep.add_argument("--window", dest="window", type=float, default=1.0, help="analysed window [s] (at least)")
+    sweep.add_argument("--revolutions", dest="revolutions", type=int, default=120,
+                       help="least revolutions in the analysed window (default 120)")
+    sweep.add_argument("--lyapunov", dest="lyapunov", action=argparse.BooleanOptionalAction, default=True,
+                       help="compute the largest Lyapunov exponent (default on)")
+    sweep.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    sweep.set_defaults(run=_sweep)
+
+    bif = commands.add_parser("bifurcation", help="bifurcation diagram and response curve, up- and down-sweep")
+    bif.add_argument("--vary", dest="vary", default="speed_rpm=1000:16000:151", metavar="NAME=START:STOP:COUNT",
+                     help="the parameter swept (default speed_rpm=1000:16000:151)")
+    bif.add_argument("--n-balls", dest="n_balls", default="9,10,11", help="ball counts, one branch pair each")
+    bif.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE", help="fixed parameters")
+    bif.add_argument("--settle", dest="settle", type=float, default=0.3, help="run before sampling at each value [s]")
+    bif.add_argument("--revolutions", dest="revolutions", type=int, default=60, help="revolutions sampled per value")
+    bif.add_argument("--section", dest="section", choices=("revolution", "ball-passage"), default="revolution",
+                     help="Poincaré section: once per revolution (default) or per ball passage")
+    bif.add_argument("--out", dest="out", type=Path, default=Path("out/bifurcation"), help="output folder")
+    bif.add_argument("--workers", dest="workers", type=int, default=None, help="local cluster processes")
+    bif.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS", help="an existing scheduler")
+    bif.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    bif.set_defaults(run=_bifurcation)
+
+    runup = commands.add_parser("runup", help="a motor run-up through the coupled system, with its spectrogram")
+    runup.add_argument("--start-rpm", dest="start_rpm", type=float, default=0.0, help="start speed (default 0)")
+    runup.add_argument("--end-rpm", dest="end_rpm", type=float, default=12000.0, help="end speed (default 12000)")
+    runup.add_argument("--duration", dest="duration", type=float, default=4.0, help="ramp time [s] (default 4)")
+    runup.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="number of balls (default 11)")
+    runup.add_argument("--unbalance", dest="unbalance", type=float, default=1e-6,
+                       help="unbalance [kg.m] (default 1e-6, so that the 1x line shows)")
+    runup.add_argument("--step", dest="step", type=float, default=DEFAULT_STEP, help="communication step [s]")
+    runup.add_argument("--window", dest="window", type=float, default=0.1, help="spectrogram window [s]")
+    runup.add_argument("--out", dest="out", type=Path, default=Path("out/runup"), help="output folder")
+    runup.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    runup.set_defaults(run=_runup)
+
+    stiff = commands.add_parser("stiffness", help="the contact stiffness K from the bearing's geometry (Hertz)")
+    stiff.add_argument("--ball-diameter", dest="ball_diameter", type=float, default=4.762e-3, help="[m]")
+    stiff.add_argument("--pitch-diameter", dest="pitch_diameter", type=float, default=23.8e-3,
+                       help="[m] (default R_in + R_out of the paper's 6002)")
+    stiff.add_argument("--conformity-inner", dest="conformity_inner", type=float, default=0.52, help="r_i/D")
+    stiff.add_argument("--conformity-outer", dest="conformity_outer", type=float, default=0.52, help="r_o/D")
+    stiff.add_argument("--modulus", dest="modulus", type=float, default=208e9, help="Young's modulus [Pa]")
+    stiff.add_argument("--poisson", dest="poisson", type=float, default=0.3, help="Poisson's ratio")
+    stiff.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="for the Stribeck ratio")
+    stiff.set_defaults(run=_stiffness)
+
+    bench = commands.add_parser("bench", help="benchmarks: medians, each against a baseline of the same run")
+    bench.add_argument("--json", dest="json", type=Path, default=None, help="write the figures to this file")
+    bench.add_argument("--quick", dest="quick", action="store_true", help="shorter runs (under a minute)")
+    bench.add_argument("--quiet", dest="quiet", action="store_true", help="no progress lines")
+    bench.set_defaults(run=_bench)
     return parser
 
 
@@ -114,7 +255,7 @@ def main(argv=None) -> int:
                         format="%(message)s", stream=sys.stderr)
     try:
         return args.run(args)
-    except UserError as error:
+    except (UserError, ParameterError) as error:
         print(f"harness {args.command}: error: {error}", file=sys.stderr)
         return 2
     except (FMUCallError, HarnessError) as error:

@@ -99,3 +99,69 @@ def save_figure(fig, filename, dpi: int = 110):
 
 def close(fig):
     plt.close(fig)
+
+
+LABELS = {"speed_rpm": "speed [rpm]", "radial_clearance": "radial clearance [m]", "radial_load": "radial load [N]",
+          "unbalance": "unbalance [kg.m]", "damping": "damping [N.s/m]"}
+
+
+def bifurcation_figure(name, balls, branches, filename=None, section="revolution"):
+    """Poincaré x (once per revolution) and peak-to-peak against the parameter,
+    up-sweep and down-sweep, one row per ball count."""
+    fig, axes = plt.subplots(len(balls), 2, figsize=(15, 3.3 * len(balls)), constrained_layout=True, squeeze=False)
+    for row, n in enumerate(balls):
+        left, right = axes[row]
+        for direction, colour, marker, size in (("up", "C0", ".", 1.2), ("down", "C1", ".", 0.7)):
+            rows = branches[(n, direction)]
+            xs = np.concatenate([np.full(len(r[1]), r[0]) for r in rows])
+            ys = np.concatenate([r[1] for r in rows]) * UM
+            left.plot(xs, ys, marker, ms=size, color=colour, alpha=0.6, label=f"{direction}-sweep")
+            values = [r[0] for r in rows]
+            right.plot(values, [r[2] * UM for r in rows], "-", color=colour, lw=1.0, label=f"x, {direction}")
+            right.plot(values, [r[3] * UM for r in rows], "--", color=colour, lw=0.8, label=f"y, {direction}")
+        left.set_ylabel("Poincaré x [µm]")
+        left.set_title(f"{n} balls: bifurcation diagram (once per {section.replace('-', ' ')})", fontsize=9,
+                       loc="left")
+        left.legend(fontsize=7, markerscale=6, loc="upper left")
+        right.set_ylabel("peak-to-peak [µm]")
+        right.set_yscale("log")
+        right.set_title(f"{n} balls: response curve", fontsize=9, loc="left")
+        right.legend(fontsize=7, ncol=2, loc="upper left")
+        for a in (left, right):
+            a.set_xlabel(LABELS.get(name, name))
+    if filename is not None:
+        save_figure(fig, filename)
+    return fig
+
+
+def runup_figure(frequency, speed_rpm, amplitude, n_balls, filename=None, f_max=2000.0,
+                 ball_diameter=4.762e-3, inner_race_radius=9.37e-3, outer_race_radius=14.43e-3):
+    """Spectrogram of x over the run-up (amplitude in dB re 1 µm) with order lines."""
+    from rotorbearing.bearing_frequencies import characteristic_frequencies
+    keep = frequency <= f_max
+    fig, ax = plt.subplots(figsize=(11, 6.5), constrained_layout=True)
+    level = 20 * np.log10(np.maximum(amplitude[keep] * UM, 1e-6))
+    mesh = ax.pcolormesh(speed_rpm, frequency[keep], level, shading="nearest", cmap="magma",
+                         vmin=max(level.max() - 70, -120), vmax=level.max())
+    fig.colorbar(mesh, ax=ax, label="amplitude of x [dB re 1 µm]")
+    rpm = np.linspace(max(speed_rpm.min(), 1.0), speed_rpm.max(), 200)
+    f_rot = rpm / 60.0
+    ratio = inner_race_radius / (inner_race_radius + outer_race_radius)
+    bf = characteristic_frequencies(f_rot, n_balls, ball_diameter, inner_race_radius + outer_race_radius)
+    lines = {"1x": f_rot, "f_vc": n_balls * ratio * f_rot, "2 f_vc": 2 * n_balls * ratio * f_rot,
+             "FTF": bf.ftf, "BPFO": bf.bpfo, "BPFI": bf.bpfi, "BSF": bf.bsf}
+    styles = {"1x": ("w", "-"), "f_vc": ("c", "-"), "2 f_vc": ("c", "--"), "FTF": ("y", ":"),
+              "BPFO": ("lime", ":"), "BPFI": ("orange", ":"), "BSF": ("violet", ":")}
+    for name, line in lines.items():
+        colour, style = styles[name]
+        ax.plot(rpm, line, style, color=colour, lw=1.0, label=name)
+    ax.set_ylim(0, f_max)
+    ax.set_xlim(speed_rpm.min(), speed_rpm.max())
+    ax.set_xlabel("speed [rpm]")
+    ax.set_ylabel("frequency [Hz]")
+    ax.legend(loc="upper left", fontsize=8, ncol=2, framealpha=0.6)
+    ax.set_title(f"Run-up, {n_balls} balls: spectrogram of x with order lines (f_vc is the paper's ball passage; "
+                 f"BPFO the classical one)", fontsize=9, loc="left")
+    if filename is not None:
+        save_figure(fig, filename)
+    return fig

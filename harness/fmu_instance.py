@@ -14,6 +14,7 @@ import ctypes
 import logging
 import shutil
 import tempfile
+import time
 from dataclasses import dataclass
 
 import fmpy
@@ -83,6 +84,7 @@ class FMUInstance:
                                  v.name in feedthrough)
             for v in md.modelVariables}
         self.messages: list[tuple[int, str]] = []
+        self.timed, self.call_time = False, 0.0      # benchmarks: time spent inside the FMU's calls
         self._unzipped = tempfile.mkdtemp(prefix=f"fmu-{instance_name}-")
         self.slave = None
         self._initialized = False
@@ -134,7 +136,12 @@ class FMUInstance:
     def raw(self, function: str, *args):
         """Call an FMI function straight through ctypes (the per-step path):
         fmpy's wrapper costs microseconds a call; the status is checked here."""
-        status = self._raw[function](self.slave.component, *args)
+        if self.timed:
+            start = time.perf_counter()
+            status = self._raw[function](self.slave.component, *args)
+            self.call_time += time.perf_counter() - start
+        else:
+            status = self._raw[function](self.slave.component, *args)
         if status > 1:
             self._failed(function[4:], status)
 

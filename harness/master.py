@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from contextlib import ExitStack
 from dataclasses import dataclass
 
@@ -88,9 +89,12 @@ def _check_value(key, value):
 
 def co_simulate(system: System, stop_time: float, step: float, parameters: dict | None = None,
                 outputs: list[str] | None = None, algorithm: str = "jacobi", start_time: float | None = None,
-                progress: bool = False) -> np.ndarray:
+                progress: bool = False, timing: dict | None = None) -> np.ndarray:
     """Run ``system``; return a structured array: ``time``, then one column per
-    recorded ``Component.variable``, one row per communication point."""
+    recorded ``Component.variable``, one row per communication point.
+
+    With a ``timing`` dict, the seconds of the step loop spent inside each
+    FMU's calls are put there (``{component: s, "loop": s}``)."""
     if algorithm not in ALGORITHMS:
         raise UserError(f"algorithm = {algorithm!r} is not allowed: must be one of {', '.join(ALGORITHMS)}")
     t0 = system.start_time if start_time is None else float(start_time)
@@ -124,8 +128,10 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
                     raise UserError(f"{comp}.{var} is an {info.causality}; only parameters and inputs can be set")
             recorded = _recorded(outputs, system, instances)
             plans, signals = _plan(system, instances, recorded, order)
+            for inst in instances.values():
+                inst.timed = timing is not None
             return _run(system, instances, plans, signals, recorded, overrides, order, algorithm, t0, step,
-                        n_full, last, n_rows, stop_time, progress)
+                        n_full, last, n_rows, stop_time, progress, timing)
     finally:
         if quiet_before is None:
             os.environ.pop("ROTORBEARING_FMU_QUIET", None)
@@ -195,7 +201,7 @@ def _read_outputs(plan, values):
 
 
 def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
-         n_rows, stop_time, progress):
+         n_rows, stop_time, progress, timing=None):
     signal_of = {}
     for plan in plans.values():
         for batch, index in plan.outputs.values():
@@ -220,6 +226,9 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
     table[0] = values[columns]
 
     bar = Progress(n_rows - 1, enabled=progress)
+    for inst in instances.values():
+        inst.call_time = 0.0
+    loop_start = time.perf_counter()
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
     for n in range(n_rows - 1):
         t = t0 + n * step
@@ -245,6 +254,9 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
         np.take(values, columns, out=table[n + 1])
         bar.update(n + 1, t + h)
     bar.close()
+    if timing is not None:
+        timing["loop"] = time.perf_counter() - loop_start
+        timing.update({name: inst.call_time for name, inst in instances.items()})
 
     dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if instances[c].info(v).type == "Real" else "i8")
                                 for c, v in recorded]

@@ -100,16 +100,22 @@ class RotorBearingModel:
 
 
 def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.0,
-             output_interval: float = 1e-4, inputs: Inputs | None = None) -> np.ndarray:
+             output_interval: float = 1e-4, inputs: Inputs | None = None, state0=None) -> np.ndarray:
     """Run at constant speed and forces; return a structured array with
     ``time`` then kernel.RECORD_COLUMNS, one row per output point, t = 0 first.
 
-    ``inputs.omega`` defaults to ``params.omega``.
+    ``inputs.omega`` defaults to ``params.omega``; ``state0`` (x, y, vx, vy,
+    rotor angle, cage angle) continues from a state instead of the start values.
     """
     params = params if params is not None else RotorBearingParameters()
     if inputs is None:
         inputs = Inputs(omega=params.omega)
     model = RotorBearingModel(params)
+    if state0 is not None:
+        state0 = np.asarray(state0, dtype=float)
+        if state0.shape != (kernel.STATE_SIZE,) or not np.all(np.isfinite(state0)):
+            raise ParameterError(f"state0 must be {kernel.STATE_SIZE} finite numbers, got {state0!r}")
+        model.state[:] = state0
     steps_per_record, rest = split_duration(output_interval, params.solver_step)
     if rest != 0.0 or steps_per_record < 1:
         raise ParameterError(

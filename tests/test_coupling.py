@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 
 import harness
 import rotorbearing as rb
-from paper_reference import coupled_rhs
+from rotorbearing.reference import coupled_rhs
 from rotorbearing.coupled import simulate_coupled
 from rotorbearing.motor import MotorParameters
 from rotorbearing.unbalance import UnbalanceParameters

@@ -1,10 +1,12 @@
-"""An independent, deliberately plain transcription of the paper's equations
-(8)-(11) for scipy's integrators: ball angles straight from eq. (10), no
-cage-frame rotation, no precomputed tables.  Test use only."""
+"""Independent, deliberately plain transcriptions of the equations for
+scipy's integrators: ball angles straight from the paper's eq. (10), no
+cage-frame rotation, no precomputed tables, nothing compiled.  The kernel is
+checked against them (tests), and they are the baseline a Python user would
+write (benchmarks).  scipy is imported here only."""
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from rotorbearing import RotorBearingParameters
+from .parameters import RotorBearingParameters
 
 
 def paper_rhs(t, s, p: RotorBearingParameters, omega: float):
@@ -21,13 +23,19 @@ def paper_rhs(t, s, p: RotorBearingParameters, omega: float):
     return [vx, vy, ax, ay]
 
 
-def dop853(p: RotorBearingParameters, t_eval, omega=None, rtol=1e-11):
+def solve(p: RotorBearingParameters, t_eval, omega=None, method="DOP853", rtol=1e-11):
+    """x, y, vx, vy at ``t_eval`` by scipy's ``method`` at ``rtol``."""
     omega = p.omega if omega is None else omega
     s0 = [p.x_start, p.y_start, p.vx_start, p.vy_start]
-    sol = solve_ivp(paper_rhs, (0.0, t_eval[-1]), s0, method="DOP853", t_eval=t_eval,
+    sol = solve_ivp(paper_rhs, (0.0, t_eval[-1]), s0, method=method, t_eval=t_eval,
                     args=(p, omega), rtol=rtol, atol=[1e-20, 1e-20, 1e-17, 1e-17])
-    assert sol.success, sol.message
+    if not sol.success:
+        raise ArithmeticError(f"{method} failed: {sol.message}")
     return sol.y
+
+
+def dop853(p: RotorBearingParameters, t_eval, omega=None, rtol=1e-11):
+    return solve(p, t_eval, omega, "DOP853", rtol)
 
 
 def coupled_rhs(t, s, p: RotorBearingParameters, motor, unbalance):

@@ -1,0 +1,196 @@
+"""``python -m harness bench``: speed against a baseline measured in the same
+run, as medians of repeats (the machines are shared and noisy)."""
+from __future__ import annotations
+
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def bench_kernel(quick: bool) -> dict:
+    import rotorbearing as rb
+    p = rb.RotorBearingParameters()           # 11 balls, 5500 rpm
+    span = 0.5 if quick else 2.0
+    rb.simulate(p, stop_time=0.01)             # compile or load the cache outside the timing
+    t = _median_time(lambda: rb.simulate(p, stop_time=span, output_interval=1e-4), 3 if quick else 7)
+    return {"kernel_steps_per_s": span / p.solver_step / t, "kernel_span_s": span}
+
+
+def bench_scipy(quick: bool, steps_per_s: float) -> dict:
+    import rotorbearing as rb
+    from rotorbearing.reference import solve
+    p = rb.RotorBearingParameters()
+    span = 0.02 if quick else 0.05
+    t_eval = np.linspace(0.0, span, int(round(span / 1e-4)) + 1)
+    start = time.perf_counter()
+    y = solve(p, t_eval, method="LSODA", rtol=1e-8)
+    scipy_time = time.perf_counter() - start
+    kernel = rb.simulate(p, stop_time=span, output_interval=1e-4)
+    agreement = float(np.max(np.abs(kernel["x"] - y[0])) / np.ptp(kernel["x"]))
+    if agreement > 1e-3:
+        raise ArithmeticError(f"the kernel and LSODA disagree by {agreement:.3g} of the peak-to-peak")
+    kernel_time = span / p.solver_step / steps_per_s
+    return {"scipy_ratio": scipy_time / kernel_time, "scipy_lsoda_s": scipy_time, "scipy_span_s": span,
+            "scipy_agreement_rel_p2p": agreement}
+
+
+def _fmu_loop(path, step, span):
+    import fmpy
+    from fmpy.fmi2 import FMU2Slave
+    md = fmpy.read_model_description(path)
+    unzipped = fmpy.extract(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="RotorBearing", instanceName="bench")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    wanted = [vr["x"], vr["y"]]
+    n = int(round(span / step))
+    fmu.doStep(0.0, step)
+    start = time.perf_counter()
+    for k in range(1, n + 1):
+        fmu.doStep(k * step, step)
+        fmu.getReal(wanted)
+    elapsed = time.perf_counter() - start
+    fmu.terminate()
+    fmu.freeInstance()
+    return span / elapsed
+
+
+def bench_fmu(path: str, quick: bool) -> dict:
+    import fmpy
+    out = {}
+    for step, span in ((1e-5, 0.05), (1e-4, 0.5), (1e-3, 2.0)):
+        span = span / 5 if quick else span
+        out[f"fmu_rtf_dostep_{step:g}"] = statistics.median(_fmu_loop(path, step, span) for _ in range(3))
+
+        def run():
+            fmpy.simulate_fmu(path, stop_time=span, step_size=step, output_interval=step,
+                              output=["x", "y"])
+        out[f"fmu_rtf_simulate_fmu_{step:g}"] = span / _median_time(run, 3)
+    return out
+
+
+def bench_coupled(quick: bool) -> dict:
+    import harness
+    span = 0.5 if quick else 2.0
+    harness.simulate(stop_time=0.01)
+    runs = []
+    for _ in range(3):
+        timing = {}
+        start = time.perf_counter()
+        harness.simulate(stop_time=span, timing=timing)
+        runs.append((time.perf_counter() - start, timing))
+    wall, timing = sorted(runs, key=lambda r: r[0])[1]
+    in_fmus = sum(v for k, v in timing.items() if k != "loop")
+    return {"coupled_rtf": span / timing["loop"], "coupled_rtf_with_setup": span / wall,
+            "coupled_fmu_share": in_fmus / timing["loop"],
+            "coupled_master_share": 1 - in_fmus / timing["loop"],
+            "coupled_per_fmu_s_per_sim_s": {k: v / span for k, v in timing.items() if k != "loop"}}
+
+
+def bench_paper(quick: bool) -> dict:
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "harness", "paper", "--out", out, "--quiet"], check=True,
+                       capture_output=True)
+        return {"paper_study_s": time.perf_counter() - start}
+
+
+def bench_sweep(quick: bool) -> dict:
+    from dask.distributed import wait
+
+    from .sweep import SweepSettings, _Cluster, evaluate_point, grid, parse_vary
+    settings = SweepSettings(transient=0.5, window=0.5, revolutions=40, lyapunov=True, lyapunov_time=0.5)
+    points = grid([parse_vary(f"speed_rpm=3000:12000:{8 if quick else 24}")], {"n_balls": 10})
+    rates = {}
+    for workers in (1, 2):
+        with _Cluster(workers, None) as client:
+            wait(client.map(evaluate_point, points[:workers], settings=settings, pure=False))  # warm the workers
+            start = time.perf_counter()
+            results = client.gather(client.map(evaluate_point, points, settings=settings, pure=False))
+            rates[workers] = len(points) / (time.perf_counter() - start)
+            failed = [r for r in results if r[2] is not None]
+            if failed:
+                raise ArithmeticError(f"sweep points failed: {failed[:2]}")
+    return {"sweep_points_per_s_1": rates[1], "sweep_points_per_s_2": rates[2],
+            "sweep_scaling_efficiency": rates[2] / (2 * rates[1]), "sweep_points": len(points)}
+
+
+_START = """
+import time, fmpy, sys
+from fmpy.fmi2 import FMU2Slave
+path = sys.argv[1]
+md = fmpy.read_model_description(path); d = fmpy.extract(path)
+f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier='RotorBearing', instanceName='s')
+t = time.perf_counter()
+f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+f.doStep(0.0, 1e-4)
+print(time.perf_counter() - t)
+f.terminate(); f.freeInstance()
+"""
+
+
+def bench_start(path: str) -> dict:
+    def once(cache):
+        env = {**os.environ, "ROTORBEARING_CACHE_DIR": cache}
+        run = subprocess.run([sys.executable, "-c", _START, path], capture_output=True, text=True, check=True, env=env)
+        return float(run.stdout.strip().splitlines()[-1])
+    cold, warm = [], []
+    for _ in range(2):
+        with tempfile.TemporaryDirectory() as cache:
+            cold.append(once(cache))      # empty cache: numba compiles
+            warm.append(once(cache))      # the same cache: numba loads
+    return {"fmu_start_cold_s": statistics.median(cold), "fmu_start_warm_s": statistics.median(warm)}
+
+
+def machine() -> dict:
+    import numba
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__, "numba": numba.__version__, "platform": platform.platform()}
+
+
+def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:
+    from .system import default_ssp, dist_dir
+    default_ssp()                     # the FMUs must exist
+    fmu = str(dist_dir() / "RotorBearing.fmu")
+    figures = {"quick": quick, "machine": machine()}
+    steps = [("kernel", lambda: bench_kernel(quick)),
+             ("scipy", lambda: bench_scipy(quick, figures["kernel_steps_per_s"])),
+             ("fmu", lambda: bench_fmu(fmu, quick)), ("coupled", lambda: bench_coupled(quick)),
+             ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
+             ("start", lambda: bench_start(fmu))]
+    for name, step in steps:
+        if progress:
+            print(f"bench: {name} ...", file=sys.stderr, flush=True)
+        figures.update(step())
+    if json_path is not None:
+        from .results import _atomic
+        _atomic(Path(json_path), lambda f: f.write(json.dumps(figures, indent=2).encode()))
+    return figures

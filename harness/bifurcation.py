@@ -1,0 +1,124 @@
+"""Bifurcation diagrams and response curves by continuation.
+
+One branch is a sequence of constant-parameter runs, each starting from the
+previous run's final state (rotor and cage angles included), swept up and
+then down, so that coexisting solutions, jumps and hysteresis show.  The
+branches (ball counts x directions) run in parallel on Dask.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import UserError
+from .results import _atomic
+from .sweep import _Cluster, parse_vary, point_parameters
+
+
+@dataclass(frozen=True)
+class BranchSettings:
+    settle: float = 0.3           # s run before sampling, at each value (after the first)
+    first_settle: float = 1.0     # s before sampling at the branch's first value
+    revolutions: int = 60         # revolutions sampled per value
+    output_interval: float = 1e-4
+    section: str = "revolution"   # or "ball-passage": once per varying-compliance period
+
+
+def run_branch(name: str, values, base: dict, direction: str, settings: BranchSettings):
+    """[(value, poincare_x [m] array, p2p_x, p2p_y, mean_x)] along ``values`` (continuation)."""
+    import rotorbearing as rb
+    from . import analysis as an
+    ordered = list(values) if direction == "up" else list(values)[::-1]
+    state, rows = None, []
+    for i, value in enumerate(ordered):
+        point = {**base, name: value}
+        params = point_parameters(point)
+        f_rot = abs(params.omega) / (2 * math.pi)
+        settle = settings.first_settle if i == 0 else settings.settle
+        span = settle + settings.revolutions / max(f_rot, 1e-9)
+        stop = math.ceil(span / settings.output_interval) * settings.output_interval
+        r = rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state)
+        last = r[-1]
+        state = [last["x"], last["y"], last["vx"], last["vy"], last["rotor_angle"], last["cage_angle"]]
+        if settings.section == "revolution":
+            angle, period, rate = r["rotor_angle"], 2 * math.pi, params.omega
+        else:
+            ratio = rb.cage_ratio(params.inner_race_radius, params.outer_race_radius)
+            angle, period, rate = r["cage_angle"], 2 * math.pi / params.n_balls, params.omega * ratio
+        sec = an.poincare_section(r["time"], r["x"], r["y"], r["vx"], r["vy"], angle, period,
+                                  np.full(len(r), rate), transient=settle)
+        settled = r["time"] >= settle
+        rows.append((value, sec.x, float(np.ptp(r["x"][settled])), float(np.ptp(r["y"][settled])),
+                     float(np.mean(r["x"][settled]))))
+    return rows
+
+
+def _branch_task(args):
+    name, values, base, direction, settings, label = args
+    try:
+        return label, direction, run_branch(name, values, base, direction, settings), None
+    except Exception as error:
+        return label, direction, None, f"{type(error).__name__}: {error}"
+
+
+def run_bifurcation(vary: str, n_balls, sets: dict, out, workers=None, scheduler=None,
+                    settings: BranchSettings | None = None, progress: bool = True) -> dict:
+    """Up and down branches for each ball count; writes bifurcation.csv,
+    response.csv and bifurcation.png into ``out``."""
+    settings = settings or BranchSettings()
+    if settings.section not in ("revolution", "ball-passage"):
+        raise UserError(f"section = {settings.section!r} is not allowed: must be revolution or ball-passage")
+    name, values = parse_vary(vary)
+    if name == "n_balls":
+        raise UserError("n_balls is the branch variable here: vary speed_rpm, radial_clearance, ...")
+    if len(values) < 2:
+        raise UserError("a bifurcation diagram needs at least two values")
+    balls = list(n_balls)
+    for n in balls:
+        point_parameters({**sets, "n_balls": n, name: values[0]})     # bad input fails before the cluster
+    tasks = [(name, values, {**sets, "n_balls": n}, d, settings, n) for n in balls for d in ("up", "down")]
+    from dask.distributed import as_completed
+
+    from .progress import Progress
+    branches, errors = {}, []
+    bar = Progress(len(tasks), enabled=progress, label="branches")
+    with _Cluster(workers, scheduler) as client:
+        futures = client.map(_branch_task, tasks, pure=False)
+        for done, future in enumerate(as_completed(futures), start=1):
+            label, direction, rows, error = future.result()
+            if error:
+                errors.append(f"{label} balls, {direction}: {error}")
+            else:
+                branches[(label, direction)] = rows
+            bar.update(done)
+    bar.close()
+    if errors:
+        raise UserError("; ".join(errors))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    _write_csvs(out, name, balls, branches)
+    from .figures import bifurcation_figure, close, save_figure
+    fig = bifurcation_figure(name, balls, branches, section=settings.section)
+    save_figure(fig, out / "bifurcation.png")
+    close(fig)
+    return {"parameter": name, "values": len(values), "branches": len(branches)}
+
+
+def _write_csvs(out, name, balls, branches):
+    samples, response = io.StringIO(), io.StringIO()
+    ws, wr = csv.writer(samples, lineterminator="\n"), csv.writer(response, lineterminator="\n")
+    ws.writerow(["n_balls", "direction", name, "sample", "poincare_x_um"])
+    wr.writerow(["n_balls", "direction", name, "mean_x_um", "p2p_x_um", "p2p_y_um"])
+    for n in balls:
+        for d in ("up", "down"):
+            for value, xs, p2p_x, p2p_y, mean_x in branches[(n, d)]:
+                for k, x in enumerate(xs):
+                    ws.writerow([n, d, repr(float(value)), k, repr(float(x) * 1e6)])
+                wr.writerow([n, d, repr(float(value)), repr(mean_x * 1e6), repr(p2p_x * 1e6), repr(p2p_y * 1e6)])
+    _atomic(out / "bifurcation.csv", lambda f: f.write(samples.getvalue().encode()))
+    _atomic(out / "response.csv", lambda f: f.write(response.getvalue().encode()))

@@ -1,0 +1,354 @@
+"""Parameter sweeps on dask.distributed.
+
+Each point is one constant-speed run of the rotor on its bearing (the core
+kernel, or the RotorBearing FMU with ``via_fmu``), reduced to a row of
+figures.  Points run on a local cluster (the machine's cores) or on an
+existing scheduler; each finished point is appended to ``DIR/sweep.csv`` at
+once (one complete line per write), so an interrupted sweep loses nothing
+finished and a rerun computes only the missing points.  A failed point is
+written to ``DIR/sweep_errors.csv`` with its error and does not stop the
+others.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import json
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import UserError
+
+METRICS = ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov")
+
+
+def parameter_names() -> list[str]:
+    from rotorbearing.parameters import field_names
+    return ["speed_rpm"] + [n for n in field_names() if n != "omega"]
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    transient: float = 1.0        # s left out before the analysis
+    window: float = 1.0           # s analysed (at least ``revolutions`` revolutions)
+    revolutions: int = 120
+    output_interval: float = 1e-4
+    lyapunov: bool = True
+    lyapunov_time: float = 1.0    # s of Benettin renormalisation
+    via_fmu: bool = False
+    fmu_path: str | None = None
+
+    def stop_time(self, speed_rpm: float) -> float:
+        window = max(self.window, self.revolutions / max(abs(speed_rpm) / 60.0, 1e-9))
+        n = math.ceil((self.transient + window) / self.output_interval)
+        return n * self.output_interval
+
+
+# -- the grid ------------------------------------------------------------------
+def _number(name, text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise UserError(f"{name} = {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise UserError(f"{name} = {text!r} is not allowed: must be finite")
+    return value
+
+
+def parse_vary(text: str):
+    """'NAME=START:STOP:COUNT' -> (name, values)."""
+    name, eq, spec = text.partition("=")
+    name = name.strip()
+    parts = spec.split(":")
+    if not eq or len(parts) != 3:
+        raise UserError(f"--vary {text!r}: expected NAME=START:STOP:COUNT")
+    _check_name(name)
+    start, stop = _number(f"{name} start", parts[0]), _number(f"{name} stop", parts[1])
+    try:
+        count = int(parts[2])
+    except ValueError:
+        raise UserError(f"--vary {text!r}: COUNT = {parts[2]!r} is not an integer") from None
+    if not 1 <= count <= 100_000:
+        raise UserError(f"--vary {text!r}: COUNT = {count} is not allowed: must be in [1, 100000]")
+    values = np.linspace(start, stop, count)
+    if name == "n_balls":
+        if not np.allclose(values, np.round(values)):
+            raise UserError(f"--vary {text!r}: n_balls takes whole numbers (choose COUNT so the steps are whole)")
+        values = np.round(values).astype(int)
+    return name, [v.item() for v in values]
+
+
+def parse_set(text: str):
+    name, eq, value = text.partition("=")
+    name = name.strip()
+    if not eq:
+        raise UserError(f"--set {text!r}: expected NAME=VALUE")
+    _check_name(name)
+    if name == "contact_stiffness" and value.strip() == "geometry":
+        return name, "geometry"
+    number = _number(name, value)
+    if name == "n_balls":
+        if not number.is_integer():
+            raise UserError(f"n_balls = {value!r} is not allowed: must be an integer")
+        number = int(number)
+    return name, number
+
+
+def _check_name(name):
+    if name not in parameter_names():
+        raise UserError(f"unknown parameter {name!r}; known: {', '.join(parameter_names())}")
+
+
+def grid(varies, sets) -> list[dict]:
+    names = [n for n, _ in varies]
+    if len(set(names)) != len(names) or set(names) & set(sets):
+        raise UserError("a parameter is given twice (in --vary or --set)")
+    points = [dict(sets)]
+    for name, values in varies:
+        points = [{**p, name: v} for p in points for v in values]
+    return points
+
+
+def point_parameters(point: dict):
+    """The core's parameters of a sweep point (validated there)."""
+    import rotorbearing as rb
+    values = dict(point)
+    speed = values.pop("speed_rpm", 5500.0)
+    if values.get("contact_stiffness") == "geometry":
+        from rotorbearing.hertz import stiffness_for
+        values["contact_stiffness"] = stiffness_for(values.get("ball_diameter", 4.762e-3),
+                                                    values.get("inner_race_radius", 9.37e-3),
+                                                    values.get("outer_race_radius", 14.43e-3))
+    return rb.RotorBearingParameters(**values, omega=speed * rb.RPM)
+
+
+# -- one point -----------------------------------------------------------------------
+def run_point(params, settings: SweepSettings, state0=None):
+    """The recorded run of one point (core or FMU), from the start values or ``state0``."""
+    import rotorbearing as rb
+    stop = settings.stop_time(params.speed_rpm)
+    if not settings.via_fmu:
+        return rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state0)
+    return _run_fmu(params, stop, settings)
+
+
+def _run_fmu(params, stop, settings):
+    from .fmu_instance import FMUInstance
+    from .system import default_ssp, dist_dir
+    path = settings.fmu_path or str(dist_dir() / "RotorBearing.fmu")
+    if not Path(path).is_file():
+        default_ssp()      # builds the FMUs
+    names = ["x", "y", "vx", "vy", "rotor_angle", "cage_angle"]
+    with FMUInstance(path, "RotorBearing") as fmu:
+        fmu.setup(0.0, stop)
+        for f in dataclasses.fields(params):
+            if f.name != "omega":
+                fmu.set_value(f.name, getattr(params, f.name))
+        fmu.set_value("omega", params.omega)
+        fmu.exit_initialization()
+        batch = fmu.batch(names, "Real")
+        n = int(round(stop / settings.output_interval))
+        table = np.empty((n + 1, len(names)))
+        table[0] = batch.read()
+        for k in range(n):
+            fmu.do_step(k * settings.output_interval, settings.output_interval)
+            table[k + 1] = batch.read()
+    result = np.empty(n + 1, dtype=[("time", "f8")] + [(c, "f8") for c in names])
+    result["time"] = np.arange(n + 1) * settings.output_interval
+    for j, c in enumerate(names):
+        result[c] = table[:, j]
+    return result
+
+
+def point_metrics(result, params, settings: SweepSettings) -> dict:
+    from . import analysis as an
+    t = result["time"]
+    settled = t >= settings.transient
+    x, y = result["x"][settled], result["y"][settled]
+    spectrum = an.amplitude_spectrum(t, result["x"], settings.transient, pad=2)
+    peaks = an.find_peaks(spectrum, count=1)
+    rate = np.full_like(t, params.omega)
+    section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"], result["rotor_angle"],
+                                  2 * math.pi, rate, settings.transient)
+    size = max(np.ptp(x), np.ptp(y))
+    motion = (an.classify(np.c_[section.x, section.y], size).motion_class if len(section.x) >= 2
+              else "undetermined (too few revolutions)")
+    metrics = {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
+               "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
+               "motion_class": motion, "lyapunov": float("nan")}
+    if settings.lyapunov:
+        from rotorbearing.lyapunov import rotor_lyapunov
+        metrics["lyapunov"] = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
+    return metrics
+
+
+def evaluate_point(point: dict, settings: SweepSettings):
+    """(point, metrics, None) or (point, None, error message): never raises."""
+    try:
+        params = point_parameters(point)
+        return point, point_metrics(run_point(params, settings), params, settings), None
+    except Exception as error:
+        return point, None, f"{type(error).__name__}: {error}"
+
+
+# -- the store ---------------------------------------------------------------------
+def _key(point: dict, names) -> tuple:
+    return tuple(repr(point[n]) for n in names)
+
+
+class SweepStore:
+    """sweep.csv (finished points), sweep_errors.csv (failed ones), sweep.json (the definition)."""
+
+    def __init__(self, out: Path, names: list[str], definition: dict):
+        self.out, self.names = Path(out), names
+        self.out.mkdir(parents=True, exist_ok=True)
+        meta = self.out / "sweep.json"
+        if meta.is_file():
+            try:
+                previous = json.loads(meta.read_text())
+            except ValueError:
+                previous = None
+            if previous != definition:
+                raise UserError(f"{self.out} holds a different sweep (sweep.json); give another --out "
+                                f"or remove it")
+        else:
+            from .results import _atomic
+            _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
+        self.path = self.out / "sweep.csv"
+        self.errors = self.out / "sweep_errors.csv"
+        self.header = names + list(METRICS)
+        self.done = {}
+        self._load()
+
+    def _load(self):
+        if not self.path.is_file():
+            return
+        with open(self.path, newline="") as f:
+            rows = list(csv.reader(f))
+        if not rows or rows[0] != self.header:
+            raise UserError(f"{self.path}: its columns do not match this sweep")
+        for row in rows[1:]:
+            if len(row) == len(self.header):        # a line cut short by a crash is ignored
+                point = {n: _parse(v) for n, v in zip(self.names, row)}
+                self.done[_key(point, self.names)] = row
+
+    def _append(self, path, header, row):
+        new = not path.is_file() or path.stat().st_size == 0
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        if new:
+            writer.writerow(header)
+        writer.writerow(row)
+        # one write of whole lines on an O_APPEND descriptor, flushed to disk
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            os.write(fd, buffer.getvalue().encode())
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+    def add(self, point, metrics):
+        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in METRICS]
+        self._append(self.path, self.header, row)
+        self.done[_key(point, self.names)] = row
+
+    def add_error(self, point, message):
+        self._append(self.errors, self.names + ["error"], [_format(point[n]) for n in self.names] + [message])
+
+    def missing(self, points):
+        return [p for p in points if _key(p, self.names) not in self.done]
+
+
+def _format(value):
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _parse(text):
+    try:
+        number = float(text)
+    except ValueError:
+        return text
+    return int(number) if number.is_integer() and "." not in text and "e" not in text.lower() else number
+
+
+# -- running -------------------------------------------------------------------------
+class _Cluster:
+    """A client on ``scheduler``, or on a LocalCluster of ``workers`` processes."""
+
+    def __init__(self, workers: int | None, scheduler: str | None):
+        import logging
+
+        from dask.distributed import Client, LocalCluster
+        if not logging.getLogger().isEnabledFor(logging.INFO):
+            logging.getLogger("distributed").setLevel(logging.ERROR)   # the cluster's chatter
+        self.cluster = None
+        if scheduler:
+            try:
+                self.client = Client(scheduler, timeout="10s")
+            except (OSError, TimeoutError) as error:
+                raise UserError(f"cannot reach the Dask scheduler at {scheduler!r}: {error}") from None
+        else:
+            n = workers or os.cpu_count() or 1
+            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                        dashboard_address=None, scheduler_kwargs={"dashboard": False},
+                                        silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+
+    def __enter__(self):
+        return self.client
+
+    def __exit__(self, *exc):
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
+              settings: SweepSettings | None = None, progress: bool = True) -> dict:
+    """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
+    from .progress import Progress
+    settings = settings or SweepSettings()
+    if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
+        raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
+    points = grid(varies, sets)
+    names = [n for n, _ in varies] + sorted(sets)
+    definition = {"vary": {n: v for n, v in varies}, "set": sets,
+                  "settings": dataclasses.asdict(settings)}
+    point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
+    store = SweepStore(out, names, definition)
+    todo = store.missing(points)
+    counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
+    if not todo:
+        return counts
+    from dask.distributed import as_completed
+    bar = Progress(len(todo), enabled=progress, label="sweep")
+    with _Cluster(workers, scheduler) as client:
+        futures = client.map(evaluate_point, todo, settings=settings, pure=False)
+        try:
+            for done, future in enumerate(as_completed(futures), start=1):
+                try:
+                    point, metrics, error = future.result()
+                except Exception as crash:          # e.g. a worker killed while computing it
+                    point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
+                if error is None:
+                    store.add(point, metrics)
+                    counts["computed"] += 1
+                else:
+                    store.add_error(point, error)
+                    counts["failed"] += 1
+                    print(f"\npoint {point} failed: {error}", file=sys.stderr)
+                bar.update(done)
+        finally:
+            pending = [f for f in futures if not f.done()]
+            if pending:                  # interrupted: what finished is already stored
+                client.cancel(pending)
+            bar.close()
+    return counts

@@ -1,0 +1,99 @@
+"""Contact stiffness K of a ball bearing (Q = K*delta^1.5) from its geometry,
+by Hertz theory in the form of Harris, *Rolling Bearing Analysis*, and
+Hamrock & Dowson (radial ball bearing, contact angle 0):
+
+    inner contact: Rx = D*(Pd - D)/(2 Pd),  Ry = f_i*D/(2 f_i - 1)
+    outer contact: Rx = D*(Pd + D)/(2 Pd),  Ry = f_o*D/(2 f_o - 1)
+    1/R = 1/Rx + 1/Ry,  alpha_r = Ry/Rx,  E' = E/(1 - nu^2)
+    delta = F_e * [ 9/(2 E_e R) * (Q/(pi k E'))^2 ]^(1/3)
+    =>  K = pi k E' sqrt(2 E_e R / 9) / F_e^1.5
+
+with k the ellipticity a/b, F_e and E_e the complete elliptic integrals of
+the first and second kind, either exact (k solving
+alpha_r = (k^2 E_e - F_e)/(F_e - E_e), modulus 1 - 1/k^2) or by the
+Hamrock-Brewe approximation (k = alpha_r^(2/pi), E_e = 1 + q/alpha_r,
+F_e = pi/2 + q ln alpha_r, q = pi/2 - 1).  The two contacts act in series
+(the paper's eq. 7): K = 1/((1/K_i)^(2/3) + (1/K_o)^(2/3))^(3/2).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .parameters import ParameterError
+
+DEFAULT_CONFORMITY = 0.52
+STEEL_MODULUS = 208e9     # Pa, the paper's Table 1
+STEEL_POISSON = 0.3
+
+
+@dataclass(frozen=True)
+class ContactStiffness:
+    inner: float      # N/m^1.5
+    outer: float
+    total: float
+    ellipticity_inner: float
+    ellipticity_outer: float
+
+
+def _ellipse(alpha_r: float, exact: bool):
+    """(k, F_e, E_e) for the radius ratio alpha_r = Ry/Rx > 1."""
+    q = math.pi / 2 - 1
+    if not exact:
+        return alpha_r ** (2 / math.pi), math.pi / 2 + q * math.log(alpha_r), 1 + q / alpha_r
+    from scipy.optimize import brentq
+    from scipy.special import ellipe, ellipk
+
+    def residual(k):
+        m = 1 - 1 / (k * k)
+        fk, ek = ellipk(m), ellipe(m)
+        return (k * k * ek - fk) / (fk - ek) - alpha_r
+
+    k = brentq(residual, 1.0 + 1e-9, 1e3, xtol=1e-14, rtol=1e-14)
+    m = 1 - 1 / (k * k)
+    return k, float(ellipk(m)), float(ellipe(m))
+
+
+def point_contact_stiffness(rx: float, ry: float, modulus: float, poisson: float, exact: bool = True) -> float:
+    if not (rx > 0 and ry > rx):
+        raise ParameterError(f"the contact radii must satisfy 0 < Rx < Ry, got Rx = {rx!r}, Ry = {ry!r}")
+    k, f_e, e_e = _ellipse(ry / rx, exact)
+    r = 1 / (1 / rx + 1 / ry)
+    e_prime = modulus / (1 - poisson ** 2)
+    return math.pi * k * e_prime * math.sqrt(2 * e_e * r / 9) / f_e ** 1.5
+
+
+def bearing_stiffness(ball_diameter: float, pitch_diameter: float, conformity_inner: float = DEFAULT_CONFORMITY,
+                      conformity_outer: float = DEFAULT_CONFORMITY, modulus: float = STEEL_MODULUS,
+                      poisson: float = STEEL_POISSON, exact: bool = True) -> ContactStiffness:
+    """K of the inner and outer contacts and of both in series [N/m^1.5]."""
+    d, pd = ball_diameter, pitch_diameter
+    for name, value in (("conformity_inner", conformity_inner), ("conformity_outer", conformity_outer)):
+        if not 0.5 < value < 1.0:
+            raise ParameterError(f"{name} = {value!r} is not allowed: a groove conformity r/D lies in (0.5, 1)")
+    if not 0 < d < pd:
+        raise ParameterError(f"ball_diameter = {d!r} must be positive and smaller than pitch_diameter = {pd!r}")
+    k_i = point_contact_stiffness(d * (pd - d) / (2 * pd), conformity_inner * d / (2 * conformity_inner - 1),
+                                  modulus, poisson, exact)
+    k_o = point_contact_stiffness(d * (pd + d) / (2 * pd), conformity_outer * d / (2 * conformity_outer - 1),
+                                  modulus, poisson, exact)
+    total = 1 / ((1 / k_i) ** (2 / 3) + (1 / k_o) ** (2 / 3)) ** 1.5
+    ki, _, _ = _ellipse((conformity_inner * d / (2 * conformity_inner - 1)) / (d * (pd - d) / (2 * pd)), exact)
+    ko, _, _ = _ellipse((conformity_outer * d / (2 * conformity_outer - 1)) / (d * (pd + d) / (2 * pd)), exact)
+    return ContactStiffness(k_i, k_o, total, ki, ko)
+
+
+def stiffness_for(ball_diameter: float, inner_race_radius: float, outer_race_radius: float) -> float:
+    """K for the model's geometry: pitch diameter R_in + R_out, conformity 0.52, steel."""
+    return bearing_stiffness(ball_diameter, inner_race_radius + outer_race_radius).total
+
+
+def stribeck_ratio(n_balls: int) -> float:
+    """Z*Q_max/F_r of a bearing with zero clearance, ball 1 on the load line:
+    Z / sum over loaded balls of cos(psi)^2.5 (Stribeck: about 4.37 for many balls)."""
+    total = 0.0
+    for j in range(n_balls):
+        c = math.cos(2 * math.pi * j / n_balls)
+        if c > 0:
+            total += c ** 2.5
+    return n_balls / total

@@ -1,0 +1,59 @@
+"""Benettin's method on a system with a known exponent, then on the rotor."""
+import math
+
+import numpy as np
+import pytest
+
+import rotorbearing as rb
+from rotorbearing._jit import njit
+from rotorbearing.lyapunov import benettin, rotor_lyapunov
+
+
+@njit
+def _lorenz_rk4(s, duration, h):
+    n = int(round(duration / h))
+    for _ in range(n):
+        x, y, z = s[0], s[1], s[2]
+        k = np.empty((4, 3))
+        for stage in range(4):
+            if stage == 0:
+                a, b, c = x, y, z
+            else:
+                f = 0.5 if stage < 3 else 1.0
+                a, b, c = x + f * h * k[stage - 1, 0], y + f * h * k[stage - 1, 1], z + f * h * k[stage - 1, 2]
+            k[stage, 0] = 10.0 * (b - a)
+            k[stage, 1] = a * (28.0 - c) - b
+            k[stage, 2] = a * b - 8.0 / 3.0 * c
+        s[0] += h / 6 * (k[0, 0] + 2 * k[1, 0] + 2 * k[2, 0] + k[3, 0])
+        s[1] += h / 6 * (k[0, 1] + 2 * k[1, 1] + 2 * k[2, 1] + k[3, 1])
+        s[2] += h / 6 * (k[0, 2] + 2 * k[1, 2] + 2 * k[2, 2] + k[3, 2])
+
+
+def test_lorenz_exponent_is_0_906():
+    # Lorenz at sigma = 10, rho = 28, beta = 8/3: lambda_1 = 0.9056 (Sprott's value)
+    step = lambda s, d: _lorenz_rk4(s, d, 0.002)
+    lam = benettin(step, [1.0, 1.0, 1.0], 1e-8, 0.5, 4000, n_transient=100)
+    assert lam == pytest.approx(0.906, abs=0.02)
+
+
+def test_damped_linear_oscillator_has_minus_c_over_2m():
+    # x'' + 2 z w x' + w^2 x = 0 (underdamped): both exponents are -z*w
+    z, w = 0.05, 2 * math.pi * 10
+
+    def step(s, d):                 # exact flow of the linear oscillator
+        wd = w * math.sqrt(1 - z * z)
+        x, v = s
+        c, si, e = math.cos(wd * d), math.sin(wd * d), math.exp(-z * w * d)
+        s[0] = e * (x * c + (v + z * w * x) / wd * si)
+        s[1] = e * (v * c - (w * w * x + z * w * v) / wd * si)
+
+    lam = benettin(step, [1.0, 0.0], 1e-9, 0.01, 5000, scale=[1.0, 1 / w])
+    assert lam == pytest.approx(-z * w, rel=0.02)
+
+
+def test_rotor_exponent_negative_when_periodic_positive_when_chaotic():
+    balanced = rotor_lyapunov(rb.RotorBearingParameters(n_balls=9), transient=0.5, measure=1.0)
+    # the settled periodic response contracts at about the damping rate c/2m = 83 /s
+    assert -200.0 < balanced < -20.0
+    chaotic = rotor_lyapunov(rb.RotorBearingParameters(n_balls=9, unbalance=2e-5), transient=0.5, measure=2.0)
+    assert chaotic > 10.0

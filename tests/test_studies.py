@@ -1,0 +1,141 @@
+"""Sweeps, continuation, run-up and the stiffness from geometry."""
+import csv
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import rotorbearing as rb
+from harness.errors import UserError
+from harness.sweep import SweepSettings, evaluate_point, grid, parse_set, parse_vary, run_sweep
+from rotorbearing.hertz import _ellipse, bearing_stiffness, stribeck_ratio
+
+FAST = SweepSettings(transient=0.3, window=0.3, revolutions=20, lyapunov=False)
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "harness", *map(str, args)], capture_output=True, text=True,
+                          timeout=900)
+
+
+def test_grid_and_parsing():
+    name, values = parse_vary("speed_rpm=1000:3000:3")
+    assert (name, values) == ("speed_rpm", [1000.0, 2000.0, 3000.0])
+    assert parse_vary("n_balls=9:11:3") == ("n_balls", [9, 10, 11])
+    points = grid([parse_vary("speed_rpm=1000:2000:2"), parse_vary("n_balls=9:10:2")], {"damping": 150.0})
+    assert len(points) == 4 and all(p["damping"] == 150.0 for p in points)
+    for bad, message in (("speed=1:2:3", "unknown parameter 'speed'"), ("speed_rpm=1:2", "NAME=START:STOP:COUNT"),
+                         ("n_balls=9:10:3", "whole numbers"), ("speed_rpm=a:2:3", "is not a number")):
+        with pytest.raises(UserError, match=message):
+            parse_vary(bad)
+    assert parse_set("contact_stiffness=geometry") == ("contact_stiffness", "geometry")
+
+
+def test_point_metrics_match_a_direct_run():
+    point, metrics, error = evaluate_point({"speed_rpm": 5500.0, "n_balls": 9}, SweepSettings(lyapunov=True))
+    assert error is None
+    r = rb.simulate(rb.RotorBearingParameters(n_balls=9), stop_time=SweepSettings().stop_time(5500.0))
+    settled = r["time"] >= 1.0
+    assert_allclose(metrics["p2p_x_um"], np.ptp(r["x"][settled]) * 1e6, rtol=1e-12)
+    assert_allclose(metrics["dominant_f_hz"], 324.8, atol=0.5)
+    assert metrics["motion_class"] == "quasi-periodic"
+    assert -100 < metrics["lyapunov"] < -60          # about -c/2m = -83 /s
+    _, none, error = evaluate_point({"speed_rpm": 5500.0, "rotor_mass": -1.0}, FAST)
+    assert none is None and "rotor_mass = -1.0 is not allowed" in error
+
+
+def test_sweep_stores_each_point_resumes_and_reports_failures(tmp_path):
+    out = tmp_path / "sweep"
+    varies = [parse_vary("speed_rpm=2000:8000:4"), parse_vary("radial_clearance=-1e-6:2e-6:2")]
+    counts = run_sweep(varies, {"n_balls": 10}, out, workers=2, settings=FAST, progress=False)
+    # a negative clearance is refused by the parameters: those 4 points fail, the others are stored
+    assert counts == {"points": 8, "computed": 4, "failed": 4, "skipped": 0}
+    with open(out / "sweep.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 4 and list(rows[0])[:3] == ["speed_rpm", "radial_clearance", "n_balls"]
+    assert set(rows[0]) >= {"mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov"}
+    errors = (out / "sweep_errors.csv").read_text()
+    assert errors.count("radial_clearance = -1e-06 is not allowed") == 4
+    # an interrupted write (a line cut short) is ignored and its point recomputed
+    with open(out / "sweep.csv", "a") as f:
+        f.write("8000.0,2e-06,10,2.7")
+    again = run_sweep(varies, {"n_balls": 10}, out, workers=1, settings=FAST, progress=False)
+    assert again["computed"] == 0 and again["skipped"] == 4 and again["failed"] == 4
+    with pytest.raises(UserError, match="holds a different sweep"):
+        run_sweep(varies, {"n_balls": 11}, out, workers=1, settings=FAST, progress=False)
+
+
+def test_sweep_cli_and_via_fmu_agree(tmp_path, fmu_dir):
+    common = ["--vary", "speed_rpm=4000:6000:2", "--set", "n_balls=11", "--transient", "0.3", "--window", "0.3",
+              "--revolutions", "20", "--no-lyapunov", "--workers", "1", "--quiet"]
+    a = cli("sweep", *common, "--out", tmp_path / "a")
+    assert a.returncode == 0, a.stderr
+    import os
+    env = {**os.environ, "ROTORBEARING_DIST": str(fmu_dir)}
+    b = subprocess.run([sys.executable, "-m", "harness", "sweep", *common, "--via-fmu", "--out", str(tmp_path / "b")],
+                       capture_output=True, text=True, timeout=900, env=env)
+    assert b.returncode == 0, b.stderr
+    ra, rb_ = (list(csv.DictReader(open(tmp_path / d / "sweep.csv"))) for d in ("a", "b"))
+    key = lambda r: float(r["speed_rpm"])
+    for x, y in zip(sorted(ra, key=key), sorted(rb_, key=key)):
+        assert_allclose(float(x["p2p_x_um"]), float(y["p2p_x_um"]), rtol=1e-9)
+        assert x["motion_class"] == y["motion_class"]
+    bad = cli("sweep", "--vary", "speed=1:2:2", "--out", tmp_path / "c")
+    assert bad.returncode == 2 and "unknown parameter 'speed'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_bifurcation_continuation_writes_data_and_figure(tmp_path):
+    run = cli("bifurcation", "--vary", "speed_rpm=8000:10000:6", "--n-balls", "9", "--settle", "0.1",
+              "--revolutions", "20", "--workers", "2", "--quiet", "--out", tmp_path)
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader(open(tmp_path / "response.csv")))
+    assert len(rows) == 12 and {r["direction"] for r in rows} == {"up", "down"}
+    samples = list(csv.DictReader(open(tmp_path / "bifurcation.csv")))
+    assert len(samples) >= 12 * 19
+    assert (tmp_path / "bifurcation.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_runup_spectrogram_follows_the_order_lines(tmp_path):
+    run = cli("runup", "--start-rpm", "2000", "--end-rpm", "8000", "--duration", "1.0", "--unbalance", "5e-6",
+              "--quiet", "--out", tmp_path)
+    assert run.returncode == 0, run.stderr
+    data = np.load(tmp_path / "runup.npz")
+    f, speed, amp = data["frequency_hz"], data["speed_rpm"], data["amplitude_m"]
+    # the 1x line carries the unbalance response: at each speed the strongest line below 1.5x is at 1x
+    for j in range(2, len(speed) - 2, 5):
+        below = f < 1.5 * speed[j] / 60
+        assert abs(f[below][np.argmax(amp[below, j])] - speed[j] / 60) <= 2 * (f[1] - f[0]) + speed[j] / 60 * 0.05
+    assert (tmp_path / "runup.png").is_file() and (tmp_path / "result.csv").is_file()
+
+
+def test_hertz_stiffness_of_a_6002_gives_the_papers_value():
+    k = bearing_stiffness(4.762e-3, 9.37e-3 + 14.43e-3, 0.52, 0.52, 208e9, 0.3)
+    assert_allclose(k.total, 7.055e9, rtol=0.03)
+    approx = bearing_stiffness(4.762e-3, 23.8e-3, exact=False)
+    assert_allclose(approx.total, k.total, rtol=0.02)     # Hamrock-Brewe is good to a few per cent
+    # the exact ellipse: a circle for equal radii, and Hamrock-Brewe's curve fit elsewhere
+    assert _ellipse(1.0 + 1e-6, True)[0] == pytest.approx(1.0, abs=1e-3)
+    for alpha in (2.0, 10.0, 50.0):
+        assert_allclose(_ellipse(alpha, True)[0], alpha ** (2 / math.pi), rtol=0.04)
+    # the paper's radii leave R_out - R_in - D = 0.298 mm, not a 2 µm clearance
+    assert_allclose(14.43e-3 - 9.37e-3 - 4.762e-3, 0.298e-3, rtol=1e-3)
+
+
+def test_static_load_distribution_against_stribeck():
+    assert_allclose(stribeck_ratio(200), 4.37, rtol=0.01)      # Stribeck's continuous limit
+    for n in (9, 11):
+        p = rb.RotorBearingParameters(n_balls=n, radial_clearance=0.0, omega=0.0, y_start=0.0, x_start=1e-6)
+        model = rb.RotorBearingModel(p)
+        model.advance(1.0, rb.Inputs(omega=0.0))
+        _, _, _, q_max = model.bearing_outputs()
+        assert_allclose(n * q_max / p.radial_load, stribeck_ratio(n), rtol=1e-9)
+        assert 4.0 < n * q_max / p.radial_load < 4.8
+
+
+def test_contact_stiffness_from_geometry_in_a_sweep_point():
+    point, metrics, error = evaluate_point({"speed_rpm": 5500.0, "contact_stiffness": "geometry"}, FAST)
+    assert error is None and metrics["mean_x_um"] > 2.0
