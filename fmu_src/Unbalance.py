@@ -51,14 +51,14 @@ class Unbalance(core.fmi_slave.GuardedSlave):
 
     def _initialize(self):
         self._params = unbalance.UnbalanceParameters(**{name: self._values[name] for name in _PARAMETER_NAMES})
+        self._u = self._values["unbalance_used"] = self._params.effective_unbalance
         self._inputs_changed()
 
     def _inputs_changed(self):
         v = self._values
-        u, phase = self._params.effective_unbalance, self._params.phase
-        amplitude, direction = unbalance.rotor_frame_force(u, phase, v["omega"], v["alpha"])
-        fx, fy = unbalance.fixed_frame_force(u, phase, v["omega"], v["alpha"], v["rotor_angle"])
-        self._set_outputs(F_rot=amplitude, F_rot_phase=direction, F_x=fx, F_y=fy, unbalance_used=u)
+        amplitude, direction = unbalance.rotor_frame_force(self._u, self._params.phase, v["omega"], v["alpha"])
+        v["F_rot"], v["F_rot_phase"] = amplitude, direction
+        v["F_x"], v["F_y"] = unbalance.to_fixed_frame(amplitude, direction, v["rotor_angle"])
 
     def _step(self, step_size):
         pass    # algebraic: the outputs were updated when the inputs were set

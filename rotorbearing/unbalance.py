@@ -66,5 +66,9 @@ def rotor_frame_force(unbalance: float, phase: float, omega: float, alpha: float
 
 def fixed_frame_force(unbalance: float, phase: float, omega: float, alpha: float, rotor_angle: float):
     """(F_x, F_y) [N] in the bearing's fixed axes."""
-    amplitude, direction = rotor_frame_force(unbalance, phase, omega, alpha)
+    return to_fixed_frame(*rotor_frame_force(unbalance, phase, omega, alpha), rotor_angle)
+
+
+def to_fixed_frame(amplitude: float, direction: float, rotor_angle: float):
+    """A force of ``amplitude`` along rotor_angle + ``direction``, in fixed axes."""
     return amplitude * math.cos(rotor_angle + direction), amplitude * math.sin(rotor_angle + direction)
