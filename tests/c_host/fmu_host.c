@@ -1,0 +1,90 @@
+/* A minimal FMI 2.0 co-simulation host in C, as a Modelica or Simulink tool
+ * would be: it loads an extracted FMU's shared library, steps it through the
+ * C API and prints "time,value" rows of one Real output.
+ *
+ *   fmu_host UNZIPPED_DIR MODEL_IDENTIFIER GUID OUTPUT_VR STOP STEP [VR=VALUE ...]
+ *
+ * A pythonfmu FMU needs libpython's symbols: the host loads the library named
+ * by $FMU_HOST_LIBPYTHON with RTLD_GLOBAL first (or the process is started
+ * with it in LD_PRELOAD).  See the note before the end of main on exiting. */
+#include <dlfcn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2FunctionTypes.h"
+
+static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
+                   fmi2String message, ...) {
+    va_list args;
+    va_start(args, message);
+    fprintf(stderr, "[%s status %d] ", instance ? instance : "?", (int)status);
+    vfprintf(stderr, message, args);
+    fprintf(stderr, "\n");
+    va_end(args);
+}
+
+#define LOAD(name)                                                                 \
+    fmi2##name##TYPE *name = (fmi2##name##TYPE *)dlsym(lib, "fmi2" #name);         \
+    if (!name) { fprintf(stderr, "missing fmi2" #name "\n"); return 3; }
+
+#define CHECK(call)                                                                \
+    if ((call) > fmi2Warning) { fprintf(stderr, "%s failed\n", #call); return 4; }
+
+int main(int argc, char **argv) {
+    if (argc < 7) {
+        fprintf(stderr, "usage: %s DIR MODEL_IDENTIFIER GUID OUTPUT_VR STOP STEP [VR=VALUE ...]\n", argv[0]);
+        return 2;
+    }
+    const char *dir = argv[1], *model = argv[2], *guid = argv[3];
+    fmi2ValueReference out_vr = (fmi2ValueReference)atoi(argv[4]);
+    double stop = atof(argv[5]), step = atof(argv[6]);
+
+    const char *libpython = getenv("FMU_HOST_LIBPYTHON");
+    if (libpython && !dlopen(libpython, RTLD_NOW | RTLD_GLOBAL)) {
+        fprintf(stderr, "cannot load %s: %s\n", libpython, dlerror());
+        return 3;
+    }
+    char path[4096], resources[4096];
+    snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", dir, model);
+    snprintf(resources, sizeof resources, "file://%s/resources", dir);
+    void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "cannot load %s: %s\n", path, dlerror()); return 3; }
+
+    LOAD(Instantiate) LOAD(SetupExperiment) LOAD(EnterInitializationMode) LOAD(ExitInitializationMode)
+    LOAD(DoStep) LOAD(GetReal) LOAD(SetReal) LOAD(Terminate) LOAD(FreeInstance)
+
+    fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
+    fmi2Component c = Instantiate("c_host", fmi2CoSimulation, guid, resources, &callbacks, fmi2False, fmi2True);
+    if (!c) { fprintf(stderr, "fmi2Instantiate failed\n"); return 4; }
+    CHECK(SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, stop))
+    CHECK(EnterInitializationMode(c))
+    for (int i = 7; i < argc; i++) {          /* start values: VR=VALUE */
+        fmi2ValueReference vr = (fmi2ValueReference)atoi(argv[i]);
+        const char *eq = strchr(argv[i], '=');
+        fmi2Real value = eq ? atof(eq + 1) : 0.0;
+        CHECK(SetReal(c, &vr, 1, &value))
+    }
+    CHECK(ExitInitializationMode(c))
+    long n = (long)(stop / step + 0.5);
+    fmi2Real value;
+    CHECK(GetReal(c, &out_vr, 1, &value))
+    printf("%.17g,%.17g\n", 0.0, value);
+    for (long k = 0; k < n; k++) {
+        CHECK(DoStep(c, k * step, step, fmi2True))
+        CHECK(GetReal(c, &out_vr, 1, &value))
+        printf("%.17g,%.17g\n", (k + 1) * step, value);
+    }
+    CHECK(Terminate(c))
+    FreeInstance(c);
+    /* pythonfmu 0.7's export library resets a static shared_ptr from its
+     * destructor function after the C++ runtime has destroyed it, and the
+     * process aborts at exit.  Its own finalizePythonInterpreter, called while
+     * the library is alive, finalizes Python from the thread that started it
+     * and leaves nothing for the late reset to break. */
+    void (*finalize)(void) = (void (*)(void))dlsym(lib, "finalizePythonInterpreter");
+    if (finalize && !getenv("FMU_HOST_SKIP_FINALIZE"))
+        finalize();
+    return 0;
+}
