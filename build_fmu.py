@@ -144,12 +144,17 @@ def build(name: str, dest: Path) -> Path:
     module = _load_slave_module(script)
     variables = getattr(module, name).VARIABLES
     bounds = {}
+    from rotorbearing.motor import MOTOR_RANGES
+    from rotorbearing.unbalance import UNBALANCE_RANGES
+    ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES}[name]
     for v in variables:
-        if v.causality == "parameter" and v.name in parameters.RANGES:
-            lo, _, hi, _ = parameters.RANGES[v.name]
+        if v.bounds is not None:
+            bounds[v.name] = v.bounds
+        elif v.causality == "parameter" and v.name in ranges:
+            lo, _, hi, _ = ranges[v.name]
             bounds[v.name] = (lo, hi)
-        elif v.causality == "parameter" and v.name == "n_balls":
-            bounds[v.name] = (1, parameters.MAX_BALLS)
+        elif v.causality == "parameter" and v.name in ("n_balls", "use_speed_command"):
+            bounds[v.name] = (1, parameters.MAX_BALLS) if v.name == "n_balls" else (0, 1)
 
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"build-{name}-") as temp:

@@ -18,7 +18,8 @@ _PROFILE = ("speed_rpm", "speed_start_rpm", "ramp_time", "use_speed_command", "s
 
 VARIABLES = _PARAMETERS + (
     Variable("speed_command", INPUT, "rad/s",
-             "speed to follow instead of the profile (used when use_speed_command = 1)", 0.0),
+             "speed to follow instead of the profile (used when use_speed_command = 1)", 0.0,
+             bounds=core.fmi_variables.SPEED_BOUNDS),
     Variable("omega", OUTPUT, "rad/s", "rotor speed", initial_dependencies=_PROFILE),
     Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
     Variable("alpha", OUTPUT, "rad/s2", "angular acceleration", initial_dependencies=tuple(_PARAMETER_NAMES) + ("speed_command",)),
@@ -47,8 +48,7 @@ class MotorLoad(core.fmi_slave.GuardedSlave):
         self._update_outputs(self.time)
 
     def _command(self):
-        return core.parameters.check_real("speed_command", self._values["speed_command"], -1e5, True, 1e5,
-                                          True, "rad/s")
+        return self._values["speed_command"]      # checked (finite, in bounds) when it was set
 
     def _step(self, step_size):
         t0 = self.time

@@ -9,8 +9,9 @@ import math
 from rotorbearing_fmu_loader import load_core
 
 core = load_core(__file__)
-Variable = core.fmi_variables.Variable
-INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
+fv = core.fmi_variables
+Variable = fv.Variable
+INPUT, OUTPUT = fv.INPUT, fv.OUTPUT
 _parameters = core.parameters
 
 #: the model parameters, as the core's dataclass defines them (the speed is an input)
@@ -20,14 +21,15 @@ _FORCE_DEPS = ("x_start", "y_start", "radial_clearance", "contact_stiffness", "n
 
 VARIABLES = _PARAMETERS + (
     Variable("omega", INPUT, "rad/s", "rotor speed at the start of the step (the cage follows at "
-             "omega*R_in/(R_in+R_out))", core.RotorBearingParameters().omega),
+             "omega*R_in/(R_in+R_out))", core.RotorBearingParameters().omega, bounds=fv.SPEED_BOUNDS),
     Variable("alpha", INPUT, "rad/s2", "angular acceleration: over a step the speed is omega + alpha*t "
-             "(0 holds the speed; a motor's alpha makes a ramp exact)", 0.0),
-    Variable("F_ext_x", INPUT, "N", "external force fixed in space, x component", 0.0),
-    Variable("F_ext_y", INPUT, "N", "external force fixed in space, y component", 0.0),
-    Variable("F_rot", INPUT, "N", "external force fixed in the rotor, amplitude", 0.0),
+             "(0 holds the speed; a motor's alpha makes a ramp exact)", 0.0, bounds=fv.ACCELERATION_BOUNDS),
+    Variable("F_ext_x", INPUT, "N", "external force fixed in space, x component", 0.0, bounds=fv.FORCE_BOUNDS),
+    Variable("F_ext_y", INPUT, "N", "external force fixed in space, y component", 0.0, bounds=fv.FORCE_BOUNDS),
+    Variable("F_rot", INPUT, "N", "external force fixed in the rotor, amplitude", 0.0, bounds=fv.FORCE_BOUNDS),
     Variable("F_rot_phase", INPUT, "rad",
-             "direction of F_rot relative to the rotor angle (it acts along rotor_angle + F_rot_phase)", 0.0),
+             "direction of F_rot relative to the rotor angle (it acts along rotor_angle + F_rot_phase)", 0.0,
+             bounds=fv.ANGLE_BOUNDS),
     Variable("x", OUTPUT, "m", "rotor displacement along the radial load", initial_dependencies=("x_start",)),
     Variable("y", OUTPUT, "m", "rotor displacement across the radial load", initial_dependencies=("y_start",)),
     Variable("vx", OUTPUT, "m/s", "rotor velocity along the radial load", initial_dependencies=("vx_start",)),
@@ -73,8 +75,6 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         inputs.omega, inputs.alpha = values["omega"], values["alpha"]
         inputs.F_ext_x, inputs.F_ext_y = values["F_ext_x"], values["F_ext_y"]
         inputs.F_rot, inputs.F_rot_phase = values["F_rot"], values["F_rot_phase"]
-        _parameters.check_field("omega", inputs.omega)
-        _parameters.check_real("alpha", inputs.alpha, -1e7, True, 1e7, True, "rad/s2")
 
     def _step(self, step_size):
         self._read_inputs()

@@ -20,9 +20,9 @@ _ROTOR_FRAME = ("omega", "alpha")
 _FIXED_FRAME = ("omega", "alpha", "rotor_angle")
 
 VARIABLES = _PARAMETERS + (
-    Variable("omega", INPUT, "rad/s", "rotor speed", 5500 * core.RPM),
-    Variable("alpha", INPUT, "rad/s2", "angular acceleration", 0.0),
-    Variable("rotor_angle", INPUT, "rad", "rotor angle", 0.0),
+    Variable("omega", INPUT, "rad/s", "rotor speed", 5500 * core.RPM, bounds=core.fmi_variables.SPEED_BOUNDS),
+    Variable("alpha", INPUT, "rad/s2", "angular acceleration", 0.0, bounds=core.fmi_variables.ACCELERATION_BOUNDS),
+    Variable("rotor_angle", INPUT, "rad", "rotor angle", 0.0, bounds=core.fmi_variables.ANGLE_BOUNDS),
     Variable("F_rot", OUTPUT, "N", "unbalance force amplitude, unbalance*sqrt(omega^4 + alpha^2)",
              initial_dependencies=tuple(_PARAMETER_NAMES) + _ROTOR_FRAME, output_dependencies=_ROTOR_FRAME),
     Variable("F_rot_phase", OUTPUT, "rad",

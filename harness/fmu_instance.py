@@ -39,6 +39,37 @@ class VariableInfo:
     feedthrough: bool    # an output that depends directly on inputs
 
 
+#: the open instances by instance name: fmpy's printf proxy keeps one Python
+#: logger for the whole process, so messages are routed by the instance name
+_LIVE: dict[str, "FMUInstance"] = {}
+_CALLBACKS = None
+
+
+def _route(component, instance, status, category, message):
+    target = _LIVE.get(instance.decode("utf-8", "replace") if instance else "")
+    text = message.decode("utf-8", "replace") if message else ""
+    if target is not None:
+        target._log(status, text)
+    else:
+        log.warning("[%s] %s", instance, text)
+
+
+def _callbacks():
+    global _CALLBACKS
+    if _CALLBACKS is None:
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(_route)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:   # fmpy's C proxy formats the printf-style message before it reaches Python
+            from fmpy.logging import addLoggerProxy
+            addLoggerProxy(ctypes.byref(callbacks))
+        except Exception:
+            pass
+        _CALLBACKS = callbacks
+    return _CALLBACKS
+
+
 class Batch:
     """A fixed list of variables of one type, read or written in one call."""
 
@@ -69,6 +100,11 @@ class Batch:
 
 class FMUInstance:
     def __init__(self, path, instance_name: str):
+        # the name routes the FMU's messages: keep it unique among the open instances
+        base, k = instance_name, 1
+        while instance_name in _LIVE:
+            k += 1
+            instance_name = f"{base}#{k}"
         self.name = instance_name
         self.path = str(path)
         try:
@@ -102,24 +138,14 @@ class FMUInstance:
 
     # -- messages ---------------------------------------------------------------
     def _make_callbacks(self):
-        def logger(component, instance, status, category, message):
-            text = message.decode("utf-8", "replace") if message else ""
-            self.messages.append((status, text))
-            # errors end in a failed call, whose FMUCallError carries them: shown with -v only
-            level = logging.WARNING if status in (1, 2) else logging.INFO if status >= 3 else logging.DEBUG
-            log.log(level, "%s [%s] %s", self.name, STATUS[status] if 0 <= status < 6 else status, text)
+        _LIVE[self.name] = self
+        return _callbacks()
 
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:   # fmpy's C proxy formats the printf-style message before it reaches Python
-            from fmpy.logging import addLoggerProxy
-            addLoggerProxy(ctypes.byref(callbacks))
-        except Exception:
-            pass
-        self._logger_ref = logger
-        return callbacks
+    def _log(self, status: int, text: str):
+        self.messages.append((status, text))
+        # errors end in a failed call, whose FMUCallError carries them: shown with -v only
+        level = logging.WARNING if status in (1, 2) else logging.INFO if status >= 3 else logging.DEBUG
+        log.log(level, "%s [%s] %s", self.name, STATUS[status] if 0 <= status < 6 else status, text)
 
     def call(self, what: str, function, *args, **kwargs):
         """Call an FMI function; a failure raises FMUCallError with the FMU's messages."""
@@ -166,8 +192,8 @@ class FMUInstance:
         if info.type not in ("Real", "Integer"):
             raise UserError(f"{self.name}.{name} is of type {info.type}; only Real and Integer can be set")
         if info.type == "Integer":
-            if isinstance(value, bool) or not float(value).is_integer():
-                raise UserError(f"{self.name}.{name} = {value!r} is not allowed: it is an Integer")
+            if isinstance(value, bool) or not float(value).is_integer() or not -2 ** 31 <= value < 2 ** 31:
+                raise UserError(f"{self.name}.{name} = {value!r} is not allowed: it is a (32-bit) Integer")
             value = int(value)
         self.batch([name], info.type).write([value])
 
@@ -199,6 +225,8 @@ class FMUInstance:
             except Exception as error:
                 log.debug("%s: freeInstance failed: %s", self.name, error)
             self.slave = None
+        if _LIVE.get(self.name) is self:
+            del _LIVE[self.name]
         shutil.rmtree(self._unzipped, ignore_errors=True)
 
     def __enter__(self):

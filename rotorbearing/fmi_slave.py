@@ -115,11 +115,14 @@ class GuardedSlave(Fmi2Slave):
             if isinstance(value, bool) or not isinstance(value, int):
                 self._refuse(f"{var.name} = {value!r} is not allowed: must be an integer")
             return int(value)
-        if type(value) is float and value - value == 0.0:    # finite (inf - inf and NaN are NaN)
-            return value
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            self._refuse(f"{var.name} = {value!r} is not allowed: must be a finite number [{var.unit}]")
-        return float(value)
+        if not (type(value) is float and value - value == 0.0):    # the fast path: a finite float
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                self._refuse(f"{var.name} = {value!r} is not allowed: must be a finite number [{var.unit}]")
+            value = float(value)
+        if var.bounds is not None and not var.bounds[0] <= value <= var.bounds[1]:
+            self._refuse(f"{var.name} = {value!r} is not allowed: must be in [{var.bounds[0]:g}, "
+                         f"{var.bounds[1]:g}] [{var.unit}]")
+        return value
 
     def _set_outputs(self, **values):
         self._values.update(values)
@@ -136,9 +139,11 @@ class GuardedSlave(Fmi2Slave):
         names = []
         for vr in vrs:
             var = self.vars.get(vr)
-            if var is None or not isinstance(var, kind):
-                self._refuse(f"value reference {vr} is not a variable of type {kind.__name__} of "
-                             f"{self.modelName}")
+            if var is None:
+                self._refuse(f"value reference {vr} is not a variable of {self.modelName}")
+            if not isinstance(var, kind):
+                self._refuse(f"value reference {vr} ({var.name}, a {type(var).__name__}) is not a variable of "
+                             f"type {kind.__name__ if kind is not type(None) else 'Boolean or String'}")
             names.append(var.name)
         return names
 

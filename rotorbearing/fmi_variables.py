@@ -25,6 +25,8 @@ class Variable:
     initial_dependencies: tuple[str, ...] = ()
     #: the inputs an output depends on directly (feedthrough); none for most
     output_dependencies: tuple[str, ...] = ()
+    #: (min, max) an input accepts; parameters are checked by their dataclass
+    bounds: tuple[float, float] | None = None
 
 
 #: SI base-unit exponents of every unit the FMUs use (kg, m, s, rad).
@@ -53,6 +55,12 @@ UNITS = {
 
 def by_name(table) -> dict[str, Variable]:
     return {v.name: v for v in table}
+
+
+FORCE_BOUNDS = (-1e6, 1e6)        # N
+ANGLE_BOUNDS = (-1e12, 1e12)      # rad: an unwrapped angle grows without bound, but stays finite
+SPEED_BOUNDS = (-1e5, 1e5)        # rad/s (about 955,000 rpm)
+ACCELERATION_BOUNDS = (-1e7, 1e7)  # rad/s2
 
 
 def parameters_of(dataclass_type, exclude=()) -> tuple[Variable, ...]:

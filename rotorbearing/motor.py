@@ -57,6 +57,14 @@ class MotorParameters:
                                                       self.__dataclass_fields__[name].metadata["unit"]))
         if self.use_speed_command not in (0, 1) or isinstance(self.use_speed_command, bool):
             raise ParameterError(f"use_speed_command = {self.use_speed_command!r} is not allowed: must be 0 or 1")
+        # the speed loop's fastest pole, Kp/J, must be resolved by the fixed RK4 step
+        # (RK4 is stable on the negative real axis up to 2.78)
+        fast = self.speed_gain / self.inertia * self.solver_step
+        if fast > 2.0:
+            raise ParameterError(
+                f"speed_gain = {self.speed_gain!r} is not allowed with inertia = {self.inertia!r} and solver_step = "
+                f"{self.solver_step!r}: speed_gain/inertia*solver_step = {fast:.3g} must stay below 2 "
+                f"(the speed loop would be unstable in RK4)")
 
     def as_array(self) -> np.ndarray:
         """The kernel's packed parameters (SI: speeds in rad/s)."""
@@ -68,8 +76,8 @@ class MotorParameters:
 
 MOTOR_RANGES = {
     "inertia": (0.0, False, 10.0, True),
-    "load_torque_constant": (-1e3, True, 1e3, True),
-    "load_torque_coefficient": (-1.0, True, 1.0, True),
+    "load_torque_constant": (0.0, True, 1e3, True),      # the compressor absorbs power
+    "load_torque_coefficient": (0.0, True, 1.0, True),
     "torque_limit": (0.0, False, 1e4, True),
     "speed_gain": (0.0, True, 1e3, True),
     "speed_integral_gain": (0.0, True, 1e5, True),
@@ -167,8 +175,11 @@ class MotorLoadModel:
         motor_advance(self.state, t0, split[0], self.params.solver_step, split[1], self._mp,
                       self._use_command, command)
         omega, phi, integral = self.state.tolist()
-        if not (math.isfinite(omega) and math.isfinite(phi) and math.isfinite(integral)):
-            raise ArithmeticError("the drive state became non-finite")
+        if not (math.isfinite(omega) and math.isfinite(phi) and math.isfinite(integral)) or abs(omega) > 1e6:
+            raise ArithmeticError(
+                f"the drive diverged (speed {omega!r} rad/s): the speed loop or the load is too stiff for "
+                f"solver_step = {self.params.solver_step!r} s (see speed_gain, speed_integral_gain, inertia, "
+                f"load_torque_coefficient)")
 
     def outputs(self, t: float, command: float = 0.0):
         """(omega, rotor angle, alpha, motor torque, load torque) at time t."""

@@ -77,7 +77,7 @@ def test_stop_time_off_the_grid_ends_with_a_short_step(ssp):
     (["--set", "RotorBearing.damping=abc"], "the value is not a number"),
     (["--set", "RotorBearing.damping"], "expected Component.variable=VALUE"),
     (["--set", "RotorBearing.x=1"], "RotorBearing.x is an output"),
-    (["--set", "RotorBearing.n_balls=9.5"], "is not allowed: it is an Integer"),
+    (["--set", "RotorBearing.n_balls=9.5"], "is not allowed: it is a (32-bit) Integer"),
     (["--set", "RotorBearing.damping=nan"], "must be a finite number"),
     (["--step", "0"], "step = 0.0 is not allowed"),
     (["--stop-time", "-1"], "stop_time = -1.0 is not allowed"),
