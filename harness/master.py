@@ -35,6 +35,29 @@ from .ssp import System
 ALGORITHMS = ("jacobi", "gauss-seidel")
 
 
+class _DeferredInterrupt:
+    """Ctrl-C during a run is taken between steps, not inside an FMU call:
+    Python would raise it in the FMU's own Python code, and pythonfmu would
+    turn it into an FMU failure.  The loop checks ``pending`` each step."""
+
+    def __enter__(self):
+        import signal
+        import threading
+        self.pending = False
+        self._previous = None
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGINT, self._note)
+        return self
+
+    def _note(self, signum, frame):
+        self.pending = True
+
+    def __exit__(self, *exc):
+        import signal
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 def dependency_order(system: System) -> list[str]:
     """Components sorted so that every connection runs from earlier to later
     (Kahn's algorithm; declaration order breaks ties and cycles)."""
@@ -230,7 +253,29 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
         inst.call_time = 0.0
     loop_start = time.perf_counter()
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
+    with _DeferredInterrupt() as interrupt:
+        _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar,
+              interrupt)
+    bar.close()
+    if timing is not None:
+        timing["loop"] = time.perf_counter() - loop_start
+        timing.update({name: inst.call_time for name, inst in instances.items()})
+
+    dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if instances[c].info(v).type == "Real" else "i8")
+                                for c, v in recorded]
+    result = np.empty(n_rows, dtype=dtype)
+    result["time"] = t0 + np.arange(n_rows) * step
+    if last:
+        result["time"][-1] = stop_time
+    for j, (c, v) in enumerate(recorded):
+        result[f"{c}.{v}"] = table[:, j]
+    return result
+
+
+def _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt):
     for n in range(n_rows - 1):
+        if interrupt.pending:
+            raise KeyboardInterrupt
         t = t0 + n * step
         h = step if n < n_full else last
         if algorithm == "gauss-seidel":
@@ -253,17 +298,3 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
                     _read_outputs(plan, values)
         np.take(values, columns, out=table[n + 1])
         bar.update(n + 1, t + h)
-    bar.close()
-    if timing is not None:
-        timing["loop"] = time.perf_counter() - loop_start
-        timing.update({name: inst.call_time for name, inst in instances.items()})
-
-    dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if instances[c].info(v).type == "Real" else "i8")
-                                for c, v in recorded]
-    result = np.empty(n_rows, dtype=dtype)
-    result["time"] = t0 + np.arange(n_rows) * step
-    if last:
-        result["time"][-1] = stop_time
-    for j, (c, v) in enumerate(recorded):
-        result[f"{c}.{v}"] = table[:, j]
-    return result

@@ -1,0 +1,177 @@
+"""State and lifecycle as the FMI standard promises them, and memory."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from test_rotor_bearing_fmu import open_slave, start
+
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+DRIVE = {"RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7, "alpha": 50.0},
+         "MotorLoad": {}, "Unbalance": {"alpha": 20.0, "rotor_angle": 1.0}}
+SETUP = {"RotorBearing": {}, "MotorLoad": {"ramp_time": 0.01, "speed_start_rpm": 3000.0, "speed_end_rpm": 4000.0},
+         "Unbalance": {"unbalance": 1e-6}}
+
+
+def reals(fmu, vr, names):
+    return np.array(fmu.getReal([vr[n] for n in names]))
+
+
+def outputs_of(path):
+    import fmpy
+    return [v.name for v in fmpy.read_model_description(path).modelVariables
+            if v.causality == "output" and v.type == "Real"]
+
+
+def begin(fmu, vr, name):
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for k, v in SETUP[name].items():
+        fmu.setReal([vr[k]], [v])
+    fmu.exitInitializationMode()
+    for k, v in DRIVE[name].items():
+        fmu.setReal([vr[k]], [v])
+
+
+def run(fmu, vr, names, t0, n, h=1e-4, drive=None):
+    rows = []
+    for k in range(n):
+        if drive:
+            fmu.setReal([vr[drive]], [100.0 + 10.0 * (t0 + k * h)])    # a varying input
+        fmu.doStep(t0 + k * h, h)
+        rows.append(reals(fmu, vr, names))
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_state_save_restore_serialize_bit_for_bit(fmu_dir, name):
+    path = str(fmu_dir / f"{name}.fmu")
+    fmu, vr, _ = open_slave(path)
+    names = outputs_of(path)
+    drive = {"RotorBearing": "omega", "MotorLoad": None, "Unbalance": "omega"}[name]
+    try:
+        begin(fmu, vr, name)
+        run(fmu, vr, names, 0.0, 40, drive=drive)
+        state = fmu.getFMUstate()
+        blob = fmu.serializeFMUstate(state)
+        reference = run(fmu, vr, names, 40e-4, 60, drive=drive)
+        for restored in (state, fmu.deSerializeFMUstate(blob)):
+            fmu.setFMUstate(restored)
+            assert np.array_equal(run(fmu, vr, names, 40e-4, 60, drive=drive), reference)
+        fmu.freeFMUstate(state)
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_reset_mid_run_equals_a_fresh_instance(fmu_dir, name):
+    path = str(fmu_dir / f"{name}.fmu")
+    names = outputs_of(path)
+    fresh, vr, _ = open_slave(path, "fresh")
+    used, _, _ = open_slave(path, "used")
+    try:
+        begin(fresh, vr, name)
+        expected = run(fresh, vr, names, 0.0, 50)
+        begin(used, vr, name)
+        run(used, vr, names, 0.0, 30)
+        used.reset()
+        begin(used, vr, name)
+        assert np.array_equal(run(used, vr, names, 0.0, 50), expected)
+    finally:
+        for f in (fresh, used):
+            f.terminate()
+            f.freeInstance()
+
+
+def test_instances_of_one_fmu_stay_independent(fmu_dir):
+    path = str(fmu_dir / "RotorBearing.fmu")
+    names = ["x", "y"]
+    solo = {}
+    for n_balls in (9, 11):
+        fmu, vr, _ = open_slave(path, f"solo{n_balls}")
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.setInteger([vr["n_balls"]], [n_balls])
+        fmu.exitInitializationMode()
+        solo[n_balls] = run(fmu, vr, names, 0.0, 80)
+        fmu.terminate()
+        fmu.freeInstance()
+    a, vr, _ = open_slave(path, "a")
+    b, _, _ = open_slave(path, "b")
+    try:
+        for fmu, n_balls in ((a, 9), (b, 11)):
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.setInteger([vr["n_balls"]], [n_balls])
+            fmu.exitInitializationMode()
+        rows = {9: [], 11: []}
+        for k in range(80):                       # interleaved, one step each in turn
+            for fmu, n_balls in ((a, 9), (b, 11)):
+                fmu.doStep(k * 1e-4, 1e-4)
+                rows[n_balls].append(reals(fmu, vr, names))
+        for n_balls in (9, 11):
+            assert np.array_equal(np.array(rows[n_balls]), solo[n_balls])
+    finally:
+        for f in (a, b):
+            f.terminate()
+            f.freeInstance()
+
+
+def test_hostile_state_bytes_are_refused(fmu_dir):
+    import pickle
+    fmu, vr, messages = open_slave(str(fmu_dir / "RotorBearing.fmu"))
+    try:
+        start(fmu)
+        fmu.doStep(0.0, 1e-4)
+        good = fmu.serializeFMUstate(fmu.getFMUstate())
+        x = fmu.getReal([vr["x"]])
+        evil = [b"not json at all", pickle.dumps({"x": 1}), b'{"format": "rotorbearing-fmu-state", "version": 1, '
+                b'"model": "RotorBearing", "state": {"values": {}}}', good.replace(b'"version": 1', b'"version": 9')]
+        import fmpy.fmi1
+        for blob in evil:
+            state = fmu.deSerializeFMUstate(blob)
+            with pytest.raises(fmpy.fmi1.FMICallException):
+                fmu.setFMUstate(state)
+            assert fmu.getReal([vr["x"]]) == x            # nothing changed
+        assert any("setFMUstate refused" in m for m in messages)
+        fmu.doStep(1e-4, 1e-4)                               # and the instance goes on
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
+def test_no_memory_growth_over_200_cycles_and_10_million_steps(fmu_dir):
+    script = f"""
+import resource, fmpy
+from fmpy.fmi2 import FMU2Slave
+def rss():
+    with open('/proc/self/status') as f:
+        return next(int(l.split()[1]) for l in f if l.startswith('VmRSS')) / 1024.0
+path = {str(fmu_dir / 'RotorBearing.fmu')!r}
+md = fmpy.read_model_description(path); d = fmpy.extract(path)
+vr = {{v.name: v.valueReference for v in md.modelVariables}}
+def cycle(steps=5, h=1e-4):
+    f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier='RotorBearing', instanceName='m')
+    f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+    for k in range(steps):
+        f.doStep(k * h, h)
+    f.getReal([vr['x']]); f.terminate(); f.freeInstance()
+for _ in range(20):
+    cycle()
+before = rss()
+for _ in range(200):
+    cycle()
+after_cycles = rss()
+cycle(steps=100_000, h=1e-3)          # 100 RK4 substeps each: 10 million steps
+after_steps = rss()
+print(before, after_cycles, after_steps)
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr[-2000:]
+    before, after_cycles, after_steps = map(float, run.stdout.split())
+    print(f"RSS {before:.1f} MB after warm-up, {after_cycles:.1f} MB after 200 cycles, "
+          f"{after_steps:.1f} MB after 10 million steps")
+    assert after_cycles - before < 10.0
+    assert after_steps - after_cycles < 5.0

@@ -1,0 +1,118 @@
+"""Nothing from outside is unpickled or evaluated; hostile files get clear
+errors; interrupted runs leave every finished result readable."""
+import os
+import signal
+import subprocess
+import sys
+import time
+import zipfile
+
+import numpy as np
+import pytest
+
+import harness
+from harness.errors import UserError
+from harness.results import read_result
+
+
+def test_result_files_are_never_unpickled(tmp_path):
+    evil = tmp_path / "evil.npz"
+    np.savez(evil, result=np.array([{"payload": "os.system"}], dtype=object))
+    with pytest.raises(UserError, match="not a result file of this harness"):
+        read_result(evil)
+
+
+def test_a_malformed_fmu_inside_an_ssp_is_a_clear_error(fmu_dir, tmp_path):
+    bad = tmp_path / "bad.ssp"
+    with zipfile.ZipFile(fmu_dir / "EVCompressor.ssp") as src, zipfile.ZipFile(bad, "w") as dst:
+        for item in src.infolist():
+            data = b"this is no FMU" if item.filename == "resources/Unbalance.fmu" else src.read(item.filename)
+            dst.writestr(item, data)
+    with pytest.raises(UserError, match="Unbalance: .* is not a readable FMU"):
+        harness.simulate(bad, stop_time=0.001)
+
+
+def test_path_traversal_inside_an_fmu_writes_nothing_outside(fmu_dir, tmp_path):
+    # Python's zipfile drops '..' and absolute parts when extracting
+    hostile = tmp_path / "hostile" / "RotorBearing.fmu"
+    hostile.parent.mkdir()
+    with zipfile.ZipFile(fmu_dir / "RotorBearing.fmu") as src, zipfile.ZipFile(hostile, "w") as dst:
+        for item in src.infolist():
+            dst.writestr(item, src.read(item.filename))
+        dst.writestr("../../escaped.txt", "out")
+    from harness.fmu_instance import FMUInstance
+    with FMUInstance(hostile, "RotorBearing") as fmu:
+        assert "x" in fmu.variables
+    assert not (tmp_path / "escaped.txt").exists() and not (hostile.parent.parent.parent / "escaped.txt").exists()
+
+
+def test_component_of_another_type_is_refused(tmp_path):
+    ns = 'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"'
+    ssd = (f'<ssd:SystemStructureDescription {ns} version="1.0" name="s"><ssd:System name="s"><ssd:Elements>'
+           f'<ssd:Component name="A" type="application/x-ssp-package" source="a.ssp"/></ssd:Elements></ssd:System>'
+           f'</ssd:SystemStructureDescription>')
+    path = tmp_path / "s.ssp"
+    with zipfile.ZipFile(path, "w") as z:
+        z.writestr("SystemStructure.ssd", ssd)
+    with pytest.raises(UserError, match="only FMUs are supported"):
+        harness.simulate(path, stop_time=0.001)
+
+
+def _interrupt_after(args, seconds, cwd=None):
+    process = subprocess.Popen([sys.executable, "-m", "harness", *map(str, args)], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, cwd=cwd)
+    time.sleep(seconds)
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=120)
+    return process.returncode, out, err
+
+
+def test_interrupted_simulation_leaves_no_half_written_result(fmu_dir, tmp_path):
+    out = tmp_path / "out"
+    code, _, err = _interrupt_after(["simulate", fmu_dir / "EVCompressor.ssp", "--stop-time", "60", "--out", out], 4.0)
+    assert code == 130 and "interrupted" in err and "Traceback" not in err
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_interrupted_sweep_keeps_finished_points_and_resumes(tmp_path):
+    out = tmp_path / "sweep"
+    args = ["sweep", "--vary", "speed_rpm=2000:12000:400", "--set", "n_balls=10", "--transient", "0.3", "--window",
+            "0.5", "--revolutions", "30", "--workers", "2", "--quiet", "--out", out]
+    code, _, err = _interrupt_after(args, 8.0)
+    assert code == 130, err[-2000:]
+    lines = (out / "sweep.csv").read_text().splitlines()
+    finished = len(lines) - 1
+    assert 0 < finished < 400, finished
+    assert all(len(line.split(",")) == len(lines[0].split(",")) for line in lines)
+    rerun = subprocess.run([sys.executable, "-m", "harness", *map(str, args)], capture_output=True, text=True,
+                           timeout=600)
+    assert rerun.returncode == 0, rerun.stderr[-2000:]
+    assert f"{400 - finished} computed, {finished} already in" in rerun.stdout
+    assert len((out / "sweep.csv").read_text().splitlines()) == 401
+
+
+def test_a_killed_worker_loses_no_finished_point(tmp_path):
+    import psutil
+    out = tmp_path / "sweep"
+    args = [sys.executable, "-m", "harness", "sweep", "--vary", "speed_rpm=2000:12000:40", "--set", "n_balls=9",
+            "--transient", "0.3", "--window", "0.5", "--revolutions", "30", "--workers", "2", "--quiet",
+            "--out", str(out)]
+    process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    killed = False
+    while time.time() < deadline and not killed:
+        time.sleep(0.5)
+        csv = out / "sweep.csv"
+        if csv.exists() and len(csv.read_text().splitlines()) > 5:
+            workers = [p for p in psutil.Process(process.pid).children(recursive=True)
+                       if "spawn" in " ".join(p.cmdline()) or "multiprocessing" in " ".join(p.cmdline())]
+            if workers:
+                workers[-1].kill()
+                killed = True
+    stdout, stderr = process.communicate(timeout=300)
+    assert killed, "no worker process was found to kill"
+    lines = (out / "sweep.csv").read_text().splitlines()
+    assert all(len(line.split(",")) == len(lines[0].split(",")) for line in lines)
+    # dask reruns the killed worker's point elsewhere, or it is recorded as failed: nothing is lost
+    failed = len((out / "sweep_errors.csv").read_text().splitlines()) - 1 if (out / "sweep_errors.csv").exists() else 0
+    assert len(lines) - 1 + failed == 40, (stdout, stderr[-2000:])
