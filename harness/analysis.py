@@ -174,13 +174,20 @@ def poincare_section(time, x, y, vx, vy, angle, period: float = 2 * math.pi, ang
 
 
 # -- classification (Table 2) ---------------------------------------------------------
+#: a largest Lyapunov exponent above this [1/s] is chaos (regular motion of the
+#: damped rotor sits near -c/2m = -83 /s; numerical noise is well below 1 /s)
+LYAPUNOV_CHAOS = 1.0
+
+
 @dataclass
 class MotionClass:
     motion_class: str            # synchronous, nT-periodic, quasi-periodic, chaotic
     n_points: int
     n_distinct: int              # distinct points at the tolerance (capped at max_period + 1)
     tolerance: float             # absolute, in the signal's unit
-    k_01: float | None = None    # Gottwald-Melbourne 0-1 test (None when periodic)
+    k_01: float | None = None    # Gottwald-Melbourne 0-1 test (None when periodic or too few points)
+    lyapunov: float | None = None  # largest Lyapunov exponent [1/s], when given
+    decided_by: str = "section"  # section (distinct points), lyapunov, or 0-1 test
     extra: dict = field(default_factory=dict)
 
     def as_dict(self):
@@ -213,10 +220,13 @@ def zero_one_test(phi, n_c: int = 100, seed: int = 1) -> float:
     return float(np.median(values))
 
 
-def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_period: int = 16) -> MotionClass:
+def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_period: int = 16,
+             lyapunov: float | None = None) -> MotionClass:
     """Classify section points (rows (x, y), in sequence) as the paper's Table 2:
     one point: synchronous; n points visited in turn: nT-periodic; otherwise
-    the 0-1 test tells quasi-periodic (K < 0.5) from chaotic."""
+    quasi-periodic or chaotic, told apart by the largest Lyapunov exponent
+    when it is given (chaos above LYAPUNOV_CHAOS), else by the 0-1 test
+    (chaos for K > 0.5; it needs 100 points, and a few hundred to be sure)."""
     points = np.atleast_2d(np.asarray(points, float))
     if len(points) < 2:
         raise UserError(f"{len(points)} section points: too few to classify")
@@ -236,12 +246,15 @@ def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_p
     n_distinct = len(centres) if labels is not None else max_period + 1
     if labels is not None:
         if n_distinct == 1:
-            return MotionClass("synchronous", len(points), 1, tol)
+            return MotionClass("synchronous", len(points), 1, tol, lyapunov=lyapunov)
         period = n_distinct
         seq = np.array(labels)
         if len(seq) > 2 * period and np.all(seq[period:] == seq[:-period]):
-            return MotionClass(f"{period}T-periodic", len(points), n_distinct, tol)
+            return MotionClass(f"{period}T-periodic", len(points), n_distinct, tol, lyapunov=lyapunov)
     k = zero_one_test(points[:, 0]) if len(points) >= 100 else None
+    if lyapunov is not None:
+        return MotionClass("chaotic" if lyapunov > LYAPUNOV_CHAOS else "quasi-periodic", len(points), n_distinct,
+                           tol, k, lyapunov, "lyapunov")
     if k is None:
         return MotionClass("undetermined (too few points for the 0-1 test)", len(points), n_distinct, tol)
-    return MotionClass("chaotic" if k > 0.5 else "quasi-periodic", len(points), n_distinct, tol, k)
+    return MotionClass("chaotic" if k > 0.5 else "quasi-periodic", len(points), n_distinct, tol, k, None, "0-1 test")

@@ -78,12 +78,15 @@ class CaseAnalysis:
 
 def _indicators(m: an.MotionClass) -> dict:
     return {"section_points": m.n_points, "distinct_points": m.n_distinct,
-            "tolerance_um": m.tolerance * 1e6, "k_01": None if m.k_01 is None else round(m.k_01, 4)}
+            "tolerance_um": m.tolerance * 1e6, "k_01": None if m.k_01 is None else round(m.k_01, 4),
+            "lyapunov_per_s": None if m.lyapunov is None else round(m.lyapunov, 3), "decided_by": m.decided_by}
 
 
 def analyse_case(result: np.ndarray, n_balls: int, transient: float, prefix: str = "RotorBearing.",
-                 speed_column: str = "MotorLoad.omega", unbalance: float = 0.0) -> CaseAnalysis:
-    """Everything the report and the figure need, from one coupled result."""
+                 speed_column: str = "MotorLoad.omega", unbalance: float = 0.0,
+                 lyapunov: float | None = None) -> CaseAnalysis:
+    """Everything the report and the figure need, from one coupled result
+    (``lyapunov``, when known, decides between quasi-periodic and chaotic)."""
     col = lambda name: result[prefix + name]
     t = result["time"]
     omega = result[speed_column]
@@ -99,7 +102,18 @@ def analyse_case(result: np.ndarray, n_balls: int, transient: float, prefix: str
     return CaseAnalysis(
         n_balls, f_rot * 60.0, unbalance, transient, t, x, y, vx, vy, f_rot, f_vc, spec_x, spec_y,
         an.find_peaks(spec_x, f_rot, f_vc), an.find_peaks(spec_y, f_rot, f_vc), rev, vc,
-        an.classify(np.c_[rev.x, rev.y], size), an.classify(np.c_[vc.x, vc.y], size))
+        an.classify(np.c_[rev.x, rev.y], size, lyapunov=lyapunov),
+        an.classify(np.c_[vc.x, vc.y], size, lyapunov=lyapunov))
+
+
+def case_lyapunov(n_balls: int, unbalance: float, transient: float) -> float:
+    """The case's largest Lyapunov exponent [1/s]: at constant speed the coupled
+    system is the RotorBearing with the same unbalance inside (shown by the
+    coupling tests), so the core computes it."""
+    import rotorbearing as rb
+    from rotorbearing.lyapunov import rotor_lyapunov
+    params = rb.RotorBearingParameters(n_balls=n_balls, unbalance=unbalance, omega=SPEED_RPM * rb.RPM)
+    return rotor_lyapunov(params, transient=transient, measure=2.0)
 
 
 def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, progress: bool):
@@ -129,7 +143,7 @@ def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, t
         if progress:
             print(f"case {n} balls: co-simulating {stop_time:g} s ...", file=sys.stderr, flush=True)
         result = run_case(n, unbalance, stop_time, step, progress)
-        case = analyse_case(result, n, transient, unbalance=unbalance)
+        case = analyse_case(result, n, transient, unbalance=unbalance, lyapunov=case_lyapunov(n, unbalance, transient))
         cases[n] = case
         report[str(n)] = case.report()
     wall = clock.perf_counter() - started
@@ -192,6 +206,8 @@ def markdown_report(doc: dict) -> str:
     row("motion (once per ball passage)", ["–"] * 3, [c[n]["motion_class_ball_passage"] for n in CASES])
     k = lambda n: c[n]["indicators"]["revolution"]["k_01"]
     row("0–1 test K (revolution section)", ["–"] * 3, [("–" if k(n) is None else f"{k(n):.3f}") for n in CASES])
+    lam = lambda n: c[n]["indicators"]["revolution"]["lyapunov_per_s"]
+    row("largest Lyapunov exponent [1/s]", ["–"] * 3, [("–" if lam(n) is None else f"{lam(n):.2f}") for n in CASES])
 
     unbalanced = meta["unbalance_kg_m"] > 0
     ratios = ", ".join(f"{c[n]['f_vc_hz'] / c[n]['f_rot_hz']:.2f}" for n in CASES)
@@ -233,8 +249,8 @@ def markdown_report(doc: dict) -> str:
         "combination tones m f_vc ± k f_rot; see the labels.",
         "- **Motion**: sampled once per revolution, a response that is periodic at the ball-passage "
         "period draws a closed curve, because f_vc/f_rot = N·R_in/(R_in+R_out) is not a whole "
-        f"number ({ratios}): the revolution section then reads *quasi-periodic* (0–1 test K "
-        "near 0), while the ball-passage section, the natural one for a balanced rotor, shows a "
+        f"number ({ratios}): the revolution section then reads *quasi-periodic* (a negative "
+        "Lyapunov exponent, the damping's -c/2m, and a 0–1 test K near 0), while the ball-passage section, the natural one for a balanced rotor, shows a "
         "single point. For 10 balls the paper calls a closed curve \"periodic\", which its own "
         "Table 2 calls quasi-periodic. "
         + ("The paper's chaos for 9 balls is not reproduced by the balanced rotor; the paper's "

@@ -177,15 +177,15 @@ def point_metrics(result, params, settings: SweepSettings) -> dict:
     section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"], result["rotor_angle"],
                                   2 * math.pi, rate, settings.transient)
     size = max(np.ptp(x), np.ptp(y))
-    motion = (an.classify(np.c_[section.x, section.y], size).motion_class if len(section.x) >= 2
-              else "undetermined (too few revolutions)")
-    metrics = {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
-               "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
-               "motion_class": motion, "lyapunov": float("nan")}
+    lyapunov = None
     if settings.lyapunov:
         from rotorbearing.lyapunov import rotor_lyapunov
-        metrics["lyapunov"] = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
-    return metrics
+        lyapunov = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
+    motion = (an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
+              if len(section.x) >= 2 else "undetermined (too few revolutions)")
+    return {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
+            "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
+            "motion_class": motion, "lyapunov": float("nan") if lyapunov is None else lyapunov}
 
 
 def evaluate_point(point: dict, settings: SweepSettings):
@@ -327,6 +327,7 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
     todo = store.missing(points)
     counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
     if not todo:
+        _figure(store, [n for n, _ in varies])
         return counts
     from dask.distributed import as_completed
     bar = Progress(len(todo), enabled=progress, label="sweep")
@@ -351,4 +352,19 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
             if pending:                  # interrupted: what finished is already stored
                 client.cancel(pending)
             bar.close()
+    _figure(store, [n for n, _ in varies])
     return counts
+
+
+def _figure(store: SweepStore, varied):
+    """DIR/sweep.png from every point in the store."""
+    if not store.path.is_file():
+        return
+    with open(store.path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if None not in r.values()]
+    if len(rows) < 2:
+        return
+    from .figures import close, save_figure, sweep_figure
+    fig = sweep_figure(rows, varied)
+    save_figure(fig, store.out / "sweep.png")
+    close(fig)

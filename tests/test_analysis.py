@@ -94,3 +94,14 @@ def test_classifier_on_chaotic_maps_and_flows():
 def test_zero_one_test_needs_enough_samples():
     with pytest.raises(an.UserError, match="at least 100 samples"):
         an.zero_one_test(np.arange(50.0))
+
+
+def test_lyapunov_decides_between_quasi_periodic_and_chaotic_when_given():
+    # a chaotic-looking cloud with a negative exponent is not chaos, and the reverse
+    rng = np.random.default_rng(3)
+    cloud = rng.normal(size=(300, 2))
+    assert an.classify(cloud, 1.0, lyapunov=-83.0).motion_class == "quasi-periodic"
+    assert an.classify(cloud, 1.0, lyapunov=+12.0).motion_class == "chaotic"
+    c = an.classify(cloud, 1.0, lyapunov=-83.0)
+    assert c.decided_by == "lyapunov" and c.k_01 is not None
+    assert an.classify(np.zeros((50, 2)), 1.0, lyapunov=-83.0).motion_class == "synchronous"
