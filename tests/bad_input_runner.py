@@ -1,16 +1,15 @@
 """Run in a process of its own by test_bad_input (so that a crash would show
 as one): every parameter and input of one FMU against bad values, through
 fmpy's FMU2Slave.  Prints one JSON line per case."""
-import ctypes
 import json
 import math
 import sys
 
 import fmpy
-from fmpy.fmi1 import FMICallException, calloc, free
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+
+from fmi_helpers import capturing_callbacks
 
 VALUES = [math.nan, math.inf, -math.inf, 0.0, -1.0, 1e300]
 
@@ -22,15 +21,7 @@ def main():
     variables = {v.name: v for v in md.modelVariables}
     outputs = [v for v in md.modelVariables if v.causality == "output"]
     messages = []
-
-    def logger(env, instance, status, category, message):
-        messages.append(message.decode())
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(ctypes.byref(callbacks))
+    callbacks = capturing_callbacks(messages)
 
     def case(label, name, value, action):
         messages.clear()

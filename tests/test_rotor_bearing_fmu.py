@@ -13,6 +13,7 @@ from fmpy.fmi2 import FMU2Slave
 from numpy.testing import assert_allclose
 
 import rotorbearing as rb
+from fmi_helpers import capturing_callbacks
 
 PARAMETERS = ["rotor_mass", "damping", "radial_load", "contact_stiffness", "n_balls", "inner_race_radius",
               "outer_race_radius", "ball_diameter", "radial_clearance", "unbalance", "solver_step",
@@ -82,25 +83,6 @@ def test_fmu_run_of_the_issue_oscillates_at_f_vc_about_2_78_um(rotor_bearing_fmu
     f = np.fft.rfftfreq(x.size, 1e-4)
     assert abs(f[np.argmax(spectrum)] - 324.8) <= 2.0     # 2 Hz bins over 0.5 s
     assert_allclose(r["f_vc"][-1], 324.8004, rtol=1e-6)
-
-
-def capturing_callbacks(messages):
-    from ctypes import byref
-    from fmpy.fmi1 import calloc, free
-    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-    from fmpy.logging import addLoggerProxy
-
-    def logger(component, instance, status, category, message):
-        messages.append(message.decode())
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(callbacks))     # formats the printf-style message like a C host
-    callbacks._keep = logger
-    return callbacks
 
 
 def open_slave(path, name="rb", logging=True):

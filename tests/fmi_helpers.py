@@ -1,0 +1,23 @@
+"""Shared by the FMU tests and their helper scripts."""
+
+
+def capturing_callbacks(messages):
+    """FMI callbacks whose logger appends each formatted message to ``messages``.
+    fmpy's printf proxy keeps one logger per process: the latest registered
+    receives every instance's messages (the harness routes them by name)."""
+    from ctypes import byref
+    from fmpy.fmi1 import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+
+    def logger(component, instance, status, category, message):
+        messages.append(message.decode())
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))     # formats the printf-style message like a C host
+    callbacks._keep = logger
+    return callbacks
