@@ -250,7 +250,7 @@ def markdown_report(doc: dict) -> str:
         "- **Motion**: sampled once per revolution, a response that is periodic at the ball-passage "
         "period draws a closed curve, because f_vc/f_rot = N·R_in/(R_in+R_out) is not a whole "
         f"number ({ratios}): the revolution section then reads *quasi-periodic* (a negative "
-        "Lyapunov exponent, the damping's -c/2m, and a 0–1 test K near 0), while the ball-passage section, the natural one for a balanced rotor, shows a "
+        "largest Lyapunov exponent, see the table, and a 0–1 test K near 0), while the ball-passage section, the natural one for a balanced rotor, shows a "
         "single point. For 10 balls the paper calls a closed curve \"periodic\", which its own "
         "Table 2 calls quasi-periodic. "
         + ("The paper's chaos for 9 balls is not reproduced by the balanced rotor; the paper's "
