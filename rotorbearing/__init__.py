@@ -9,7 +9,7 @@ from .model import DivergenceError, Inputs, RotorBearingModel, simulate, split_d
 from .parameters import RPM, ParameterError, RotorBearingParameters
 
 __all__ = [
-    "RPM", "DivergenceError", "Inputs", "ParameterError", "RotorBearingModel",
+    "motor", "unbalance", "RPM", "DivergenceError", "Inputs", "ParameterError", "RotorBearingModel",
     "RotorBearingParameters", "cage_ratio", "rotation_frequency", "simulate", "split_duration",
     "varying_compliance_frequency",
 ]

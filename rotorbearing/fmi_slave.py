@@ -31,7 +31,7 @@ import os
 import sys
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
-from pythonfmu.default_experiment import DefaultExperiment
+from pythonfmu.default_experiment import DefaultExperiment  # noqa: F401  (the slaves take it from here)
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from . import fmi_exit_guard

@@ -18,7 +18,6 @@ def main():
     path = sys.argv[1]
     md = fmpy.read_model_description(path)
     unzipped = fmpy.extract(path)
-    variables = {v.name: v for v in md.modelVariables}
     outputs = [v for v in md.modelVariables if v.causality == "output"]
     messages = []
     callbacks = capturing_callbacks(messages)

@@ -4,7 +4,6 @@ as JSON on stdout.  libcosim's times and steps are integer nanoseconds."""
 import json
 import sys
 
-import numpy as np
 from libcosimpy.CosimEnums import CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level

@@ -1,5 +1,4 @@
 """The post-processing on signals whose answer is known."""
-import json
 import math
 
 import numpy as np

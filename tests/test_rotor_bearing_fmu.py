@@ -4,7 +4,6 @@ import math
 import subprocess
 import sys
 import zipfile
-from xml.etree import ElementTree as ET
 
 import fmpy
 import numpy as np

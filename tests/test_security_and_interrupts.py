@@ -1,6 +1,5 @@
 """Nothing from outside is unpickled or evaluated; hostile files get clear
 errors; interrupted runs leave every finished result readable."""
-import os
 import signal
 import subprocess
 import sys

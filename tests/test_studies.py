@@ -1,6 +1,5 @@
 """Sweeps, continuation, run-up and the stiffness from geometry."""
 import csv
-import json
 import math
 import subprocess
 import sys
