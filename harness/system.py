@@ -62,10 +62,30 @@ def builtin_system(fmu_dir: Path) -> System:
                   {u: UNITS[u] for u in units})
 
 
+def _stale(path: Path) -> bool:
+    """Whether the FMUs in ``path`` carry another core than the sources here."""
+    import json
+    import zipfile
+    try:
+        sys.path.insert(0, str(ROOT))
+        import build_fmu
+        expected = build_fmu.core_module_name()
+    except Exception:
+        return False            # no sources beside the package (an installed copy): nothing to compare
+    finally:
+        sys.path.remove(str(ROOT))
+    try:
+        with zipfile.ZipFile(path) as ssp, zipfile.ZipFile(ssp.open("resources/RotorBearing.fmu")) as fmu:
+            return json.loads(fmu.read("resources/core.json"))["module"] != expected
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        return True
+
+
 def default_ssp(build_if_missing: bool = True) -> Path:
-    """dist/EVCompressor.ssp, built (with the FMUs) when it is missing."""
+    """dist/EVCompressor.ssp, built (with the FMUs) when it is missing or was
+    built from other sources than these."""
     path = dist_dir() / SSP_NAME
-    if not path.is_file() and build_if_missing:
+    if build_if_missing and (not path.is_file() or _stale(path)):
         run = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dist_dir())],
                              capture_output=True, text=True)
         if run.returncode != 0:

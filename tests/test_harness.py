@@ -137,3 +137,24 @@ def test_bad_system_files_are_refused_clearly(tmp_path, content, message):
     run = run_cli("simulate", path, "--stop-time", "0.01", "--out", tmp_path / "o")
     assert run.returncode == 2 and message in run.stderr, run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_a_system_built_from_other_sources_is_seen_as_stale(ssp, tmp_path):
+    import io
+    from harness.system import _stale
+    assert not _stale(ssp)
+    old = tmp_path / "old.ssp"
+    with zipfile.ZipFile(ssp) as src, zipfile.ZipFile(old, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "resources/RotorBearing.fmu":
+                buffer = io.BytesIO()
+                with zipfile.ZipFile(io.BytesIO(data)) as fmu, zipfile.ZipFile(buffer, "w") as new:
+                    for member in fmu.infolist():
+                        body = fmu.read(member.filename)
+                        if member.filename == "resources/core.json":
+                            body = b'{"module": "rotorbearing_000000000000"}'
+                        new.writestr(member, body)
+                data = buffer.getvalue()
+            dst.writestr(item, data)
+    assert _stale(old)
