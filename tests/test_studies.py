@@ -138,3 +138,15 @@ def test_static_load_distribution_against_stribeck():
 def test_contact_stiffness_from_geometry_in_a_sweep_point():
     point, metrics, error = evaluate_point({"speed_rpm": 5500.0, "contact_stiffness": "geometry"}, FAST)
     assert error is None and metrics["mean_x_um"] > 2.0
+
+
+def test_sweep_runs_unchanged_on_an_existing_scheduler(tmp_path):
+    from dask.distributed import LocalCluster
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                      scheduler_kwargs={"dashboard": False}) as cluster:
+        counts = run_sweep([parse_vary("speed_rpm=3000:6000:3")], {"n_balls": 9}, tmp_path / "s",
+                           scheduler=cluster.scheduler_address, settings=FAST, progress=False)
+    assert counts == {"points": 3, "computed": 3, "failed": 0, "skipped": 0}
+    with pytest.raises(UserError, match="cannot reach the Dask scheduler"):
+        run_sweep([parse_vary("speed_rpm=3000:6000:3")], {"n_balls": 9}, tmp_path / "t",
+                  scheduler="tcp://127.0.0.1:9", settings=FAST, progress=False)
