@@ -34,8 +34,6 @@ class MotorLoad(core.fmi_slave.GuardedSlave):
     VARIABLES = VARIABLES
     description = ("Mechanical side of an EV e-compressor drive: inertia, PI speed control with a torque "
                    "limit following a constant or ramped speed profile, compressor load T0 + k*omega^2")
-    author = "rotorbearing project"
-    version = core.__version__
     default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=1e-3)
 
     def __init__(self, **kwargs):

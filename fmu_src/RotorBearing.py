@@ -52,8 +52,6 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
     VARIABLES = VARIABLES
     description = ("Rigid rotor on a deep-groove ball bearing (NSK 6002): Hertzian contact, radial "
                    "clearance, varying compliance, unbalance; fixed-step RK4 inside each doStep")
-    author = "rotorbearing project"
-    version = core.__version__
     default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=0.1, step_size=1e-4)
 
     def __init__(self, **kwargs):

@@ -41,8 +41,6 @@ class Unbalance(core.fmi_slave.GuardedSlave):
     VARIABLES = VARIABLES
     description = ("Rotor unbalance (kg.m, or an ISO 21940-11 balance grade) as a force in the rotor frame "
                    "(F_rot, F_rot_phase) and in the fixed frame (F_x, F_y)")
-    author = "rotorbearing project"
-    version = core.__version__
     default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=0.01, step_size=1e-4)
 
     def __init__(self, **kwargs):

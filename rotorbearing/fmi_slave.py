@@ -34,7 +34,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.default_experiment import DefaultExperiment  # noqa: F401  (the slaves take it from here)
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
-from . import fmi_exit_guard
+from . import __version__, fmi_exit_guard
 from .fmi_variables import INPUT, OUTPUT, PARAMETER, Variable
 
 STATE_FORMAT = "rotorbearing-fmu-state"
@@ -69,6 +69,8 @@ def _entry_point(method):
 
 class GuardedSlave(Fmi2Slave):
     VARIABLES: tuple[Variable, ...] = ()
+    author = "rotorbearing project"
+    version = __version__
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
