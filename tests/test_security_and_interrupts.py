@@ -77,7 +77,16 @@ def test_interrupted_sweep_keeps_finished_points_and_resumes(tmp_path):
     out = tmp_path / "sweep"
     args = ["sweep", "--vary", "speed_rpm=2000:12000:400", "--set", "n_balls=10", "--transient", "0.3", "--window",
             "0.5", "--revolutions", "30", "--workers", "2", "--quiet", "--out", out]
-    code, _, err = _interrupt_after(args, 8.0)
+    process = subprocess.Popen([sys.executable, "-m", "harness", *map(str, args)], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:      # interrupt once some points are stored
+        time.sleep(0.2)
+        if (out / "sweep.csv").exists() and len((out / "sweep.csv").read_text().splitlines()) > 10:
+            break
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    code = process.returncode
     assert code == 130, err[-2000:]
     lines = (out / "sweep.csv").read_text().splitlines()
     finished = len(lines) - 1
