@@ -36,9 +36,10 @@ ALGORITHMS = ("jacobi", "gauss-seidel")
 
 
 class _DeferredInterrupt:
-    """Ctrl-C during a run is taken between steps, not inside an FMU call:
-    Python would raise it in the FMU's own Python code, and pythonfmu would
-    turn it into an FMU failure.  The loop checks ``pending`` each step."""
+    """Ctrl-C during a run is taken between FMU calls, not inside one: Python
+    would raise it in the FMU's own Python code, and pythonfmu would turn it
+    into an FMU failure.  The master checks ``pending`` after each
+    instantiation and each step."""
 
     def __enter__(self):
         import signal
@@ -141,10 +142,12 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
     quiet_before = os.environ.get("ROTORBEARING_FMU_QUIET")
     os.environ["ROTORBEARING_FMU_QUIET"] = "1"   # messages reach the user through the master
     try:
-        with ExitStack() as stack:
+        with _DeferredInterrupt() as interrupt, ExitStack() as stack:
             instances = {}
             for comp in system.components:
                 instances[comp.name] = stack.enter_context(FMUInstance(comp.fmu_path, comp.name))
+                if interrupt.pending:
+                    raise KeyboardInterrupt
             for (comp, var) in overrides:
                 info = instances[comp].info(var)
                 if info.causality not in ("parameter", "input"):
@@ -154,7 +157,7 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
             for inst in instances.values():
                 inst.timed = timing is not None
             return _run(system, instances, plans, signals, recorded, overrides, order, algorithm, t0, step,
-                        n_full, last, n_rows, stop_time, progress, timing)
+                        n_full, last, n_rows, stop_time, progress, timing, interrupt)
     finally:
         if quiet_before is None:
             os.environ.pop("ROTORBEARING_FMU_QUIET", None)
@@ -224,7 +227,7 @@ def _read_outputs(plan, values):
 
 
 def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
-         n_rows, stop_time, progress, timing=None):
+         n_rows, stop_time, progress, timing, interrupt):
     signal_of = {}
     for plan in plans.values():
         for batch, index in plan.outputs.values():
@@ -253,9 +256,7 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
         inst.call_time = 0.0
     loop_start = time.perf_counter()
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
-    with _DeferredInterrupt() as interrupt:
-        _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar,
-              interrupt)
+    _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt)
     bar.close()
     if timing is not None:
         timing["loop"] = time.perf_counter() - loop_start
