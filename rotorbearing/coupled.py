@@ -17,7 +17,7 @@ from ._jit import njit
 from .kinematics import cage_ratio
 from .model import DivergenceError
 from .split import split_duration
-from .motor import MotorParameters, drive, load_torque
+from .motor import MotorLoadModel, MotorParameters, drive
 from .parameters import ParameterError, RotorBearingParameters
 from .unbalance import UnbalanceParameters
 
@@ -106,9 +106,7 @@ def simulate_coupled(bearing: RotorBearingParameters | None = None, motor: Motor
         raise ParameterError(f"output_interval = {output_interval!r} and stop_time = {stop_time!r} must be "
                              f"positive whole multiples of solver_step = {h!r} [s]")
     mp = motor.as_array()
-    from .motor import speed_reference
-    omega0 = float(speed_reference(start_time, mp))
-    integral0 = float(load_torque(omega0, mp)) / motor.speed_integral_gain if motor.speed_integral_gain else 0.0
+    omega0, _, integral0 = MotorLoadModel(motor, start_time).state     # starts in equilibrium, as the FMU
     s = np.array([bearing.x_start, bearing.y_start, bearing.vx_start, bearing.vy_start, 0.0, 0.0,
                   omega0, integral0])
     ball_cos, ball_sin = kernel.ball_tables(bearing.n_balls)

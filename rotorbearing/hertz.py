@@ -54,13 +54,14 @@ def _ellipse(alpha_r: float, exact: bool):
     return k, float(ellipk(m)), float(ellipe(m))
 
 
-def point_contact_stiffness(rx: float, ry: float, modulus: float, poisson: float, exact: bool = True) -> float:
+def point_contact_stiffness(rx: float, ry: float, modulus: float, poisson: float, exact: bool = True):
+    """(K [N/m^1.5], ellipticity a/b) of one ball-race contact."""
     if not (rx > 0 and ry > rx):
         raise ParameterError(f"the contact radii must satisfy 0 < Rx < Ry, got Rx = {rx!r}, Ry = {ry!r}")
     k, f_e, e_e = _ellipse(ry / rx, exact)
     r = 1 / (1 / rx + 1 / ry)
     e_prime = modulus / (1 - poisson ** 2)
-    return math.pi * k * e_prime * math.sqrt(2 * e_e * r / 9) / f_e ** 1.5
+    return math.pi * k * e_prime * math.sqrt(2 * e_e * r / 9) / f_e ** 1.5, k
 
 
 def bearing_stiffness(ball_diameter: float, pitch_diameter: float, conformity_inner: float = DEFAULT_CONFORMITY,
@@ -73,14 +74,12 @@ def bearing_stiffness(ball_diameter: float, pitch_diameter: float, conformity_in
             raise ParameterError(f"{name} = {value!r} is not allowed: a groove conformity r/D lies in (0.5, 1)")
     if not 0 < d < pd:
         raise ParameterError(f"ball_diameter = {d!r} must be positive and smaller than pitch_diameter = {pd!r}")
-    k_i = point_contact_stiffness(d * (pd - d) / (2 * pd), conformity_inner * d / (2 * conformity_inner - 1),
-                                  modulus, poisson, exact)
-    k_o = point_contact_stiffness(d * (pd + d) / (2 * pd), conformity_outer * d / (2 * conformity_outer - 1),
-                                  modulus, poisson, exact)
+    k_i, ellipse_i = point_contact_stiffness(d * (pd - d) / (2 * pd), conformity_inner * d / (2 * conformity_inner - 1),
+                                             modulus, poisson, exact)
+    k_o, ellipse_o = point_contact_stiffness(d * (pd + d) / (2 * pd), conformity_outer * d / (2 * conformity_outer - 1),
+                                             modulus, poisson, exact)
     total = 1 / ((1 / k_i) ** (2 / 3) + (1 / k_o) ** (2 / 3)) ** 1.5
-    ki, _, _ = _ellipse((conformity_inner * d / (2 * conformity_inner - 1)) / (d * (pd - d) / (2 * pd)), exact)
-    ko, _, _ = _ellipse((conformity_outer * d / (2 * conformity_outer - 1)) / (d * (pd + d) / (2 * pd)), exact)
-    return ContactStiffness(k_i, k_o, total, ki, ko)
+    return ContactStiffness(k_i, k_o, total, ellipse_i, ellipse_o)
 
 
 def stiffness_for(ball_diameter: float, inner_race_radius: float, outer_race_radius: float) -> float:
