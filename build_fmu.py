@@ -11,11 +11,8 @@ parameters, and a full ModelStructure (Outputs, InitialUnknowns).
 from __future__ import annotations
 
 import argparse
-import hashlib
 import importlib
-import json
 import os
-import shutil
 import sys
 import tempfile
 import zipfile
@@ -23,9 +20,11 @@ from pathlib import Path
 from xml.etree import ElementTree as ET
 
 ROOT = Path(__file__).resolve().parent
-CORE = ROOT / "rotorbearing"
 FMU_SRC = ROOT / "fmu_src"
-LOADER = FMU_SRC / "rotorbearing_fmu_loader.py"
+sys.path.insert(0, str(FMU_SRC))
+from fmu_bundle import stage_bundle  # noqa: E402  (fmu_src/ is not a package)
+from rotorbearing_fmi.fmi_variables import UNITS  # noqa: E402
+
 #: FMU name -> slave script; the class in the script has the FMU's name
 FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "Unbalance")}
 
@@ -34,39 +33,12 @@ class BuildError(Exception):
     pass
 
 
-def core_sources() -> list[Path]:
-    return sorted(p for p in CORE.rglob("*.py") if "__pycache__" not in p.parts)
-
-
-def core_module_name() -> str:
-    """rotorbearing_<hash of the core's sources and the loader>."""
-    digest = hashlib.sha256()
-    for path in core_sources() + [LOADER]:
-        digest.update(path.relative_to(ROOT).as_posix().encode())
-        digest.update(path.read_bytes())
-    return f"rotorbearing_{digest.hexdigest()[:12]}"
-
-
-def stage_bundle(staging: Path) -> list[Path]:
-    """Write the files every FMU carries next to its slave script."""
-    name = core_module_name()
-    package = staging / "core" / name
-    for source in core_sources():
-        target = package / source.relative_to(CORE)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(source, target)
-    (staging / "core.json").write_text(json.dumps({"module": name}), encoding="utf-8")
-    shutil.copy2(LOADER, staging / LOADER.name)
-    return [staging / "core", staging / "core.json", staging / LOADER.name]
-
-
 # -- modelDescription completion -----------------------------------------------
 def _format(value) -> str:
     return str(value) if isinstance(value, int) else f"{value:.16g}"
 
 
 def _unit_definitions(units) -> ET.Element:
-    from rotorbearing.fmi_variables import UNITS
     node = ET.Element("UnitDefinitions")
     for unit in sorted(units):
         exponents = dict(UNITS[unit])
@@ -207,8 +179,8 @@ def main(argv=None) -> int:
 
 def build_system(dest: Path) -> Path:
     """dist/EVCompressor.ssp: the built-in system with its three FMUs."""
+    from harness.builtin_system import SSP_NAME, builtin_system
     from harness.ssp import write_ssp
-    from harness.system import SSP_NAME, builtin_system
     return write_ssp(builtin_system(dest), dest / SSP_NAME)
 
 

@@ -7,8 +7,10 @@ package is copied once to a per-user folder that survives re-extraction of
 the FMU, and imported from there: numba then keeps its compiled kernels
 beside it and a second run does not compile again.
 
-Where no bundle is present (the slave run from the source tree) the
-installed ``rotorbearing`` package is used.
+Where no bundle is present (the slave run from the source tree, as the
+build and the harness do to read its variable table) the same package is
+assembled from the sources: the installed ``rotorbearing`` and the FMI
+layer in ``rotorbearing_fmi/`` beside the slave, as one package.
 
 The interface, ``load_core(slave_file)``, must stay stable: FMUs of
 different versions may share this module in one process.
@@ -23,6 +25,8 @@ import tempfile
 from pathlib import Path
 
 CACHE_ENV = "ROTORBEARING_CACHE_DIR"
+#: the package name of the core assembled from the source tree
+SOURCE_PACKAGE = "rotorbearing_fmu_source"
 
 
 def cache_root() -> Path:
@@ -53,27 +57,54 @@ def _stable_copy(source: Path, name: str):
     return root if (target / "__init__.py").is_file() else None
 
 
+def _import_package(name, folder: Path, more_folders=()):
+    """Import the package in ``folder`` as ``name`` (its modules may also come from ``more_folders``)."""
+    spec = importlib.util.spec_from_file_location(
+        name, folder / "__init__.py", submodule_search_locations=[str(folder), *map(str, more_folders)])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
+
+
+def _resources_of(slave_file: Path) -> Path:
+    """The folder the slave script runs from.
+
+    pythonfmu executes the script of every new instance in the module object
+    of the first, whose ``__file__`` still names the first instance's
+    folder, which the host may have deleted since (fmpy's simulate_fmu
+    does).  The folder it inserted first on sys.path for this instance is
+    the one that holds this script and a bundle.
+    """
+    folder = slave_file.resolve().parent
+    if (folder / "core.json").is_file() or (folder / "rotorbearing_fmi").is_dir():
+        return folder
+    for entry in sys.path:
+        candidate = Path(entry)
+        if (candidate / "core.json").is_file() and (candidate / slave_file.name).is_file():
+            return candidate
+    return folder
+
+
 def load_core(slave_file):
     """The core package for the slave defined in ``slave_file``, with its
     ``fmi_slave`` module loaded."""
-    resources = Path(slave_file).resolve().parent
+    resources = _resources_of(Path(slave_file))
     manifest = resources / "core.json"
     if not manifest.is_file():
-        name = "rotorbearing"
+        name = SOURCE_PACKAGE
+        if name not in sys.modules:
+            core_folder = importlib.util.find_spec("rotorbearing").submodule_search_locations[0]
+            _import_package(name, Path(core_folder), [resources / "rotorbearing_fmi"])
     else:
         name = json.loads(manifest.read_text(encoding="utf-8"))["module"]
         if name not in sys.modules:
             bundled = resources / "core"
             folder = _stable_copy(bundled / name, name) or bundled
-            spec = importlib.util.spec_from_file_location(
-                name, folder / name / "__init__.py", submodule_search_locations=[str(folder / name)])
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[name] = module
-            try:
-                spec.loader.exec_module(module)
-            except BaseException:
-                del sys.modules[name]
-                raise
+            _import_package(name, folder / name)
     core = importlib.import_module(name)
     importlib.import_module(name + ".fmi_slave")
     return core

@@ -305,3 +305,16 @@ assert max(counts[5:]) - min(counts[5:]) <= 2, counts
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
                          env={**__import__("os").environ, "ROTORBEARING_FMU_QUIET": "1"})
     assert run.returncode == 0, run.stderr[-2000:]
+
+
+def test_second_run_in_a_process_uses_the_fmus_own_core_not_the_hosts(rotor_bearing_fmu):
+    """pythonfmu runs the script of a second instance with the first one's
+    __file__, whose folder fmpy has deleted by then; the FMU must still find
+    its own bundle, not fall back to a ``rotorbearing`` the host happens to have."""
+    script = ("import sys; sys.modules['rotorbearing'] = None\n"     # the host has no project installed
+              "import fmpy\n"
+              f"runs = [fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.01, output_interval=1e-4)['x'][-1]"
+              " for _ in range(2)]\n"
+              "assert runs[0] == runs[1], runs\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, cwd="/")
+    assert run.returncode == 0, run.stderr[-2000:]
