@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))
 from fmu_bundle import stage_bundle  # noqa: E402  (fmu_src/ is not a package)
-from rotorbearing_fmi.fmi_variables import UNITS  # noqa: E402
+from model_description import complete_model_description, declared_ranges  # noqa: E402
 
 #: FMU name -> slave script; the class in the script has the FMU's name
 FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "Unbalance")}
@@ -31,69 +31,6 @@ FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "
 
 class BuildError(Exception):
     pass
-
-
-# -- modelDescription completion -----------------------------------------------
-def _format(value) -> str:
-    return str(value) if isinstance(value, int) else f"{value:.16g}"
-
-
-def _unit_definitions(units) -> ET.Element:
-    node = ET.Element("UnitDefinitions")
-    for unit in sorted(units):
-        exponents = dict(UNITS[unit])
-        element = ET.SubElement(node, "Unit", name=unit)
-        # BaseUnit exponents are integers in FMI 2.0; N/m^1.5 has none, so it stays bare
-        if all(float(v).is_integer() for k, v in exponents.items() if k != "factor"):
-            ET.SubElement(element, "BaseUnit", {k: _format(v if k == "factor" else int(v))
-                                                for k, v in exponents.items()})
-    return node
-
-
-def complete_model_description(xml_text: bytes, variables, parameter_bounds) -> bytes:
-    """Add units, bounds and ModelStructure to pythonfmu's modelDescription.xml."""
-    root = ET.fromstring(xml_text)
-    spec = {v.name: v for v in variables}
-    model_variables = root.find("ModelVariables")
-    index = {}
-    for i, sv in enumerate(model_variables.findall("ScalarVariable"), start=1):
-        name = sv.get("name")
-        if name not in spec:
-            raise BuildError(f"variable {name!r} is not in the slave's variable table")
-        index[name] = i
-        var = spec[name]
-        typed = sv[0]
-        if var.unit and typed.tag == "Real":
-            typed.set("unit", var.unit)
-        if name in parameter_bounds:
-            lo, hi = parameter_bounds[name]
-            typed.set("min", _format(lo))
-            typed.set("max", _format(hi))
-    missing = set(spec) - set(index)
-    if missing:
-        raise BuildError(f"variables {sorted(missing)} are in the table but not in the FMU")
-
-    units = {v.unit for v in variables if v.unit and not v.integer}
-    if units:
-        position = list(root).index(root.find("CoSimulation")) + 1
-        root.insert(position, _unit_definitions(units))
-
-    structure = root.find("ModelStructure")
-    for child in list(structure):
-        structure.remove(child)
-    outputs = [v for v in variables if v.causality == "output"]
-    if outputs:
-        node = ET.SubElement(structure, "Outputs")
-        for v in outputs:
-            # most outputs come from the state at the last communication point (no feedthrough)
-            deps = " ".join(str(index[d]) for d in sorted(v.output_dependencies, key=index.get))
-            ET.SubElement(node, "Unknown", index=str(index[v.name]), dependencies=deps)
-        node = ET.SubElement(structure, "InitialUnknowns")
-        for v in sorted(outputs, key=lambda v: index[v.name]):
-            deps = " ".join(str(index[d]) for d in sorted(v.initial_dependencies, key=index.get))
-            ET.SubElement(node, "Unknown", index=str(index[v.name]), dependencies=deps)
-    ET.indent(root)
-    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
 def _load_slave_module(script: Path):
@@ -106,7 +43,6 @@ def _load_slave_module(script: Path):
 
 def build(name: str, dest: Path) -> Path:
     from pythonfmu.builder import FmuBuilder
-    from rotorbearing import parameters
 
     if not FmuBuilder.has_binary():
         import pythonfmu
@@ -115,18 +51,7 @@ def build(name: str, dest: Path) -> Path:
     script = FMUS[name]
     module = _load_slave_module(script)
     variables = getattr(module, name).VARIABLES
-    bounds = {}
-    from rotorbearing.motor import MOTOR_RANGES
-    from rotorbearing.unbalance import UNBALANCE_RANGES
-    ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES}[name]
-    for v in variables:
-        if v.bounds is not None:
-            bounds[v.name] = v.bounds
-        elif v.causality == "parameter" and v.name in ranges:
-            lo, _, hi, _ = ranges[v.name]
-            bounds[v.name] = (lo, hi)
-        elif v.causality == "parameter" and v.name in ("n_balls", "use_speed_command"):
-            bounds[v.name] = (1, parameters.MAX_BALLS) if v.name == "n_balls" else (0, 1)
+    bounds = {n: (lo, hi) for n, (lo, _, hi, _) in declared_ranges(name, variables).items()}
 
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"build-{name}-") as temp:
@@ -153,6 +78,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description="Build the project's FMUs into a folder.")
     parser.add_argument("names", nargs="*", metavar="NAME", help=f"FMUs to build (default: all of {', '.join(FMUS)})")
     parser.add_argument("--dest", type=Path, default=ROOT / "dist", help="output folder (default: dist/)")
+    parser.add_argument("--no-native", action="store_true",
+                        help="build the pythonfmu FMUs only, not the native ones in DEST/native/")
     args = parser.parse_args(argv)
     names = args.names or list(FMUS)
     unknown = [n for n in names if n not in FMUS]
@@ -174,14 +101,44 @@ def main(argv=None) -> int:
             print(f"build_fmu: building the SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
         print(f"built {path}")
+    if not args.no_native:
+        return build_native_fmus(names, args.dest / "native")
     return 0
 
 
-def build_system(dest: Path) -> Path:
-    """dist/EVCompressor.ssp: the built-in system with its three FMUs."""
+def build_native_fmus(names, dest: Path) -> int:
+    """dest/fmi2/*.fmu, dest/fmi3/*.fmu and dest/EVCompressor.ssp (on the FMI 2.0 ones)."""
+    import native_build
+    toolchains = native_build.compilers()
+    if not toolchains["windows"]:
+        print(f"build_fmu: {native_build.WINDOWS_CC} not found (Debian package gcc-mingw-w64-x86-64): the native "
+              f"FMUs get no Windows binary", file=sys.stderr)
+    for name in names:
+        slave_class = getattr(_load_slave_module(FMUS[name]), name)
+        for version in (2, 3):
+            try:
+                path, platforms = native_build.build_native(name, version, slave_class, dest / f"fmi{version}",
+                                                            toolchains)
+            except Exception as error:
+                print(f"build_fmu: building the native FMI {version}.0 {name} failed: {error}", file=sys.stderr)
+                return 1
+            print(f"built {path} ({', '.join(platforms)})")
+    if set(names) == set(FMUS):
+        try:
+            from harness.builtin_system import SSP_NAME
+            path = build_system(dest / "fmi2", dest / SSP_NAME)
+        except Exception as error:
+            print(f"build_fmu: building the native SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
+            return 1
+        print(f"built {path}")
+    return 0
+
+
+def build_system(fmu_dir: Path, path: Path | None = None) -> Path:
+    """The built-in system on the FMUs in ``fmu_dir`` (default: fmu_dir/EVCompressor.ssp)."""
     from harness.builtin_system import SSP_NAME, builtin_system
     from harness.ssp import write_ssp
-    return write_ssp(builtin_system(dest), dest / SSP_NAME)
+    return write_ssp(builtin_system(fmu_dir), path or fmu_dir / SSP_NAME)
 
 
 if __name__ == "__main__":

@@ -48,8 +48,16 @@ VARIABLES = _PARAMETERS + (
 )
 
 
+#: what FMI 3.0 can say and 2.0 cannot (the native FMI 3.0 FMU has it)
+ARRAY_OUTPUTS = (
+    Variable("ball_loads", OUTPUT, "N", "contact load of each ball (ball 1 first, 0 out of contact)",
+             initial_dependencies=_FORCE_DEPS, dimension="n_balls"),
+)
+
+
 class RotorBearing(core.fmi_slave.GuardedSlave):
     VARIABLES = VARIABLES
+    ARRAY_OUTPUTS = ARRAY_OUTPUTS
     description = ("Rigid rotor on a deep-groove ball bearing (NSK 6002): Hertzian contact, radial "
                    "clearance, varying compliance, unbalance; fixed-step RK4 inside each doStep")
     default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=0.1, step_size=1e-4)

@@ -27,6 +27,8 @@ class Variable:
     output_dependencies: tuple[str, ...] = ()
     #: (min, max) an input accepts; parameters are checked by their dataclass
     bounds: tuple[float, float] | None = None
+    #: an array output (FMI 3.0 only): the structural parameter that gives its size
+    dimension: str | None = None
 
 
 #: SI base-unit exponents of every unit the FMUs use (kg, m, s, rad).

@@ -1,0 +1,285 @@
+"""modelDescription.xml of every FMU of the project, from the slaves' variable tables.
+
+The pythonfmu FMUs: pythonfmu writes a bare description, completed here
+(units and their definitions, min/max, ModelStructure).  The native FMUs:
+written here whole, for FMI 2.0 and 3.0, from the same tables and ranges,
+so both flavours declare the same interface.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from xml.etree import ElementTree as ET
+
+from rotorbearing_fmi.fmi_variables import OUTPUT, PARAMETER, UNITS
+
+LOG_CATEGORIES = {
+    "logStatusWarning": "Log messages with status Warning.",
+    "logStatusError": "Log messages with status Error.",
+    "logAll": "Log all messages.",
+}
+
+
+#: FMI 3.0's independent variable
+INDEPENDENT = "time"
+
+
+class DescriptionError(Exception):
+    pass
+
+
+def declared_ranges(name: str, variables) -> dict[str, tuple[float, bool, float, bool]]:
+    """(lower, lower inclusive, upper, upper inclusive) of each variable that has a range:
+    inputs from their table entry, parameters from the model's validation ranges."""
+    from rotorbearing import parameters
+    from rotorbearing.motor import MOTOR_RANGES
+    from rotorbearing.unbalance import UNBALANCE_RANGES
+    ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES}[name]
+    integer_ranges = {"n_balls": (1, parameters.MAX_BALLS), "use_speed_command": (0, 1)}
+    declared = {}
+    for v in variables:
+        if v.bounds is not None:
+            declared[v.name] = (v.bounds[0], True, v.bounds[1], True)
+        elif v.causality == PARAMETER and v.name in ranges:
+            declared[v.name] = ranges[v.name]
+        elif v.causality == PARAMETER and v.name in integer_ranges:
+            lo, hi = integer_ranges[v.name]
+            declared[v.name] = (lo, True, hi, True)
+    return declared
+
+
+def _format(value) -> str:
+    return str(value) if isinstance(value, int) else f"{value:.16g}"
+
+
+def unit_definitions(units, fmi_version: int = 2) -> ET.Element:
+    node = ET.Element("UnitDefinitions")
+    for unit in sorted(units):
+        exponents = dict(UNITS[unit])
+        element = ET.SubElement(node, "Unit", name=unit)
+        # BaseUnit exponents are integers; N/m^1.5 has none, so it stays bare
+        if all(float(v).is_integer() for k, v in exponents.items() if k != "factor"):
+            ET.SubElement(element, "BaseUnit", {k: _format(v if k == "factor" else int(v))
+                                                for k, v in exponents.items()})
+    return node
+
+
+def complete_model_description(xml_text: bytes, variables, parameter_bounds) -> bytes:
+    """Add units, bounds and ModelStructure to pythonfmu's modelDescription.xml."""
+    root = ET.fromstring(xml_text)
+    spec = {v.name: v for v in variables}
+    model_variables = root.find("ModelVariables")
+    index = {}
+    for i, sv in enumerate(model_variables.findall("ScalarVariable"), start=1):
+        name = sv.get("name")
+        if name not in spec:
+            raise DescriptionError(f"variable {name!r} is not in the slave's variable table")
+        index[name] = i
+        var = spec[name]
+        typed = sv[0]
+        if var.unit and typed.tag == "Real":
+            typed.set("unit", var.unit)
+        if name in parameter_bounds:
+            lo, hi = parameter_bounds[name]
+            typed.set("min", _format(lo))
+            typed.set("max", _format(hi))
+    missing = set(spec) - set(index)
+    if missing:
+        raise DescriptionError(f"variables {sorted(missing)} are in the table but not in the FMU")
+
+    units = {v.unit for v in variables if v.unit and not v.integer}
+    if units:
+        position = list(root).index(root.find("CoSimulation")) + 1
+        root.insert(position, unit_definitions(units))
+
+    structure = root.find("ModelStructure")
+    for child in list(structure):
+        structure.remove(child)
+    outputs = [v for v in variables if v.causality == "output"]
+    if outputs:
+        node = ET.SubElement(structure, "Outputs")
+        for v in outputs:
+            # most outputs come from the state at the last communication point (no feedthrough)
+            deps = " ".join(str(index[d]) for d in sorted(v.output_dependencies, key=index.get))
+            ET.SubElement(node, "Unknown", index=str(index[v.name]), dependencies=deps)
+        node = ET.SubElement(structure, "InitialUnknowns")
+        for v in sorted(outputs, key=lambda v: index[v.name]):
+            deps = " ".join(str(index[d]) for d in sorted(v.initial_dependencies, key=index.get))
+            ET.SubElement(node, "Unknown", index=str(index[v.name]), dependencies=deps)
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
+# -- the native FMUs ----------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class Interface:
+    """What a native FMU declares: its slave's table, ranges and metadata."""
+    name: str
+    variables: tuple
+    ranges: dict
+    description: str
+    author: str
+    version: str
+    default_experiment: tuple[float, float, float]   # start, stop, step [s]
+    token: str
+    arrays: tuple = ()                 # FMI 3.0 array outputs (Variable with a dimension)
+    structural: tuple[str, ...] = ()   # FMI 3.0 structural parameters (the arrays' sizes)
+
+    def value_reference(self, name: str) -> int:
+        """Value references: the table's order, then the arrays, then (FMI 3.0) the time."""
+        names = [v.name for v in self.variables] + [a.name for a in self.arrays] + [INDEPENDENT]
+        return names.index(name)
+
+
+def _variability(v) -> str:
+    if v.causality == PARAMETER:
+        return "fixed"
+    return "discrete" if v.integer else "continuous"
+
+
+def _start_text(v) -> str:
+    return str(int(v.start)) if v.integer else repr(float(v.start))
+
+
+def fmi2_native(interface: Interface, source_files) -> bytes:
+    start, stop, step = interface.default_experiment
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "2.0", "modelName": interface.name, "guid": interface.token,
+        "description": interface.description, "author": interface.author, "version": interface.version,
+        "generationTool": "rotorbearing build_fmu.py (native C)", "variableNamingConvention": "structured",
+        "numberOfEventIndicators": "0"})
+    cs = ET.SubElement(root, "CoSimulation", {
+        "modelIdentifier": interface.name, "needsExecutionTool": "false",
+        "canHandleVariableCommunicationStepSize": "true", "canInterpolateInputs": "false",
+        "maxOutputDerivativeOrder": "0", "canRunAsynchronuously": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false", "canNotUseMemoryManagementFunctions": "true",
+        "canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+        "providesDirectionalDerivative": "false"})
+    files = ET.SubElement(cs, "SourceFiles")
+    for name in source_files:
+        ET.SubElement(files, "File", name=name)
+    categories = ET.SubElement(root, "LogCategories")
+    for name, text in LOG_CATEGORIES.items():
+        ET.SubElement(categories, "Category", name=name, description=text)
+    ET.SubElement(root, "DefaultExperiment", startTime=repr(start), stopTime=repr(stop), stepSize=repr(step))
+    model_variables = ET.SubElement(root, "ModelVariables")
+    for vr, v in enumerate(interface.variables):
+        attributes = {"name": v.name, "valueReference": str(vr), "description": v.description,
+                      "causality": v.causality, "variability": _variability(v)}
+        if v.causality == PARAMETER:
+            attributes["initial"] = "exact"
+        elif v.causality == OUTPUT:
+            attributes["initial"] = "calculated"
+        sv = ET.SubElement(model_variables, "ScalarVariable", attributes)
+        typed = ET.SubElement(sv, "Integer" if v.integer else "Real")
+        if v.causality != OUTPUT:
+            typed.set("start", _start_text(v))
+    ET.SubElement(root, "ModelStructure")
+    bounds = {n: (lo, hi) for n, (lo, _, hi, _) in interface.ranges.items()}
+    return complete_model_description(ET.tostring(root), interface.variables, bounds)
+
+
+def fmi3_type(interface: Interface, v) -> str:
+    if not v.integer:
+        return "Float64"
+    return "UInt64" if v.name in interface.structural else "Int32"
+
+
+def fmi3_native(interface: Interface) -> bytes:
+    start, stop, step = interface.default_experiment
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "3.0", "modelName": interface.name, "instantiationToken": interface.token,
+        "description": interface.description, "author": interface.author, "version": interface.version,
+        "generationTool": "rotorbearing build_fmu.py (native C)", "variableNamingConvention": "structured"})
+    ET.SubElement(root, "CoSimulation", {
+        "modelIdentifier": interface.name, "needsExecutionTool": "false",
+        "canHandleVariableCommunicationStepSize": "true", "canBeInstantiatedOnlyOncePerProcess": "false",
+        "canGetAndSetFMUState": "true", "canSerializeFMUState": "true", "providesDirectionalDerivatives": "false",
+        "providesAdjointDerivatives": "false", "hasEventMode": "false", "providesIntermediateUpdate": "false",
+        "canReturnEarlyAfterIntermediateUpdate": "false", "maxOutputDerivativeOrder": "0"})
+    units = {v.unit for v in interface.variables + tuple(interface.arrays) if v.unit and not v.integer} | {"s"}
+    root.append(unit_definitions(units, 3))
+    categories = ET.SubElement(root, "LogCategories")
+    for name, text in LOG_CATEGORIES.items():
+        ET.SubElement(categories, "Category", name=name, description=text)
+    ET.SubElement(root, "DefaultExperiment", startTime=repr(start), stopTime=repr(stop), stepSize=repr(step))
+    model_variables = ET.SubElement(root, "ModelVariables")
+    ET.SubElement(model_variables, "Float64", name=INDEPENDENT, valueReference=str(interface.value_reference(INDEPENDENT)),
+                  causality="independent", variability="continuous", unit="s",
+                  description="simulation time")
+    for v in tuple(interface.variables) + tuple(interface.arrays):
+        structural = v.name in interface.structural
+        attributes = {"name": v.name, "valueReference": str(interface.value_reference(v.name)),
+                      "description": v.description,
+                      "causality": "structuralParameter" if structural else v.causality,
+                      "variability": _variability(v)}
+        if v.causality != OUTPUT:
+            attributes["start"] = _start_text(v)
+        if v.unit and not v.integer:
+            attributes["unit"] = v.unit
+        if v.name in interface.ranges:
+            lo, _, hi, _ = interface.ranges[v.name]
+            attributes["min"], attributes["max"] = _format(lo), _format(hi)
+        element = ET.SubElement(model_variables, fmi3_type(interface, v), attributes)
+        dimension = getattr(v, "dimension", None)
+        if dimension:
+            ET.SubElement(element, "Dimension", valueReference=str(interface.value_reference(dimension)))
+    structure = ET.SubElement(root, "ModelStructure")
+    outputs = [v for v in tuple(interface.variables) + tuple(interface.arrays) if v.causality == OUTPUT]
+    vr = interface.value_reference
+    for v in outputs:
+        ET.SubElement(structure, "Output", valueReference=str(vr(v.name)),
+                      dependencies=" ".join(str(vr(d)) for d in sorted(v.output_dependencies, key=vr)))
+    for v in outputs:
+        deps = sorted(v.initial_dependencies, key=vr)
+        ET.SubElement(structure, "InitialUnknown", valueReference=str(vr(v.name)),
+                      dependencies=" ".join(str(vr(d)) for d in deps))
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
+def fmi3_build_description(interface: Interface, source_files) -> bytes:
+    root = ET.Element("fmiBuildDescription", fmiVersion="3.0")
+    config = ET.SubElement(root, "BuildConfiguration", modelIdentifier=interface.name)
+    file_set = ET.SubElement(config, "SourceFileSet", language="C99")
+    for name in source_files:
+        if name.endswith(".c"):
+            ET.SubElement(file_set, "SourceFile", name=name)
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
+def c_variable_table(interface: Interface) -> tuple[str, str]:
+    """(model_config.h, model_config.c): value references and the variable table in C."""
+    model_header = {"RotorBearing": "rotor_bearing.h", "MotorLoad": "motor_load.h", "Unbalance": "unbalance.h"}
+    lines = ["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
+             "#ifndef ROTORBEARING_MODEL_CONFIG_H", "#define ROTORBEARING_MODEL_CONFIG_H", "",
+             '#include "variables.h"', f'#include "{model_header[interface.name]}"', "",
+             f'#define MODEL_NAME "{interface.name}"', f'#define INSTANTIATION_TOKEN "{interface.token}"',
+             f"#define N_VARIABLES {len(interface.variables)}", ""]
+    for vr, v in enumerate(interface.variables):
+        lines.append(f"#define VR_{v.name} {vr}")
+    for a in interface.arrays:
+        lines.append(f"#define VR_{a.name} {interface.value_reference(a.name)}")
+    lines.append(f"#define VR_{INDEPENDENT} {interface.value_reference(INDEPENDENT)}   /* FMI 3.0 only */")
+    lines += ["", "extern const VariableInfo VARIABLES[N_VARIABLES];", "", "#endif", ""]
+    header = "\n".join(lines)
+
+    def number(x):
+        if math.isinf(x):
+            return "INFINITY" if x > 0 else "-INFINITY"
+        return repr(float(x))
+
+    types = {"Float64": "TYPE_FLOAT64", "Int32": "TYPE_INT32", "UInt64": "TYPE_UINT64"}
+    causality = {"parameter": "CAUSALITY_PARAMETER", "input": "CAUSALITY_INPUT", "output": "CAUSALITY_OUTPUT"}
+    rows = []
+    for v in interface.variables:
+        lo, lo_inc, hi, hi_inc = interface.ranges.get(v.name, (-math.inf, True, math.inf, True))
+        checked = int(v.name in interface.ranges)
+        rows.append(f'    {{"{v.name}", {int(v.integer)}, {types[fmi3_type(interface, v)]}, {causality[v.causality]}, '
+                    f'{int(v.name in interface.structural)}, {number(v.start)}, {checked}, {number(lo)}, '
+                    f'{number(hi)}, {int(lo_inc)}, {int(hi_inc)}, "{v.unit}"}},')
+    source = "\n".join(["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
+                        "#include <math.h>", "", '#include "model_config.h"', "",
+                        "const VariableInfo VARIABLES[N_VARIABLES] = {", *rows, "};", ""])
+    return header, source

@@ -1,0 +1,246 @@
+/* See kernel.h.  Written to evaluate exactly as the numba kernel does: the
+ * same expressions in the same order (C's left-to-right + and * grouping is
+ * Python's), IEEE double without contraction into fused multiply-adds
+ * (compile with -ffp-contract=off), and the C library's sin, cos, sqrt,
+ * tanh and atan2, which numba calls too. */
+#include "kernel.h"
+
+#include <math.h>
+
+void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin) {
+    for (int j = 0; j < n_balls; j++) {
+        /* numpy: 2*pi*arange(n)/n, i.e. (2*pi*j)/n */
+        double beta = 2.0 * RB_PI * (double)j / (double)n_balls;
+        ball_cos[j] = cos(beta);
+        ball_sin[j] = sin(beta);
+    }
+}
+
+void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
+                      double *fx, double *fy, int *n_loaded, double *max_load) {
+    double u = x * cpsi + y * spsi;
+    double v = y * cpsi - x * spsi;
+    double fu = 0.0, fv = 0.0, largest = 0.0;
+    int loaded = 0;
+    for (int j = 0; j < b->n_balls; j++) {
+        double deflection = u * b->ball_cos[j] + v * b->ball_sin[j] - b->clearance;
+        if (deflection > 0.0) {
+            double load = b->stiffness * deflection * sqrt(deflection);
+            fu += load * b->ball_cos[j];
+            fv += load * b->ball_sin[j];
+            loaded += 1;
+            if (load > largest) largest = load;
+        }
+    }
+    *fx = fu * cpsi - fv * spsi;
+    *fy = fu * spsi + fv * cpsi;
+    *n_loaded = loaded;
+    *max_load = largest;
+}
+
+void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads) {
+    double u = x * cpsi + y * spsi;
+    double v = y * cpsi - x * spsi;
+    for (int j = 0; j < b->n_balls; j++) {
+        double deflection = u * b->ball_cos[j] + v * b->ball_sin[j] - b->clearance;
+        loads[j] = deflection > 0.0 ? b->stiffness * deflection * sqrt(deflection) : 0.0;
+    }
+}
+
+/* eqs. 11a/11b divided by m */
+static void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
+                         double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
+                         double rot_a, double rot_b, double *ax, double *ay) {
+    double fbx, fby, largest;
+    int loaded;
+    rb_bearing_force(x, y, cpsi, spsi, b, &fbx, &fby, &loaded, &largest);
+    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - fbx;
+    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - fby;
+    *ax = fx * inv_mass;
+    *ay = fy * inv_mass;
+}
+
+int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega, double alpha,
+               const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, int64_t *done) {
+    double x = s[0], y = s[1], vx = s[2], vy = s[3], phi0 = s[4], psi0 = s[5];
+    const double cage_ratio = b->cage_ratio, unbalance = b->unbalance, limit = b->limit;
+    double inv_mass = 1.0 / b->mass;
+    int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
+    int accelerating = alpha != 0.0;
+    /* unbalance_force(unbalance, omega, alpha) = (U*omega*omega, -U*alpha) */
+    double ra = rot_a + unbalance * omega * omega;
+    double rb = rot_b + -unbalance * alpha;
+    int rotor_force = ra != 0.0 || rb != 0.0 || (accelerating && unbalance != 0.0);
+    double step = h;
+    double c_half_psi = cos(0.5 * step * omega * cage_ratio), s_half_psi = sin(0.5 * step * omega * cage_ratio);
+    double c_half_phi = cos(0.5 * step * omega), s_half_phi = sin(0.5 * step * omega);
+    double cphi = 1.0, cphi_m = 1.0, cphi_e = 1.0, sphi = 0.0, sphi_m = 0.0, sphi_e = 0.0;
+    double cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e;
+    double ra_m = ra, ra_e = ra;
+    for (int64_t k = 0; k < n_total; k++) {
+        if (k == n_steps) {
+            step = h_last;
+            c_half_psi = cos(0.5 * step * omega * cage_ratio);
+            s_half_psi = sin(0.5 * step * omega * cage_ratio);
+            c_half_phi = cos(0.5 * step * omega);
+            s_half_phi = sin(0.5 * step * omega);
+        }
+        double hh = 0.5 * step;
+        double tau = (double)k * h;
+        if (accelerating) {
+            double a0 = omega * tau + 0.5 * alpha * tau * tau;
+            double am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh);
+            double ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step);
+            cpsi = cos(psi0 + cage_ratio * a0); spsi = sin(psi0 + cage_ratio * a0);
+            cpsi_m = cos(psi0 + cage_ratio * am); spsi_m = sin(psi0 + cage_ratio * am);
+            cpsi_e = cos(psi0 + cage_ratio * ae); spsi_e = sin(psi0 + cage_ratio * ae);
+            if (rotor_force) {
+                cphi = cos(phi0 + a0); sphi = sin(phi0 + a0);
+                cphi_m = cos(phi0 + am); sphi_m = sin(phi0 + am);
+                cphi_e = cos(phi0 + ae); sphi_e = sin(phi0 + ae);
+                double w0 = omega + alpha * tau, wm = omega + alpha * (tau + hh), we = omega + alpha * (tau + step);
+                ra = rot_a + unbalance * w0 * w0;
+                ra_m = rot_a + unbalance * wm * wm;
+                ra_e = rot_a + unbalance * we * we;
+            }
+        } else {
+            double psi = psi0 + omega * cage_ratio * tau;
+            cpsi = cos(psi); spsi = sin(psi);
+            cpsi_m = cpsi * c_half_psi - spsi * s_half_psi;
+            spsi_m = spsi * c_half_psi + cpsi * s_half_psi;
+            cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi;
+            spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi;
+            if (rotor_force) {
+                double phi = phi0 + omega * tau;
+                cphi = cos(phi); sphi = sin(phi);
+                cphi_m = cphi * c_half_phi - sphi * s_half_phi;
+                sphi_m = sphi * c_half_phi + cphi * s_half_phi;
+                cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi;
+                sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi;
+            }
+        }
+        double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4;
+        acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1);
+        double vx2 = vx + hh * ax1, vy2 = vy + hh * ay1;
+        acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
+                     fix_y, ra_m, rb, &ax2, &ay2);
+        double vx3 = vx + hh * ax2, vy3 = vy + hh * ay2;
+        acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
+                     fix_y, ra_m, rb, &ax3, &ay3);
+        double vx4 = vx + step * ax3, vy4 = vy + step * ay3;
+        acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
+                     fix_x, fix_y, ra_e, rb, &ax4, &ay4);
+        double sixth = step / 6.0;
+        double x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4);
+        double y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4);
+        double vx_new = vx + sixth * (ax1 + 2.0 * (ax2 + ax3) + ax4);
+        double vy_new = vy + sixth * (ay1 + 2.0 * (ay2 + ay3) + ay4);
+        /* NaN fails every comparison, so this also catches non-finite values */
+        if (!(fabs(x_new) < limit && fabs(y_new) < limit && fabs(vx_new) < INFINITY && fabs(vy_new) < INFINITY)) {
+            int finite = isfinite(x_new) && isfinite(y_new) && isfinite(vx_new) && isfinite(vy_new);
+            s[0] = x; s[1] = y; s[2] = vx; s[3] = vy;
+            double turned = omega * tau + 0.5 * alpha * tau * tau;
+            s[4] = phi0 + turned;
+            s[5] = psi0 + cage_ratio * turned;
+            *done = k;
+            return finite ? RB_BEYOND_LIMIT : RB_NOT_FINITE;
+        }
+        x = x_new; y = y_new; vx = vx_new; vy = vy_new;
+    }
+    double duration = (double)n_steps * h + (h_last > 0.0 ? h_last : 0.0);
+    double turned = omega * duration + 0.5 * alpha * duration * duration;
+    s[0] = x; s[1] = y; s[2] = vx; s[3] = vy;
+    s[4] = phi0 + turned;
+    s[5] = psi0 + cage_ratio * turned;
+    *done = n_total;
+    return RB_OK;
+}
+
+/* rotorbearing/split.py: a duration within 1e-9 of whole steps counts as whole */
+void rb_split_duration(double duration, double solver_step, int64_t *n, double *rest) {
+    double whole = nearbyint(duration / solver_step);     /* Python's round(): half to even */
+    double a = whole * solver_step;
+    if (whole >= 1.0 && fabs(a - duration) <= 1e-9 * fmax(fabs(a), fabs(duration))) {
+        *n = (int64_t)whole;
+        *rest = 0.0;
+        return;
+    }
+    double below = floor(duration / solver_step);
+    double left = duration - below * solver_step;
+    *n = (int64_t)below;
+    *rest = left <= 1e-9 * solver_step ? 0.0 : left;
+}
+
+double rb_cage_ratio(double inner_race_radius, double outer_race_radius) {
+    return inner_race_radius / (inner_race_radius + outer_race_radius);
+}
+
+double rb_varying_compliance_frequency(double omega, int n_balls, double inner, double outer) {
+    return fabs((double)n_balls * omega * rb_cage_ratio(inner, outer)) / (2.0 * RB_PI);
+}
+
+/* -- the drive --------------------------------------------------------------- */
+#define OMEGA_SMOOTH 1.0
+
+double motor_speed_reference(double t, const double *mp) {
+    if (mp[MP_RAMP_TIME] <= 0.0) return mp[MP_SPEED];
+    if (t <= mp[MP_RAMP_START]) return mp[MP_SPEED_START];
+    if (t >= mp[MP_RAMP_START] + mp[MP_RAMP_TIME]) return mp[MP_SPEED_END];
+    return mp[MP_SPEED_START] + (mp[MP_SPEED_END] - mp[MP_SPEED_START]) * (t - mp[MP_RAMP_START]) / mp[MP_RAMP_TIME];
+}
+
+double motor_load_torque(double omega, const double *mp) {
+    return mp[MP_T0] * tanh(omega / OMEGA_SMOOTH) + mp[MP_K_LOAD] * omega * fabs(omega);
+}
+
+void motor_drive(double t, double omega, double integral, const double *mp, int use_command, double command,
+                 double *d_omega, double *d_integral, double *torque) {
+    double reference = use_command ? command : motor_speed_reference(t, mp);
+    double error = reference - omega;
+    double demand = mp[MP_KP] * error + mp[MP_KI] * integral;
+    /* min(max(demand, -T_max), T_max) as Python evaluates it (the first
+     * argument wins a tie) */
+    double lower = -mp[MP_T_MAX] > demand ? -mp[MP_T_MAX] : demand;
+    double applied = mp[MP_T_MAX] < lower ? mp[MP_T_MAX] : lower;
+    int saturated = (demand > mp[MP_T_MAX] && error > 0.0) || (demand < -mp[MP_T_MAX] && error < 0.0);
+    *d_integral = saturated ? 0.0 : error;
+    *d_omega = (applied - motor_load_torque(omega, mp)) / mp[MP_J];
+    *torque = applied;
+}
+
+void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_last, const double *mp,
+                   int use_command, double command) {
+    double omega = s[0], phi = s[1], integral = s[2];
+    int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
+    for (int64_t k = 0; k < n_total; k++) {
+        double step = k < n_steps ? h : h_last;
+        double t = t0 + (double)k * h;
+        double hh = 0.5 * step;
+        double a1, i1, a2, i2, a3, i3, a4, i4, torque;
+        motor_drive(t, omega, integral, mp, use_command, command, &a1, &i1, &torque);
+        double w2 = omega + hh * a1;
+        motor_drive(t + hh, w2, integral + hh * i1, mp, use_command, command, &a2, &i2, &torque);
+        double w3 = omega + hh * a2;
+        motor_drive(t + hh, w3, integral + hh * i2, mp, use_command, command, &a3, &i3, &torque);
+        double w4 = omega + step * a3;
+        motor_drive(t + step, w4, integral + step * i3, mp, use_command, command, &a4, &i4, &torque);
+        double sixth = step / 6.0;
+        phi += sixth * (omega + 2.0 * (w2 + w3) + w4);
+        integral += sixth * (i1 + 2.0 * (i2 + i3) + i4);
+        omega += sixth * (a1 + 2.0 * (a2 + a3) + a4);
+    }
+    s[0] = omega; s[1] = phi; s[2] = integral;
+}
+
+/* -- the unbalance ------------------------------------------------------------- */
+void unbalance_rotor_frame_force(double unbalance, double phase, double omega, double alpha,
+                                 double *amplitude, double *direction) {
+    double along = unbalance * omega * omega, ahead = -unbalance * alpha;
+    *amplitude = hypot(along, ahead);
+    *direction = phase + atan2(ahead, along);
+}
+
+void unbalance_to_fixed_frame(double amplitude, double direction, double rotor_angle, double *fx, double *fy) {
+    *fx = amplitude * cos(rotor_angle + direction);
+    *fy = amplitude * sin(rotor_angle + direction);
+}

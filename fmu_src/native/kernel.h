@@ -1,0 +1,61 @@
+/* The native kernel: the same equations, in the same order of operations,
+ * as the numba kernel in rotorbearing/kernel.py (bearing force, RK4 advance),
+ * rotorbearing/motor.py (drive) and rotorbearing/unbalance.py.  A test holds
+ * the two equal; any change to the physics goes into both. */
+#ifndef ROTORBEARING_KERNEL_H
+#define ROTORBEARING_KERNEL_H
+
+#include <stdint.h>
+
+#define RB_MAX_BALLS 100
+#define RB_STATE_SIZE 6
+
+/* rb_advance status codes, as kernel.OK, NOT_FINITE, BEYOND_LIMIT */
+enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2 };
+
+typedef struct {
+    double mass, damping, clearance, stiffness, unbalance, limit, cage_ratio;
+    int n_balls;
+    double ball_cos[RB_MAX_BALLS], ball_sin[RB_MAX_BALLS];
+} RbBearing;
+
+void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin);
+
+/* Restoring force of the balls (Fx, Fy), loaded balls, largest ball load. */
+void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
+                      double *fx, double *fy, int *n_loaded, double *max_load);
+
+/* The contact load of each ball [N] (0 where it is out of contact). */
+void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads);
+
+/* Advance s[6] by n_steps RK4 steps of h and one of h_last (if > 0); the
+ * speed is omega + alpha*tau.  Returns the status; *done the steps done. */
+int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega, double alpha,
+               const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, int64_t *done);
+
+/* A duration as whole steps of solver_step plus a shortened last one. */
+void rb_split_duration(double duration, double solver_step, int64_t *n, double *rest);
+
+double rb_cage_ratio(double inner_race_radius, double outer_race_radius);
+double rb_varying_compliance_frequency(double omega, int n_balls, double inner, double outer);
+
+/* -- the drive (rotorbearing/motor.py) ------------------------------------ */
+enum { MP_J, MP_T0, MP_K_LOAD, MP_T_MAX, MP_KP, MP_KI, MP_SPEED, MP_SPEED_START, MP_SPEED_END,
+       MP_RAMP_START, MP_RAMP_TIME, MP_SIZE };
+
+double motor_speed_reference(double t, const double *mp);
+double motor_load_torque(double omega, const double *mp);
+void motor_drive(double t, double omega, double integral, const double *mp, int use_command, double command,
+                 double *d_omega, double *d_integral, double *torque);
+void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_last, const double *mp,
+                   int use_command, double command);
+
+/* -- the unbalance (rotorbearing/unbalance.py) ------------------------------ */
+void unbalance_rotor_frame_force(double unbalance, double phase, double omega, double alpha,
+                                 double *amplitude, double *direction);
+void unbalance_to_fixed_frame(double amplitude, double direction, double rotor_angle, double *fx, double *fy);
+
+#define RB_PI 3.141592653589793
+#define RB_RPM (2.0 * RB_PI / 60.0)
+
+#endif

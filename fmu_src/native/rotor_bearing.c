@@ -1,0 +1,168 @@
+/* RotorBearing: a rigid rotor on a deep-groove ball bearing, stepped by the
+ * native kernel; the same adapter as fmu_src/RotorBearing.py over
+ * rotorbearing/model.py (RotorBearingModel). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "instance.h"
+#include "model.h"
+
+#define V(name) VALUE(inst, VR_##name)
+
+/* the relations between parameters (parameters.validate) */
+static int check_geometry(Instance *inst, char *msg, size_t size) {
+    double inner = V(inner_race_radius), outer = V(outer_race_radius), ball = V(ball_diameter);
+    int n = (int)V(n_balls);
+    char a[64], b[64];
+    if (outer <= inner) {
+        format_value(a, sizeof a, outer);
+        format_value(b, sizeof b, inner);
+        snprintf(msg, size, "outer_race_radius = %s is not allowed: must be greater than inner_race_radius = %s [m]",
+                 a, b);
+        return 1;
+    }
+    double pitch_radius = 0.5 * (inner + outer);
+    double spacing = n > 1 ? 2.0 * pitch_radius * sin(RB_PI / n) : INFINITY;
+    if (ball > spacing) {
+        int max_n = 1;
+        for (int k = 2; k <= RB_MAX_BALLS; k++)
+            if (2.0 * pitch_radius * sin(RB_PI / k) >= ball) max_n = k;
+        format_value(a, sizeof a, ball);
+        format_value(b, sizeof b, pitch_radius);
+        snprintf(msg, size, "n_balls = %d is not allowed with ball_diameter = %s m on a pitch radius of %s m: the "
+                 "balls would overlap (at most %d fit)", n, a, b, max_n);
+        return 1;
+    }
+    const char *names[2] = {"x_start", "y_start"};
+    double starts[2] = {V(x_start), V(y_start)};
+    for (int i = 0; i < 2; i++) {
+        if (fabs(starts[i]) >= V(displacement_limit)) {
+            format_value(a, sizeof a, starts[i]);
+            format_value(b, sizeof b, V(displacement_limit));
+            snprintf(msg, size, "%s = %s is not allowed: must be smaller in magnitude than displacement_limit = %s [m]",
+                     names[i], a, b);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void set_up_bearing(Instance *inst) {
+    RbBearing *b = &inst->d.model.bearing;
+    b->mass = V(rotor_mass);
+    b->damping = V(damping);
+    b->clearance = V(radial_clearance);
+    b->stiffness = V(contact_stiffness);
+    b->unbalance = V(unbalance);
+    b->limit = V(displacement_limit);
+    b->cage_ratio = rb_cage_ratio(V(inner_race_radius), V(outer_race_radius));
+    b->n_balls = (int)V(n_balls);
+    rb_ball_tables(b->n_balls, b->ball_cos, b->ball_sin);
+}
+
+static void update_outputs(Instance *inst) {
+    ModelData *m = &inst->d.model;
+    double fx, fy, max_load;
+    int n_loaded;
+    V(x) = m->state[0];
+    V(y) = m->state[1];
+    V(vx) = m->state[2];
+    V(vy) = m->state[3];
+    V(rotor_angle) = m->state[4];
+    V(cage_angle) = m->state[5];
+    rb_bearing_force(m->state[0], m->state[1], cos(m->state[5]), sin(m->state[5]), &m->bearing, &fx, &fy,
+                     &n_loaded, &max_load);
+    V(bearing_force_x) = fx;
+    V(bearing_force_y) = fy;
+    V(n_loaded_balls) = n_loaded;
+    V(max_ball_load) = max_load;
+    V(f_vc) = rb_varying_compliance_frequency(m->speed, m->bearing.n_balls, V(inner_race_radius),
+                                               V(outer_race_radius));
+}
+
+int model_initialize(Instance *inst, char *msg, size_t size) {
+    ModelData *m = &inst->d.model;
+    if (check_geometry(inst, msg, size) != 0) return 1;
+    memset(m, 0, sizeof *m);
+    set_up_bearing(inst);
+    m->state[0] = V(x_start);
+    m->state[1] = V(y_start);
+    m->state[2] = V(vx_start);
+    m->state[3] = V(vy_start);
+    m->speed = V(omega);
+    m->initialized = 1;
+    update_outputs(inst);
+    return 0;
+}
+
+int model_step(Instance *inst, double h, char *msg, size_t size) {
+    ModelData *m = &inst->d.model;
+    double solver_step = V(solver_step);
+    int64_t n_steps, done;
+    double h_last;
+    rb_split_duration(h, solver_step, &n_steps, &h_last);
+    double rot_a = V(F_rot) * cos(V(F_rot_phase));
+    double rot_b = V(F_rot) * sin(V(F_rot_phase));
+    int status = rb_advance(m->state, n_steps, solver_step, h_last, V(omega), V(alpha), &m->bearing,
+                            V(radial_load) + V(F_ext_x), V(F_ext_y), rot_a, rot_b, &done);
+    if (status != RB_OK) {
+        int64_t whole = done < n_steps ? done : n_steps;
+        double t_fail = (double)m->solver_steps * solver_step + m->extra_time + (double)whole * solver_step;
+        m->solver_steps += whole;
+        char why[128];
+        if (status == RB_NOT_FINITE) snprintf(why, sizeof why, "the state became non-finite");
+        else snprintf(why, sizeof why, "the displacement exceeded displacement_limit = %.6g m", m->bearing.limit);
+        snprintf(msg, size, "the run diverged %.9g s after the start: %s (last good state x = %.6g m, y = %.6g m; "
+                 "radial_clearance = %.6g m). A larger solver_step than the dynamics allow, or an excessive load or "
+                 "unbalance, causes this.", t_fail, why, m->state[0], m->state[1], m->bearing.clearance);
+        return 1;
+    }
+    m->solver_steps += n_steps;
+    m->extra_time += h_last;
+    m->speed = V(omega) + V(alpha) * h;
+    update_outputs(inst);
+    return 0;
+}
+
+int model_inputs_changed(Instance *inst, char *msg, size_t size) {
+    (void)inst; (void)msg; (void)size;
+    return 0;    /* no feedthrough: the outputs describe the last communication point */
+}
+
+int model_restored(Instance *inst, char *msg, size_t size) {
+    ModelData *m = &inst->d.model;
+    if (!m->initialized) return 0;
+    /* rebuild the bearing from the restored parameters, never from the bytes */
+    int n = (int)V(n_balls);
+    if (!(n >= 1 && n <= RB_MAX_BALLS) || check_geometry(inst, msg, size) != 0) {
+        if (!(n >= 1 && n <= RB_MAX_BALLS)) snprintf(msg, size, "the state's n_balls = %d is not valid", n);
+        return 1;
+    }
+    set_up_bearing(inst);
+    for (int i = 0; i < RB_STATE_SIZE; i++)
+        if (!isfinite(m->state[i])) { snprintf(msg, size, "the state vector is not valid"); return 1; }
+    if (m->solver_steps < 0 || !isfinite(m->extra_time) || !isfinite(m->speed)) {
+        snprintf(msg, size, "the state's step count is not valid");
+        return 1;
+    }
+    return 0;
+}
+
+long model_array(Instance *inst, unsigned int vr, double *values) {
+#ifdef VR_ball_loads
+    if (vr == VR_ball_loads) {
+        ModelData *m = &inst->d.model;
+        long n = (long)V(n_balls);
+        if (values) {
+            if (m->initialized)
+                rb_ball_loads(m->state[0], m->state[1], cos(m->state[5]), sin(m->state[5]), &m->bearing, values);
+            else
+                for (long j = 0; j < n; j++) values[j] = 0.0;
+        }
+        return n;
+    }
+#endif
+    (void)inst; (void)vr; (void)values;
+    return -1;
+}

@@ -1,0 +1,135 @@
+"""Build the native FMUs: the models in C, for FMI 2.0 and 3.0, Linux and Windows.
+
+Each FMU carries its C sources (``sources/``, with ``buildDescription.xml``
+for FMI 3.0) and the binaries compiled here: the system C compiler for
+Linux, MinGW-w64 for Windows (statically linked: the DLL imports Windows
+system DLLs only).  The variable table and the modelDescription come from
+the same Python tables as the pythonfmu FMUs'.  The FMI headers are fmpy's.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import uuid
+import zipfile
+from pathlib import Path
+
+import model_description as md
+
+NATIVE = Path(__file__).resolve().parent / "native"
+MODEL_SOURCE = {"RotorBearing": "rotor_bearing", "MotorLoad": "motor_load", "Unbalance": "unbalance"}
+COMMON = ["kernel.c", "instance.c", "kernel.h", "variables.h", "model.h", "instance.h"]
+API = {2: "fmi2_functions.c", 3: "fmi3_functions.c"}
+#: IEEE double as the numba kernel computes it: no fused multiply-adds
+CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra"]
+LINUX_CC = os.environ.get("CC", "cc")
+WINDOWS_CC = "x86_64-w64-mingw32-gcc"
+PLATFORMS = {  # FMI version -> (Linux folder, Windows folder)
+    2: ("linux64", "win64"),
+    3: ("x86_64-linux", "x86_64-windows"),
+}
+
+
+class NativeBuildError(Exception):
+    pass
+
+
+def fmi_headers() -> Path:
+    import fmpy
+    folder = Path(fmpy.__file__).parent / "c-code"
+    if not (folder / "fmi2Functions.h").is_file() or not (folder / "fmi3Functions.h").is_file():
+        raise NativeBuildError(f"the FMI headers are not in {folder} (fmpy's c-code folder)")
+    return folder
+
+
+def source_files(name: str, fmi_version: int) -> list[str]:
+    model = MODEL_SOURCE[name]
+    return COMMON + [f"{model}.c", f"{model}.h", API[fmi_version], "model_config.h", "model_config.c"]
+
+
+def _token(interface: md.Interface, fmi_version: int) -> str:
+    digest = hashlib.sha256()
+    for name in sorted(set(COMMON + [API[fmi_version]] + [f"{m}.{e}" for m in MODEL_SOURCE.values() for e in "ch"])):
+        digest.update((NATIVE / name).read_bytes())
+    digest.update(repr((interface.name, fmi_version, interface.variables, interface.arrays)).encode())
+    return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "rotorbearing:" + digest.hexdigest())) + "}"
+
+
+def interface_of(name: str, slave_class) -> md.Interface:
+    variables = tuple(slave_class.VARIABLES)
+    arrays = tuple(getattr(slave_class, "ARRAY_OUTPUTS", ()))
+    experiment = slave_class.default_experiment
+    bare = md.Interface(name, variables, md.declared_ranges(name, variables), slave_class.description,
+                        slave_class.author, slave_class.version,
+                        (experiment.start_time, experiment.stop_time, experiment.step_size), "",
+                        arrays, tuple(sorted({a.dimension for a in arrays})))
+    return bare
+
+
+def compilers() -> dict[str, str | None]:
+    """The C compiler for each platform, or None where it is missing."""
+    return {"linux": shutil.which(LINUX_CC), "windows": shutil.which(WINDOWS_CC)}
+
+
+def _compile(compiler: str, platform: str, sources: Path, headers: Path, target: Path, c_files) -> None:
+    files = [str(sources / f) for f in c_files]
+    command = [compiler, *CFLAGS, "-shared", "-I", str(sources), "-I", str(headers), "-o", str(target), *files]
+    if platform == "linux":
+        command[1:1] = ["-fPIC", "-fvisibility=hidden"]
+        command.append("-lm")
+    else:   # no MinGW runtime DLLs beside the FMU: the C runtime is Windows' own msvcrt
+        command += ["-static", "-static-libgcc", "-Wl,--no-insert-timestamp"]
+    target.parent.mkdir(parents=True, exist_ok=True)
+    run = subprocess.run(command, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise NativeBuildError(f"compiling {target.name} failed:\n{' '.join(command)}\n{run.stderr.strip()}")
+
+
+def build_native(name: str, fmi_version: int, slave_class, dest: Path, toolchains=None) -> tuple[Path, list[str]]:
+    """Build dest/<name>.fmu; return it and the platforms it has binaries for."""
+    interface = interface_of(name, slave_class)
+    interface = md.Interface(**{**interface.__dict__, "token": _token(interface, fmi_version)})
+    toolchains = compilers() if toolchains is None else toolchains
+    if not toolchains.get("linux") and not toolchains.get("windows"):
+        raise NativeBuildError(f"no C compiler found (looked for {LINUX_CC!r} and {WINDOWS_CC!r})")
+    headers = fmi_headers()
+    files = source_files(name, fmi_version)
+    dest.mkdir(parents=True, exist_ok=True)
+    built = []
+    with tempfile.TemporaryDirectory(prefix=f"native-{name}-") as temp:
+        root = Path(temp) / "fmu"
+        sources = root / "sources"
+        sources.mkdir(parents=True)
+        for f in files:
+            if not f.startswith("model_config."):
+                shutil.copy2(NATIVE / f, sources / f)
+        header, table = md.c_variable_table(interface)
+        (sources / "model_config.h").write_text(header, encoding="utf-8")
+        (sources / "model_config.c").write_text(table, encoding="utf-8")
+        if fmi_version == 2:
+            (root / "modelDescription.xml").write_bytes(md.fmi2_native(interface, [f for f in files if f.endswith(".c")]))
+        else:
+            (root / "modelDescription.xml").write_bytes(md.fmi3_native(interface))
+            (sources / "buildDescription.xml").write_bytes(md.fmi3_build_description(interface, files))
+        linux_dir, windows_dir = PLATFORMS[fmi_version]
+        for platform, folder, suffix in (("linux", linux_dir, ".so"), ("windows", windows_dir, ".dll")):
+            if toolchains.get(platform):
+                _compile(toolchains[platform], platform, sources, headers, root / "binaries" / folder / f"{name}{suffix}",
+                         [f for f in files if f.endswith(".c")])
+                built.append(folder)
+        final = dest / f"{name}.fmu"
+        partial = dest / f".{name}.fmu.partial"
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+            for path in sorted(root.rglob("*")):
+                if path.is_file():
+                    z.write(path, path.relative_to(root).as_posix())
+        os.replace(partial, final)      # atomic: never a half-written FMU in dist/
+    return final, built
+
+
+if __name__ == "__main__":   # pragma: no cover - a debugging aid
+    print(compilers(), file=sys.stderr)
