@@ -66,6 +66,16 @@ def bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin):
 
 
 @njit
+def ball_loads(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, loads):
+    """The contact load of each ball [N] into ``loads`` (0 out of contact)."""
+    u = x * cpsi + y * spsi
+    v = y * cpsi - x * spsi
+    for j in range(ball_cos.size):
+        deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
+        loads[j] = stiffness * deflection * math.sqrt(deflection) if deflection > 0.0 else 0.0
+
+
+@njit
 def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                   fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
     """Eqs. 11a/11b divided by m.  fix_* is the force fixed in space (load and

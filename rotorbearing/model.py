@@ -18,8 +18,9 @@ from .parameters import ParameterError, RotorBearingParameters
 from .split import split_duration
 
 
-class DivergenceError(RuntimeError):
-    """The state left the physical range (or became non-finite) during a step."""
+class DivergenceError(ArithmeticError):
+    """The state left the physical range (or became non-finite) during a step.
+    An ArithmeticError, so the FMU records it as a fault that sticks until reset."""
 
 
 @dataclass

@@ -1,0 +1,244 @@
+"""The native FMUs (C, FMI 2.0 and 3.0) against the pythonfmu FMUs, whose
+model is the numba kernel: every output of every case equal to 1e-12 of its
+peak-to-peak over 0.2 s (bit for bit where the arithmetic allows), plus
+their interface, capabilities and FMU states."""
+import math
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from stepping import Stepper, max_relative_difference, run
+
+import rotorbearing as rb
+from rotorbearing import kernel
+
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+TOLERANCE = 1e-12     # of each output's peak-to-peak over the run (the issue's bound)
+
+ROTOR_CASES = {
+    "9 balls": ({"n_balls": 9}, None, 1e-4),
+    "10 balls": ({"n_balls": 10}, None, 1e-4),
+    "11 balls": ({}, None, 1e-4),
+    "ramp (alpha != 0)": ({"n_balls": 10}, lambda k, t: {"omega": 300.0 + 4000.0 * t, "alpha": 4000.0}, 1e-4),
+    "internal unbalance": ({"unbalance": 5e-6, "n_balls": 9}, None, 1e-4),
+    "F_ext and F_rot": ({}, lambda k, t: {"F_ext_x": 2.0 * math.sin(300.0 * t), "F_ext_y": 1.5, "F_rot": 3.0,
+                                          "F_rot_phase": 0.4 + t}, 1e-4),
+    "step not a whole number of solver steps": ({"n_balls": 9}, None, 1.23e-4),
+}
+MOTOR_CASES = {
+    "ramped profile": ({"ramp_start": 0.02, "ramp_time": 0.1, "speed_start_rpm": 1000.0, "speed_end_rpm": 6000.0},
+                       None, 1e-4),
+    "speed command": ({"use_speed_command": 1, "speed_command": 300.0},
+                      lambda k, t: {"speed_command": 300.0 + 2000.0 * t}, 1.7e-4),
+}
+UNBALANCE_CASES = {
+    "balance grade, accelerating": ({"balance_grade": 6.3},
+                                    lambda k, t: {"omega": 200.0 + 3000.0 * t, "alpha": 3000.0,
+                                                  "rotor_angle": 200.0 * t + 1500.0 * t * t}, 1e-4),
+    "given unbalance": ({"unbalance": 2e-6, "phase": 0.7},
+                        lambda k, t: {"omega": 576.0, "rotor_angle": 576.0 * t}, 1e-4),
+}
+
+
+@pytest.fixture(scope="module")
+def native(fmu_dir):
+    return fmu_dir / "native"
+
+
+def _equal_runs(python_fmu, native_fmu, starts, inputs, step, n=None):
+    n = n or int(round(0.2 / step))
+    a = run(python_fmu, starts, n, step, inputs, name="python")
+    b = run(native_fmu, starts, n, step, inputs, name="native")
+    return a, b, max_relative_difference(a, b)
+
+
+@pytest.mark.parametrize("case", ROTOR_CASES)
+def test_rotor_bearing_native_equals_pythonfmu(case, fmu_dir, native):
+    starts, inputs, step = ROTOR_CASES[case]
+    a, b, diff = _equal_runs(fmu_dir / "RotorBearing.fmu", native / "fmi2" / "RotorBearing.fmu", starts, inputs, step)
+    assert a.failed_at is None and b.failed_at is None, (a.messages, b.messages)
+    assert np.ptp(a.outputs["x"]) > 1e-8        # a run that moves (the comparison has something to compare)
+    worst = max(diff, key=diff.get)
+    assert diff[worst] <= TOLERANCE, (worst, diff)
+    print(f"{case}: largest difference {diff[worst]:.3g} of the peak-to-peak ({worst})")
+
+
+@pytest.mark.parametrize("case", MOTOR_CASES)
+def test_motor_load_native_equals_pythonfmu(case, fmu_dir, native):
+    starts, inputs, step = MOTOR_CASES[case]
+    a, b, diff = _equal_runs(fmu_dir / "MotorLoad.fmu", native / "fmi2" / "MotorLoad.fmu", starts, inputs, step)
+    assert np.ptp(a.outputs["omega"]) > 10.0
+    assert max(diff.values()) <= TOLERANCE, diff
+
+
+@pytest.mark.parametrize("case", UNBALANCE_CASES)
+def test_unbalance_native_equals_pythonfmu(case, fmu_dir, native):
+    starts, inputs, step = UNBALANCE_CASES[case]
+    a, b, diff = _equal_runs(fmu_dir / "Unbalance.fmu", native / "fmi2" / "Unbalance.fmu", starts, inputs, step)
+    assert np.ptp(a.outputs["F_x"]) > 1e-3
+    assert max(diff.values()) <= TOLERANCE, diff
+
+
+@pytest.mark.parametrize("case", ["9 balls", "ramp (alpha != 0)", "F_ext and F_rot",
+                                  "step not a whole number of solver steps"])
+def test_fmi3_rotor_bearing_equals_fmi2(case, native):
+    starts, inputs, step = ROTOR_CASES[case]
+    a, b, diff = _equal_runs(native / "fmi2" / "RotorBearing.fmu", native / "fmi3" / "RotorBearing.fmu", starts,
+                             inputs, step, n=500)
+    assert max(diff.values()) == 0.0, diff
+
+
+@pytest.mark.parametrize("name", ["MotorLoad", "Unbalance"])
+def test_fmi3_motor_and_unbalance_equal_fmi2(name, native):
+    starts, inputs, step = next(iter((MOTOR_CASES if name == "MotorLoad" else UNBALANCE_CASES).values()))
+    a, b, diff = _equal_runs(native / "fmi2" / f"{name}.fmu", native / "fmi3" / f"{name}.fmu", starts, inputs, step,
+                             n=500)
+    assert max(diff.values()) == 0.0, diff
+
+
+def test_divergence_at_displacement_limit_is_the_same_error(fmu_dir, native):
+    starts = {"displacement_limit": 2.5e-6}     # the settled mean is 2.78 µm: the first swing crosses it
+    a = run(fmu_dir / "RotorBearing.fmu", starts, 2000, 1e-4)
+    b = run(native / "fmi2" / "RotorBearing.fmu", starts, 2000, 1e-4)
+    assert a.failed_at is not None and a.failed_at == b.failed_at
+    said_a = [m for m in a.messages if "diverged" in m]
+    said_b = [m for m in b.messages if "diverged" in m]
+    assert said_b and said_a[0] == said_b[0], (said_a, said_b)        # same time, same last good state
+    for name in a.outputs:
+        assert np.all(np.isfinite(b.outputs[name])), name
+        assert a.outputs[name][-1] == b.outputs[name][-1], name
+    # the fault sticks: the next step is refused with the reason, the outputs stay finite
+    s = Stepper(native / "fmi2" / "RotorBearing.fmu", starts)
+    try:
+        with pytest.raises(Exception):
+            for k in range(2000):
+                s.step(1e-4)
+        with pytest.raises(Exception):
+            s.step(1e-4)
+        assert any("refused: doStep from t" in m for m in s.messages), s.messages[-3:]
+        assert all(math.isfinite(v) for v in s.read().values())
+    finally:
+        s.close()
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_state_get_set_and_serialize_in_the_middle_of_a_run(version, fmu_dir, native):
+    """Save at 0.1 s, go on, restore (through bytes), go on: equal to the straight run,
+    and to the pythonfmu FMU doing the same."""
+    def replay(path):
+        s = Stepper(path, {"n_balls": 9, "unbalance": 2e-6})
+        try:
+            for _ in range(1000):
+                s.step(1e-4)
+            state = s.fmu.getFMUState() if s.fmi3 else s.fmu.getFMUstate()
+            data = (s.fmu.serializeFMUState if s.fmi3 else s.fmu.serializeFMUstate)(state)
+            saved = s.read()
+            for _ in range(500):
+                s.step(1e-4)
+            restored = (s.fmu.deserializeFMUState if s.fmi3 else s.fmu.deSerializeFMUstate)(data)
+            (s.fmu.setFMUState if s.fmi3 else s.fmu.setFMUstate)(restored)
+            s.time = 0.1
+            assert s.read() == saved
+            for _ in range(1000):
+                s.step(1e-4)
+            return s.read()
+        finally:
+            s.close()
+
+    straight = run(native / version / "RotorBearing.fmu", {"n_balls": 9, "unbalance": 2e-6}, 2000, 1e-4)
+    replayed = replay(native / version / "RotorBearing.fmu")
+    assert replayed == {k: v[-1] for k, v in straight.outputs.items()}
+    if version == "fmi2":
+        assert replay(fmu_dir / "RotorBearing.fmu") == replayed
+
+
+def test_a_state_of_another_fmu_or_altered_bytes_is_refused_and_loses_nothing(native):
+    s = Stepper(native / "fmi2" / "RotorBearing.fmu")
+    m = Stepper(native / "fmi2" / "MotorLoad.fmu")
+    try:
+        s.step(1e-4)
+        before = s.read()
+        data = bytearray(s.fmu.serializeFMUstate(s.fmu.getFMUstate()))
+        data[200] ^= 0xFF
+        with pytest.raises(Exception):
+            s.fmu.deSerializeFMUstate(bytes(data))
+        motor_bytes = m.fmu.serializeFMUstate(m.fmu.getFMUstate())
+        with pytest.raises(Exception):
+            s.fmu.deSerializeFMUstate(motor_bytes)
+        said = s.messages + m.messages      # fmpy's printf proxy hands every message to the latest logger
+        assert any("checksum does not match" in msg for msg in said), said
+        assert sum("deserializing the FMU state refused" in msg for msg in said) == 2, said
+        assert s.read() == before
+        s.step(1e-4)                        # still usable
+    finally:
+        s.close()
+        m.close()
+
+
+def test_fmi3_ball_loads_are_the_kernels_and_sum_to_the_bearing_force(native):
+    s = Stepper(native / "fmi3" / "RotorBearing.fmu", {"n_balls": 9})
+    try:
+        for _ in range(777):
+            s.step(1e-4)
+        loads = s.get("ball_loads")
+        out = s.read()
+        x, y, cage = out["x"], out["y"], out["cage_angle"]
+    finally:
+        s.close()
+    assert loads.shape == (9,)
+    p = rb.RotorBearingParameters(n_balls=9)
+    ball_cos, ball_sin = kernel.ball_tables(9)
+    expected = np.empty(9)
+    kernel.ball_loads(x, y, math.cos(cage), math.sin(cage), p.radial_clearance, p.contact_stiffness, ball_cos,
+                      ball_sin, expected)
+    assert np.array_equal(loads, expected)
+    theta = 2 * np.pi * np.arange(9) / 9 + cage
+    assert np.isclose((loads * np.cos(theta)).sum(), out["bearing_force_x"], rtol=1e-12)
+    assert np.isclose((loads * np.sin(theta)).sum(), out["bearing_force_y"], rtol=1e-12, atol=1e-12)
+    assert (loads > 0).sum() == out["n_loaded_balls"] and loads.max() == out["max_ball_load"]
+
+
+# -- the interface ---------------------------------------------------------------------------
+def raw_attributes(fmu, variable):
+    import zipfile
+    from xml.etree import ElementTree as ET
+    with zipfile.ZipFile(fmu) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    return next(e.attrib for e in root.find("ModelVariables") if e.get("name") == variable)
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+@pytest.mark.parametrize("name", FMUS)
+def test_fmpy_validate_finds_no_problem(name, version, native):
+    assert validate_fmu(str(native / version / f"{name}.fmu")) == []
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_the_native_interface_is_the_pythonfmu_interface(name, fmu_dir, native):
+    python = fmpy.read_model_description(str(fmu_dir / f"{name}.fmu"))
+    for version in ("fmi2", "fmi3"):
+        md = fmpy.read_model_description(str(native / version / f"{name}.fmu"))
+        assert md.coSimulation.needsExecutionTool is False or md.coSimulation.needsExecutionTool == "false"
+        assert md.coSimulation.canHandleVariableCommunicationStepSize
+        assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+        theirs = {v.name: v for v in md.modelVariables}
+        for v in python.modelVariables:
+            w = theirs[v.name]
+            causality = "structuralParameter" if (version == "fmi3" and v.name == "n_balls") else v.causality
+            assert (w.causality, w.variability, w.unit, w.description) == \
+                   (causality, v.variability, v.unit, v.description), v.name
+            declared = (w.start, w.min, w.max)
+            if w.type == "UInt64":      # fmpy reads no min/max of a UInt64: take them from the XML
+                declared = tuple(raw_attributes(native / version / f"{name}.fmu", v.name).get(k)
+                                 for k in ("start", "min", "max"))
+            numbers = [[float(x) if x is not None else None for x in t] for t in (declared, (v.start, v.min, v.max))]
+            assert numbers[0] == numbers[1], v.name
+            if version == "fmi2":
+                assert w.valueReference == v.valueReference and w.type == v.type
+        assert [u.variable.name for u in md.outputs][:len(python.outputs)] == [u.variable.name for u in python.outputs]
+    md3 = fmpy.read_model_description(str(native / "fmi3" / f"{name}.fmu"))
+    if name == "RotorBearing":
+        loads = {v.name: v for v in md3.modelVariables}["ball_loads"]
+        assert loads.dimensions[0].variable.name == "n_balls" and loads.unit == "N"
