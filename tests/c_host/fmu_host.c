@@ -7,13 +7,28 @@
  * A pythonfmu FMU needs libpython's symbols: the host loads the library named
  * by $FMU_HOST_LIBPYTHON with RTLD_GLOBAL first (or the process is started
  * with it in LD_PRELOAD).  See the note before the end of main on exiting. */
-#include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmi2FunctionTypes.h"
+
+#ifdef _WIN32   /* the same host cross-compiled for Windows (MinGW-w64), for the native FMUs */
+#include <windows.h>
+#define PLATFORM "win64"
+#define SUFFIX ".dll"
+static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
+static void *symbol(void *lib, const char *name) { return (void *)GetProcAddress((HMODULE)lib, name); }
+static const char *load_error(void) { return "LoadLibrary failed"; }
+#else
+#include <dlfcn.h>
+#define PLATFORM "linux64"
+#define SUFFIX ".so"
+static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *symbol(void *lib, const char *name) { return dlsym(lib, name); }
+static const char *load_error(void) { return dlerror(); }
+#endif
 
 static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
                    fmi2String message, ...) {
@@ -26,7 +41,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
 }
 
 #define LOAD(name)                                                                 \
-    fmi2##name##TYPE *name = (fmi2##name##TYPE *)dlsym(lib, "fmi2" #name);         \
+    fmi2##name##TYPE *name = (fmi2##name##TYPE *)symbol(lib, "fmi2" #name);        \
     if (!name) { fprintf(stderr, "missing fmi2" #name "\n"); return 3; }
 
 #define CHECK(call)                                                                \
@@ -41,16 +56,18 @@ int main(int argc, char **argv) {
     fmi2ValueReference out_vr = (fmi2ValueReference)atoi(argv[4]);
     double stop = atof(argv[5]), step = atof(argv[6]);
 
+#ifndef _WIN32
     const char *libpython = getenv("FMU_HOST_LIBPYTHON");
-    if (libpython && !dlopen(libpython, RTLD_NOW | RTLD_GLOBAL)) {
+    if (libpython && libpython[0] && !dlopen(libpython, RTLD_NOW | RTLD_GLOBAL)) {
         fprintf(stderr, "cannot load %s: %s\n", libpython, dlerror());
         return 3;
     }
+#endif
     char path[4096], resources[4096];
-    snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", dir, model);
+    snprintf(path, sizeof path, "%s/binaries/" PLATFORM "/%s" SUFFIX, dir, model);
     snprintf(resources, sizeof resources, "file://%s/resources", dir);
-    void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "cannot load %s: %s\n", path, dlerror()); return 3; }
+    void *lib = open_library(path);
+    if (!lib) { fprintf(stderr, "cannot load %s: %s\n", path, load_error()); return 3; }
 
     LOAD(Instantiate) LOAD(SetupExperiment) LOAD(EnterInitializationMode) LOAD(ExitInitializationMode)
     LOAD(DoStep) LOAD(GetReal) LOAD(SetReal) LOAD(Terminate) LOAD(FreeInstance)
@@ -83,7 +100,7 @@ int main(int argc, char **argv) {
      * process aborts at exit.  Its own finalizePythonInterpreter, called while
      * the library is alive, finalizes Python from the thread that started it
      * and leaves nothing for the late reset to break. */
-    void (*finalize)(void) = (void (*)(void))dlsym(lib, "finalizePythonInterpreter");
+    void (*finalize)(void) = (void (*)(void))symbol(lib, "finalizePythonInterpreter");
     if (finalize && !getenv("FMU_HOST_SKIP_FINALIZE"))
         finalize();
     return 0;
