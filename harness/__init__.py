@@ -13,17 +13,20 @@ __all__ = ["ALGORITHMS", "FMUCallError", "HarnessError", "UserError", "read_syst
 
 def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_STEP,
              parameters: dict | None = None, outputs: list[str] | None = None, algorithm: str = "jacobi",
-             out=None, progress: bool = False, timing: dict | None = None):
+             out=None, progress: bool = False, timing: dict | None = None, native: bool = False):
     """Co-simulate ``system`` (an .ssp or .ssd path; None = the built-in
     EV-compressor system) and return the structured result array.
 
     ``parameters`` maps ``"Component.variable"`` to a value; ``outputs`` lists
     the ``"Component.variable"`` columns to record (default: every output).
+    ``native`` runs the built-in system on the native (C) FMUs.
     With ``out`` the result is also written to ``out/result.csv`` and
     ``out/result.npz``.
     """
     from .results import write_results
-    path = default_ssp() if system is None else system
+    if system is not None and native:
+        raise UserError("give a system or native, not both (native selects the built-in system's native FMUs)")
+    path = default_ssp(native=native) if system is None else system
     with tempfile.TemporaryDirectory(prefix="harness-") as work:
         sys_ = read_system(path, workdir=work)
         stop = stop_time if stop_time is not None else (sys_.stop_time or DEFAULT_STOP_TIME)

@@ -16,13 +16,16 @@ from rotorbearing.parameters import ParameterError
 from .errors import FMUCallError, HarnessError, UserError
 
 
+NATIVE_HELP = "run the built-in system on the native (C) FMUs, dist/native/EVCompressor.ssp"
+
+
 def _simulate(args) -> int:
     from . import simulate
     from .master import parse_assignment
     parameters = dict(parse_assignment(text) for text in args.set)
     outputs = [o for text in args.outputs for o in text.split(",") if o] if args.outputs else None
     result = simulate(args.system, stop_time=args.stop_time, step=args.step, parameters=parameters,
-                      outputs=outputs, algorithm=args.algorithm, out=args.out,
+                      outputs=outputs, algorithm=args.algorithm, out=args.out, native=args.native,
                       progress=args.progress if args.progress is not None else sys.stderr.isatty())
     print(f"wrote {args.out / 'result.csv'} and {args.out / 'result.npz'}: {len(result)} rows, "
           f"{len(result.dtype.names) - 1} columns, t = {result['time'][0]:g} .. {result['time'][-1]:g} s")
@@ -32,7 +35,7 @@ def _simulate(args) -> int:
 def _paper(args) -> int:
     from .paper import CASES, run_paper_study
     doc = run_paper_study(args.out, unbalance=args.unbalance, stop_time=args.stop_time,
-                          transient=args.transient, step=args.step, progress=not args.quiet)
+                          transient=args.transient, step=args.step, progress=not args.quiet, native=args.native)
     print(f"{'balls':>5} {'f_vc [Hz]':>10} {'mean x [µm]':>12} {'p2p x [µm]':>11} {'p2p y [µm]':>11} "
           f"{'amp f_vc x':>11} {'amp f_vc y':>11}  motion (revolution / ball passage)")
     for n in CASES:
@@ -98,7 +101,7 @@ def _runup(args) -> int:
     from .runup import run_runup
     info = run_runup(args.out, start_rpm=args.start_rpm, end_rpm=args.end_rpm, duration=args.duration,
                      n_balls=args.n_balls, unbalance=args.unbalance, step=args.step, window=args.window,
-                     progress=not args.quiet)
+                     progress=not args.quiet, native=args.native)
     print(f"run-up {info['speed_rpm'][0]:.0f} -> {info['speed_rpm'][1]:.0f} rpm, {info['segments']} spectra: wrote "
           f"{args.out}/runup.png, runup.npz, result.csv, result.npz")
     return 0
@@ -153,6 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="folder for result.csv and result.npz (default: out/)")
     sim.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=None,
                      help="show a progress bar (default: when stderr is a terminal)")
+    sim.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     sim.set_defaults(run=_simulate)
 
     from .paper import STOP_TIME, TRANSIENT
@@ -167,6 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--step", dest="step", type=float, default=DEFAULT_STEP,
                        help=f"communication step [s] (default {DEFAULT_STEP:g})")
     paper.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    paper.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     paper.set_defaults(run=_paper)
 
     analyze = commands.add_parser("analyze", help="spectra, Poincaré maps and motion class of a result file")
@@ -227,6 +232,7 @@ def build_parser() -> argparse.ArgumentParser:
     runup.add_argument("--window", dest="window", type=float, default=0.1, help="spectrogram window [s]")
     runup.add_argument("--out", dest="out", type=Path, default=Path("out/runup"), help="output folder")
     runup.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    runup.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     runup.set_defaults(run=_runup)
 
     stiff = commands.add_parser("stiffness", help="the contact stiffness K from the bearing's geometry (Hertz)")

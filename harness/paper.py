@@ -116,17 +116,17 @@ def case_lyapunov(n_balls: int, unbalance: float, transient: float) -> float:
     return rotor_lyapunov(params, transient=transient, measure=2.0)
 
 
-def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, progress: bool):
+def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, progress: bool, native: bool = False):
     from . import simulate
     parameters = {"RotorBearing.n_balls": n_balls, "Unbalance.unbalance": unbalance,
                   "MotorLoad.speed_rpm": SPEED_RPM}
     outputs = [f"RotorBearing.{v}" for v in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle", "f_vc")]
     return simulate(stop_time=stop_time, step=step, parameters=parameters,
-                    outputs=outputs + ["MotorLoad.omega"], progress=progress)
+                    outputs=outputs + ["MotorLoad.omega"], progress=progress, native=native)
 
 
 def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, transient: float = TRANSIENT,
-                    step: float = 1e-4, progress: bool = True, figures: bool = True) -> dict:
+                    step: float = 1e-4, progress: bool = True, figures: bool = True, native: bool = False) -> dict:
     """Run the three cases, write paper_report.json, paper_report.md and the figures."""
     if not (isinstance(unbalance, (int, float)) and math.isfinite(unbalance) and 0.0 <= unbalance <= 1.0):
         raise UserError(f"unbalance = {unbalance!r} is not allowed: must be a finite number in [0, 1] [kg.m]")
@@ -142,7 +142,7 @@ def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, t
     for n in CASES:
         if progress:
             print(f"case {n} balls: co-simulating {stop_time:g} s ...", file=sys.stderr, flush=True)
-        result = run_case(n, unbalance, stop_time, step, progress)
+        result = run_case(n, unbalance, stop_time, step, progress, native)
         case = analyse_case(result, n, transient, unbalance=unbalance, lyapunov=case_lyapunov(n, unbalance, transient))
         cases[n] = case
         report[str(n)] = case.report()

@@ -12,7 +12,8 @@ from .results import _atomic, write_results
 
 
 def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: float = 4.0, n_balls: int = 11,
-              unbalance: float = 1e-6, step: float = 1e-4, window: float = 0.1, progress: bool = True) -> dict:
+              unbalance: float = 1e-6, step: float = 1e-4, window: float = 0.1, progress: bool = True,
+              native: bool = False) -> dict:
     from scipy.signal import spectrogram
 
     from . import simulate
@@ -25,7 +26,8 @@ def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: f
                   "MotorLoad.ramp_start": lead, "MotorLoad.ramp_time": duration,
                   "RotorBearing.n_balls": n_balls, "Unbalance.unbalance": unbalance}
     outputs = ["RotorBearing.x", "RotorBearing.y", "MotorLoad.omega", "RotorBearing.f_vc"]
-    result = simulate(stop_time=lead + duration, step=step, parameters=parameters, outputs=outputs, progress=progress)
+    result = simulate(stop_time=lead + duration, step=step, parameters=parameters, outputs=outputs, progress=progress,
+                      native=native)
     out = Path(out)
     write_results(result, out)
     t, x, omega = result["time"], result["RotorBearing.x"], result["MotorLoad.omega"]

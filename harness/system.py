@@ -39,11 +39,16 @@ def _stale(path: Path) -> bool:
         return True
 
 
-def default_ssp(build_if_missing: bool = True) -> Path:
-    """dist/EVCompressor.ssp, built (with the FMUs) when it is missing or was
-    built from other sources than these."""
-    path = dist_dir() / SSP_NAME
-    if build_if_missing and (not path.is_file() or _stale(path)):
+def default_ssp(build_if_missing: bool = True, native: bool = False) -> Path:
+    """dist/EVCompressor.ssp (with ``native``: dist/native/EVCompressor.ssp, the
+    same system on the native FMI 2.0 FMUs), built (with the FMUs) when it is
+    missing or was built from other sources than these."""
+    python_ssp = dist_dir() / SSP_NAME
+    path = dist_dir() / "native" / SSP_NAME if native else python_ssp
+    # one build writes both systems: the native one is stale when it is older than the other
+    stale = not path.is_file() or _stale(python_ssp) or (
+        native and python_ssp.is_file() and path.stat().st_mtime < python_ssp.stat().st_mtime)
+    if build_if_missing and stale:
         run = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dist_dir())],
                              capture_output=True, text=True)
         if run.returncode != 0:

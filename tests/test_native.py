@@ -242,3 +242,18 @@ def test_the_native_interface_is_the_pythonfmu_interface(name, fmu_dir, native):
     if name == "RotorBearing":
         loads = {v.name: v for v in md3.modelVariables}["ball_loads"]
         assert loads.dimensions[0].variable.name == "n_balls" and loads.unit == "N"
+
+
+def test_the_harness_runs_the_native_system_equal_to_the_pythonfmu_system(fmu_dir, monkeypatch):
+    """The built-in system on either set of FMUs: a run-up with an unbalance, every column."""
+    import harness
+    monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
+    parameters = {"MotorLoad.ramp_time": 0.2, "MotorLoad.speed_start_rpm": 3000.0, "MotorLoad.speed_end_rpm": 6000.0,
+                  "Unbalance.unbalance": 2e-6}
+    python = harness.simulate(stop_time=0.2, parameters=parameters)
+    native = harness.simulate(stop_time=0.2, parameters=parameters, native=True)
+    assert python.dtype.names == native.dtype.names
+    for name in python.dtype.names:
+        scale = np.ptp(python[name]) or max(abs(python[name]).max(), 1.0)
+        assert np.max(np.abs(python[name] - native[name])) <= TOLERANCE * scale, name
+    assert np.ptp(python["MotorLoad.omega"]) > 100.0 and np.ptp(python["RotorBearing.x"]) > 1e-7
