@@ -106,7 +106,7 @@ static int accepted(Instance *inst, unsigned int vr, double value) {
         return report(inst, "%s is a fixed parameter and cannot be set after initialization (value %s refused; "
                       "it stays %s)", v->name, text, old);
     }
-    if (v->structural && inst->d.phase == PHASE_INITIALIZATION) {
+    if (v->structural && inst->fmi_version == 3 && inst->d.phase == PHASE_INITIALIZATION) {
         describe(inst, vr, inst->d.values[vr], old, sizeof old);
         return report(inst, "%s is a structural parameter and can be set only before initialization (value %s "
                       "refused; it stays %s)", v->name, text, old);

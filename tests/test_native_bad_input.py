@@ -1,0 +1,66 @@
+"""The bad-input battery of test_bad_input (bad_input_runner.py: every parameter
+and input against NaN, +-inf, zero, negative, absurd values and the wrong type,
+bad steps, late parameters, unknown references) against the native FMUs: the
+host survives, no output is ever NaN, every refusal comes with a message
+naming the variable and its value, and the native FMU refuses exactly what
+the pythonfmu FMU refuses."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+HERE = Path(__file__).resolve().parent
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+
+
+def battery(fmu):
+    run = subprocess.run([sys.executable, str(HERE / "bad_input_runner.py"), str(fmu)], capture_output=True, text=True,
+                         timeout=900, env={**os.environ, "ROTORBEARING_FMU_QUIET": "1"})
+    assert run.returncode == 0, f"the host process did not survive: {run.returncode}\n{run.stderr[-3000:]}"
+    return [json.loads(line) for line in run.stdout.splitlines()]
+
+
+@pytest.fixture(scope="module", params=FMUS)
+def both(request, fmu_dir):
+    name = request.param
+    return name, battery(fmu_dir / f"{name}.fmu"), battery(fmu_dir / "native" / "fmi2" / f"{name}.fmu")
+
+
+def test_native_fmus_refuse_what_the_pythonfmu_fmus_refuse(both):
+    name, python, native = both
+    assert len(native) == len(python) > 50
+    def key(rows):        # the start values are written as '200' by pythonfmu, '200.0' natively
+        def number(text):
+            try:
+                return repr(float(text.strip("'")))     # nan == nan as text
+            except ValueError:
+                return text
+        return [(r["case"], r["variable"], number(r["value"])) for r in rows]
+    assert key(native) == key(python)
+    disagree = [(p["case"], p["variable"], p["value"]) for p, n in zip(python, native)
+                if (p["refused_at"] is None) != (n["refused_at"] is None)]
+    assert disagree == []
+    print(f"{name}: {len(native)} cases, {sum(r['refused_at'] is not None for r in native)} refused, as pythonfmu's")
+
+
+def test_every_native_refusal_names_the_variable_and_value_and_outputs_stay_finite(both):
+    _, _, rows = both
+    for r in rows:
+        assert r["finite"], r
+        if r["refused_at"] is None:
+            continue
+        said = " ".join(r["messages"])
+        if r["case"] in ("value", "input while stepping"):
+            value = r["value"].rstrip("0").rstrip(".") if r["value"].endswith(".0") else r["value"]
+            assert f"{r['variable']} = " in said and value in said, r
+        elif r["case"] == "parameter after initialization":
+            assert f"{r['variable']} is a fixed parameter" in said, r
+        elif r["case"] == "wrong type":
+            assert f"({r['variable']}, a " in said, r
+        elif r["case"] == "unknown variable":
+            assert "value reference 987654 is not a variable" in said, r
+        else:
+            assert "doStep refused" in said, r
