@@ -89,15 +89,15 @@ def bench_fmu(path: str, quick: bool) -> dict:
     return out
 
 
-def bench_coupled(quick: bool) -> dict:
+def bench_coupled(quick: bool, native: bool = False) -> dict:
     import harness
     span = 0.5 if quick else 2.0
-    harness.simulate(stop_time=0.01)
+    harness.simulate(stop_time=0.01, native=native)
     runs = []
     for _ in range(3):
         timing = {}
         start = time.perf_counter()
-        harness.simulate(stop_time=span, timing=timing)
+        harness.simulate(stop_time=span, timing=timing, native=native)
         runs.append((time.perf_counter() - start, timing))
     wall, timing = sorted(runs, key=lambda r: r[0])[1]
     in_fmus = sum(v for k, v in timing.items() if k != "loop")
@@ -176,16 +176,55 @@ def machine() -> dict:
             "numpy": np.__version__, "numba": numba.__version__, "platform": platform.platform()}
 
 
+def _native_kernel_rate(path: str, span: float) -> float:
+    """RK4 steps per second of the C kernel: one doStep of ``span`` (its
+    fixed costs are those of one call, against span/1e-5 kernel steps)."""
+    import fmpy
+    from fmpy.fmi2 import FMU2Slave
+    md = fmpy.read_model_description(path)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier="RotorBearing",
+                    instanceName="bench")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    start = time.perf_counter()
+    fmu.doStep(0.0, span)
+    elapsed = time.perf_counter() - start
+    fmu.terminate()
+    fmu.freeInstance()
+    return span / 1e-5 / elapsed
+
+
+def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
+    """The native FMUs, beside the pythonfmu figures of the same run."""
+    span = 0.5 if quick else 2.0
+    rate = statistics.median(_native_kernel_rate(path, span) for _ in range(3 if quick else 7))
+    loop = statistics.median(_fmu_loop(path, 1e-4, span / 2) for _ in range(3))
+    coupled = bench_coupled(quick, native=True)
+
+    def once():
+        run = subprocess.run([sys.executable, "-c", _START, path], capture_output=True, text=True, check=True)
+        return float(run.stdout.strip().splitlines()[-1])
+    return {"native_kernel_steps_per_s": rate, "native_kernel_ratio_to_numba": rate / numba_steps_per_s,
+            "native_fmu_rtf_dostep_0.0001": loop, "native_coupled_rtf": coupled["coupled_rtf"],
+            "native_coupled_rtf_with_setup": coupled["coupled_rtf_with_setup"],
+            "native_fmu_start_s": statistics.median(once() for _ in range(3))}
+
+
 def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:
     from .system import default_ssp, dist_dir
     default_ssp()                     # the FMUs must exist
+    default_ssp(native=True)
     fmu = str(dist_dir() / "RotorBearing.fmu")
+    native_fmu = str(dist_dir() / "native" / "fmi2" / "RotorBearing.fmu")
     figures = {"quick": quick, "machine": machine()}
     steps = [("kernel", lambda: bench_kernel(quick)),
              ("scipy", lambda: bench_scipy(quick, figures["kernel_steps_per_s"])),
              ("fmu", lambda: bench_fmu(fmu, quick)), ("coupled", lambda: bench_coupled(quick)),
              ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
-             ("start", lambda: bench_start(fmu))]
+             ("start", lambda: bench_start(fmu)),
+             ("native", lambda: bench_native(native_fmu, quick, figures["kernel_steps_per_s"]))]
     for name, step in steps:
         if progress:
             print(f"bench: {name} ...", file=sys.stderr, flush=True)

@@ -215,8 +215,9 @@ int instance_exit_initialization(Instance *inst) {
 int instance_do_step(Instance *inst, double current_time, double step_size) {
     char now_text[64], t_text[64], h_text[64], msg[MESSAGE_SIZE], fault[MESSAGE_SIZE + 128];
     double now = instance_time(inst);
-    format_value(t_text, sizeof t_text, current_time);
-    if (inst->d.faulted) return report(inst, "doStep at t = %s s refused: %s", t_text, inst->d.fault);
+    /* the values are formatted on the error paths only: this is every step's path */
+#define T_TEXT (format_value(t_text, sizeof t_text, current_time), t_text)
+    if (inst->d.faulted) return report(inst, "doStep at t = %s s refused: %s", T_TEXT, inst->d.fault);
     if (inst->d.phase != PHASE_STEPPING)
         return report(inst, inst->d.phase == PHASE_TERMINATED ? "doStep refused: the FMU is terminated" :
                       "doStep refused: the FMU is not initialized (call exitInitializationMode first)");
@@ -227,11 +228,11 @@ int instance_do_step(Instance *inst, double current_time, double step_size) {
     }
     if (!(isfinite(current_time) && fabs(current_time - now) <= 1e-9 * fmax(1.0, fabs(now)))) {
         format_value(now_text, sizeof now_text, now);
-        return report(inst, "doStep refused: currentCommunicationPoint = %s s, but the FMU is at t = %s s", t_text,
+        return report(inst, "doStep refused: currentCommunicationPoint = %s s, but the FMU is at t = %s s", T_TEXT,
                       now_text);
     }
     if (model_step(inst, step_size, msg, sizeof msg) != 0) {
-        snprintf(fault, sizeof fault, "doStep from t = %s s: %s", t_text, msg);
+        snprintf(fault, sizeof fault, "doStep from t = %s s: %s", T_TEXT, msg);
         fail(inst, fault);
         return STATUS_ERROR;
     }
@@ -242,6 +243,7 @@ int instance_do_step(Instance *inst, double current_time, double step_size) {
     }
     inst->d.n_steps += 1;
     return STATUS_OK;
+#undef T_TEXT
 }
 
 int instance_terminate(Instance *inst) {

@@ -16,8 +16,15 @@ void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin) {
     }
 }
 
-void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
-                      double *fx, double *fy, int *n_loaded, double *max_load) {
+#if defined(__GNUC__)
+#define ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE static inline
+#endif
+
+/* inlined into each RK4 stage, where the compiler drops the counts it does not use */
+ALWAYS_INLINE void bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
+                                 double *fx, double *fy, int *n_loaded, double *max_load) {
     double u = x * cpsi + y * spsi;
     double v = y * cpsi - x * spsi;
     double fu = 0.0, fv = 0.0, largest = 0.0;
@@ -38,6 +45,11 @@ void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBear
     *max_load = largest;
 }
 
+void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
+                      double *fx, double *fy, int *n_loaded, double *max_load) {
+    bearing_force(x, y, cpsi, spsi, b, fx, fy, n_loaded, max_load);
+}
+
 void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads) {
     double u = x * cpsi + y * spsi;
     double v = y * cpsi - x * spsi;
@@ -48,12 +60,12 @@ void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing
 }
 
 /* eqs. 11a/11b divided by m */
-static void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
+ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
                          double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
                          double rot_a, double rot_b, double *ax, double *ay) {
     double fbx, fby, largest;
     int loaded;
-    rb_bearing_force(x, y, cpsi, spsi, b, &fbx, &fby, &loaded, &largest);
+    bearing_force(x, y, cpsi, spsi, b, &fbx, &fby, &loaded, &largest);
     double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - fbx;
     double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - fby;
     *ax = fx * inv_mass;
