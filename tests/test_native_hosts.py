@@ -135,3 +135,23 @@ def test_fmpy_compiles_the_source_fmu_to_the_same_results(version, fmu_dir, tmp_
     shipped = fmpy.simulate_fmu(str(fmu), stop_time=0.05, output_interval=1e-4, output=["x", "y"])
     for name in ("x", "y"):
         assert np.max(np.abs(compiled[name] - shipped[name])) <= 1e-12 * np.ptp(shipped[name]), name
+
+
+def _libcosim(ssp, fmu_dir):
+    import json
+    import sys
+    run = subprocess.run([sys.executable, str(HERE / "interop_libcosim.py"), str(ssp), str(fmu_dir), "100000"],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr[-3000:]
+    return {k: (np.array(t), np.array(v)) for k, (t, v) in json.loads(run.stdout.splitlines()[-1]).items()}
+
+
+def test_libcosim_runs_the_native_system_as_it_runs_the_pythonfmu_one(fmu_dir):
+    """libcosim (another master) on dist/native/EVCompressor.ssp and on each native FMU alone:
+    the same series as on the pythonfmu system, to 1e-12 of the peak-to-peak."""
+    native = _libcosim(fmu_dir / "native" / "EVCompressor.ssp", fmu_dir / "native" / "fmi2")
+    python = _libcosim(fmu_dir / "EVCompressor.ssp", fmu_dir)
+    for key, (times, values) in python.items():
+        assert np.array_equal(native[key][0], times), key
+        scale = np.ptp(values) or abs(values).max()
+        assert np.max(np.abs(native[key][1] - values)) <= 1e-12 * scale, key
