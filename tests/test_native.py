@@ -257,3 +257,20 @@ def test_the_harness_runs_the_native_system_equal_to_the_pythonfmu_system(fmu_di
         scale = np.ptp(python[name]) or max(abs(python[name]).max(), 1.0)
         assert np.max(np.abs(python[name] - native[name])) <= TOLERANCE * scale, name
     assert np.ptp(python["MotorLoad.omega"]) > 100.0 and np.ptp(python["RotorBearing.x"]) > 1e-7
+
+
+def test_variable_communication_steps_are_the_same_in_both_flavours(fmu_dir, native):
+    steps = [1e-4, 2.5e-4, 0.7e-4, 1e-3, 3e-5] * 60
+    def drive(path):
+        s = Stepper(path, {"n_balls": 10, "unbalance": 1e-6})
+        try:
+            rows = []
+            for h in steps:
+                s.step(h)
+                rows.append(s.read())
+            return rows
+        finally:
+            s.close()
+    python, native_rows = drive(fmu_dir / "RotorBearing.fmu"), drive(native / "fmi2" / "RotorBearing.fmu")
+    assert python == native_rows
+    assert native_rows[-1]["rotor_angle"] == pytest.approx(5500 * rb.RPM * sum(steps), rel=1e-12)   # the clock held
