@@ -274,3 +274,64 @@ def test_variable_communication_steps_are_the_same_in_both_flavours(fmu_dir, nat
     python, native_rows = drive(fmu_dir / "RotorBearing.fmu"), drive(native / "fmi2" / "RotorBearing.fmu")
     assert python == native_rows
     assert native_rows[-1]["rotor_angle"] == pytest.approx(5500 * rb.RPM * sum(steps), rel=1e-12)   # the clock held
+
+
+def test_null_pointers_wrong_call_order_and_unknown_references_are_errors_not_crashes(native):
+    """Called through the C API directly, as a careless host would."""
+    import ctypes
+
+    from fmpy.fmi2 import fmi2Error, fmi2OK
+    s = Stepper(native / "fmi2" / "RotorBearing.fmu")
+    lib, c = s.fmu.dll, s.fmu.component
+    try:
+        lib.fmi2DoStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        lib.fmi2GetReal.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
+        lib.fmi2SetReal.argtypes = lib.fmi2GetReal.argtypes
+        lib.fmi2ExitInitializationMode.argtypes = [ctypes.c_void_p]
+        lib.fmi2SetFMUstate.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+        lib.fmi2DeSerializeFMUstate.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
+        buf = (ctypes.c_double * 4)()
+        vr = (ctypes.c_uint * 1)(0)
+        assert lib.fmi2DoStep(None, 0.0, 1e-4, 1) == fmi2Error
+        assert lib.fmi2GetReal(c, None, 1, buf) == fmi2Error
+        assert lib.fmi2GetReal(c, vr, 1, None) == fmi2Error
+        assert lib.fmi2SetReal(c, vr, 1, None) == fmi2Error
+        assert lib.fmi2SetFMUstate(c, None) == fmi2Error
+        assert lib.fmi2DeSerializeFMUstate(c, None, 0, None) == fmi2Error
+        assert lib.fmi2ExitInitializationMode(c) == fmi2Error           # already initialized
+        unknown = (ctypes.c_uint * 1)(987654)
+        assert lib.fmi2GetReal(c, unknown, 1, buf) == fmi2Error
+        assert lib.fmi2DoStep(c, 5.0, 1e-4, 1) == fmi2Error             # not where the FMU is
+        assert lib.fmi2DoStep(c, 0.0, 1e-4, 1) == fmi2OK                 # and still usable
+    finally:
+        s.close()
+    said = " ".join(s.messages)
+    for text in ("value references are NULL", "value buffer is NULL", "values are NULL", "state is NULL",
+                 "not in initialization mode", "987654 is not a variable", "currentCommunicationPoint = 5.0 s"):
+        assert text in said, text
+    # before initialization: a step is refused, not run
+    md = fmpy.read_model_description(str(native / "fmi2" / "RotorBearing.fmu"))
+    from fmpy.fmi2 import FMU2Slave
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(str(native / "fmi2" / "RotorBearing.fmu")),
+                    modelIdentifier="RotorBearing", instanceName="early")
+    fmu.instantiate()
+    fmu.dll.fmi2DoStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+    assert fmu.dll.fmi2DoStep(fmu.component, 0.0, 1e-4, 1) == fmi2Error
+    fmu.freeInstance()
+    # a wrong GUID: no instance
+    bad = FMU2Slave(guid="{not-this-one}", unzipDirectory=fmpy.extract(str(native / "fmi2" / "RotorBearing.fmu")),
+                    modelIdentifier="RotorBearing", instanceName="wrong")
+    with pytest.raises(Exception):
+        bad.instantiate()
+
+
+def test_fmi3_structural_parameter_is_fixed_once_initializing(native):
+    from fmpy.fmi1 import FMICallException
+    s = Stepper(native / "fmi3" / "RotorBearing.fmu", {"n_balls": 9})
+    try:
+        assert s.get("n_balls") == 9 and s.get("ball_loads").shape == (9,)
+        with pytest.raises(FMICallException):
+            s.set("n_balls", 10)
+        assert any("n_balls is a fixed parameter" in m for m in s.messages)
+    finally:
+        s.close()
