@@ -20,6 +20,9 @@ VARIABLES = _PARAMETERS + (
     Variable("speed_command", INPUT, "rad/s",
              "speed to follow instead of the profile (used when use_speed_command = 1)", 0.0,
              bounds=core.fmi_variables.SPEED_BOUNDS),
+    Variable("bearing_torque", INPUT, "N.m",
+             "the bearings' friction torque (a magnitude, e.g. RotorBearing.friction_torque), opposing the rotation",
+             0.0, bounds=(0.0, 1e3)),
     Variable("omega", OUTPUT, "rad/s", "rotor speed", initial_dependencies=_PROFILE),
     Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
     Variable("alpha", OUTPUT, "rad/s2", "angular acceleration", initial_dependencies=tuple(_PARAMETER_NAMES) + ("speed_command",)),
@@ -51,12 +54,12 @@ class MotorLoad(core.fmi_slave.GuardedSlave):
     def _step(self, step_size):
         t0 = self.time
         command = self._command()
-        self._model.advance(t0, step_size, command)
+        self._model.advance(t0, step_size, command, self._values["bearing_torque"])
         self._update_outputs(t0 + step_size, command)
 
     def _update_outputs(self, t, command=None):
         command = self._command() if command is None else command
-        omega, angle, alpha, torque, load = self._model.outputs(t, command)
+        omega, angle, alpha, torque, load = self._model.outputs(t, command, self._values["bearing_torque"])
         self._set_outputs(omega=omega, rotor_angle=angle, alpha=alpha, torque=torque, load_torque=load,
                           speed_rpm_out=omega / core.RPM)
 

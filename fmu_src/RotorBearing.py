@@ -45,6 +45,27 @@ VARIABLES = _PARAMETERS + (
     Variable("cage_angle", OUTPUT, "rad", "cage angle, the integral of the cage speed (unwrapped)"),
     Variable("f_vc", OUTPUT, "Hz", "varying-compliance (ball-passage) frequency at the current speed",
              initial_dependencies=("omega", "n_balls", "inner_race_radius", "outer_race_radius")),
+    # over the last communication interval, from every solver step of it
+    Variable("x_mean", OUTPUT, "m", "mean of x over the last communication interval", initial_dependencies=("x_start",)),
+    Variable("y_mean", OUTPUT, "m", "mean of y over the last communication interval", initial_dependencies=("y_start",)),
+    Variable("x_p2p", OUTPUT, "m", "peak-to-peak of x over the last communication interval"),
+    Variable("y_p2p", OUTPUT, "m", "peak-to-peak of y over the last communication interval"),
+    Variable("displacement_rms", OUTPUT, "m",
+             "vibration level: sqrt(mean((x - x_mean)^2 + (y - y_mean)^2)) over the last communication interval"),
+    Variable("acceleration_rms", OUTPUT, "m/s2",
+             "the same of the rotor's acceleration (what an accelerometer reads) over the last interval"),
+    Variable("max_ball_load_peak", OUTPUT, "N", "largest ball load in the last communication interval",
+             initial_dependencies=_FORCE_DEPS),
+    Variable("max_contact_pressure", OUTPUT, "Pa",
+             "largest Hertzian contact pressure in the last interval (most loaded ball, more stressed race)",
+             initial_dependencies=_FORCE_DEPS + ("ball_diameter", "groove_conformity", "inner_race_radius",
+                                                 "outer_race_radius")),
+    Variable("friction_torque", OUTPUT, "N.m",
+             "bearing friction torque (Palmgren: viscous + load terms), mean over the last interval"),
+    Variable("power_loss", OUTPUT, "W", "friction power, mean of torque x speed over the last interval"),
+    Variable("energy_loss", OUTPUT, "J", "friction energy since the start"),
+    Variable("l10_life", OUTPUT, "h",
+             "ISO 281 basic rating life from the load history so far (cube mean per revolution) and the mean speed"),
 )
 
 
@@ -72,9 +93,13 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         params = core.RotorBearingParameters(
             **{name: values[name] for name in _PARAMETER_NAMES}, omega=values["omega"])
         self._model = core.RotorBearingModel(params)
+        self._constants = core.interval.BearingConstants.of(params)
+        self._totals = core.interval.RunTotals()
         self._read_inputs()
         self._speed = self._inputs.omega
         self._update_outputs()
+        self._values.update(core.interval.initial_outputs(params.x_start, params.y_start,
+                                                          self._values["max_ball_load"], self._constants))
 
     def _read_inputs(self):
         inputs, values = self._inputs, self._values
@@ -84,8 +109,12 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
 
     def _step(self, step_size):
         self._read_inputs()
-        self._model.advance(step_size, self._inputs)
+        x_ref, y_ref = self._model.state[0], self._model.state[1]
+        self._model.advance(step_size, self._inputs, collect=True)
         self._speed = self._inputs.omega + self._inputs.alpha * step_size
+        self._values.update(core.interval.interval_outputs(self._model.stats, x_ref, y_ref, self._inputs.omega,
+                                                           self._inputs.alpha, step_size, self._constants,
+                                                           self._totals))
         self._update_outputs()
 
     def _update_outputs(self):
@@ -101,7 +130,7 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         if self._model is None:
             return None
         return {"state": [float(v) for v in self._model.state], "solver_steps": self._model.solver_steps,
-                "extra_time": self._model.extra_time, "speed": self._speed,
+                "extra_time": self._model.extra_time, "speed": self._speed, "totals": self._totals.as_list(),
                 "inputs": [self._inputs.omega, self._inputs.alpha, self._inputs.F_ext_x, self._inputs.F_ext_y,
                            self._inputs.F_rot, self._inputs.F_rot_phase]}
 
@@ -109,7 +138,9 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         if data is None:
             self._model = None
             return
+        interval_values = {name: self._values[name] for name in core.interval.OUTPUTS}   # the restored ones
         self._initialize()   # parameters come from the restored values
+        self._values.update(interval_values)
         state = [float(v) for v in data["state"]]
         if len(state) != len(self._model.state) or not all(map(math.isfinite, state)):
             raise ValueError("the state vector is not valid")
@@ -117,6 +148,7 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._model.solver_steps = int(data["solver_steps"])
         self._model.extra_time = float(data["extra_time"])
         self._speed = float(data["speed"])
+        self._totals.restore(data["totals"])
         (self._inputs.omega, self._inputs.alpha, self._inputs.F_ext_x, self._inputs.F_ext_y,
          self._inputs.F_rot, self._inputs.F_rot_phase) = (float(v) for v in data["inputs"])
         self._update_outputs()

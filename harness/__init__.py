@@ -13,13 +13,15 @@ __all__ = ["ALGORITHMS", "FMUCallError", "HarnessError", "UserError", "read_syst
 
 def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_STEP,
              parameters: dict | None = None, outputs: list[str] | None = None, algorithm: str = "jacobi",
-             out=None, progress: bool = False, timing: dict | None = None, native: bool = False):
+             out=None, progress: bool = False, timing: dict | None = None, native: bool = False,
+             inputs: dict | None = None):
     """Co-simulate ``system`` (an .ssp or .ssd path; None = the built-in
     EV-compressor system) and return the structured result array.
 
     ``parameters`` maps ``"Component.variable"`` to a value; ``outputs`` lists
     the ``"Component.variable"`` columns to record (default: every output).
-    ``native`` runs the built-in system on the native (C) FMUs.
+    ``native`` runs the built-in system on the native (C) FMUs; ``inputs``
+    drives unconnected inputs by functions of time (see ``co_simulate``).
     With ``out`` the result is also written to ``out/result.csv`` and
     ``out/result.npz``.
     """
@@ -30,7 +32,8 @@ def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_
     with tempfile.TemporaryDirectory(prefix="harness-") as work:
         sys_ = read_system(path, workdir=work)
         stop = stop_time if stop_time is not None else (sys_.stop_time or DEFAULT_STOP_TIME)
-        result = co_simulate(sys_, stop, step, parameters, outputs, algorithm, progress=progress, timing=timing)
+        result = co_simulate(sys_, stop, step, parameters, outputs, algorithm, progress=progress, timing=timing,
+                             inputs=inputs)
     if out is not None:
         write_results(result, out)
     return result

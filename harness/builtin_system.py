@@ -1,8 +1,10 @@
-"""The built-in EV e-compressor system: MotorLoad -> Unbalance -> RotorBearing.
+"""The built-in EV e-compressor system: MotorLoad -> Unbalance -> RotorBearing,
+and the bearing's friction back to the drive.
 
     MotorLoad ──omega, alpha────────────────────────────► RotorBearing
-        │                                                    ▲
-        └──omega, alpha, rotor_angle──► Unbalance ──F_rot, F_rot_phase
+      ▲  │                                                   ▲  │
+      │  └──omega, alpha, rotor_angle──► Unbalance ──F_rot, F_rot_phase
+      └──bearing_torque ◄─────────────── friction_torque ───────┘
 
 The one description of the system, written into an SSP by the build
 (``build_fmu.py``) for the pythonfmu and the native FMUs alike.
@@ -28,6 +30,8 @@ CONNECTIONS = [
     Connection("MotorLoad", "alpha", "RotorBearing", "alpha"),
     Connection("Unbalance", "F_rot", "RotorBearing", "F_rot"),
     Connection("Unbalance", "F_rot_phase", "RotorBearing", "F_rot_phase"),
+    # two-way: the bearing's friction loads the drive
+    Connection("RotorBearing", "friction_torque", "MotorLoad", "bearing_torque"),
 ]
 #: values the system sets (beyond each FMU's own defaults)
 PARAMETERS = {

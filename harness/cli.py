@@ -97,6 +97,19 @@ def _bifurcation(args) -> int:
     return 0
 
 
+def _drive_cycle(args) -> int:
+    from .drive_cycle import read_profile, run_drive_cycle
+    profile = read_profile(args.profile) if args.profile is not None else None
+    s = run_drive_cycle(args.out, profile=profile, step=args.step, balance_grade=args.balance_grade,
+                        n_balls=args.n_balls, progress=not args.quiet, native=args.native)
+    print(f"drive cycle of {s['duration_s']:g} s: friction energy {s['energy_loss_j']:.1f} J (mean "
+          f"{s['mean_power_loss_w']:.2f} W), vibration up to {s['max_displacement_rms_um']:.3f} µm rms, contact "
+          f"pressure up to {s['max_contact_pressure_mpa']:.0f} MPa, L10 {s['l10_life_h']:.3g} h; "
+          f"{s['real_time_factor']:.0f}x real time")
+    print(f"wrote {args.out}/drive_cycle.csv, drive_cycle.json, drive_cycle.png")
+    return 0
+
+
 def _runup(args) -> int:
     from .runup import run_runup
     info = run_runup(args.out, start_rpm=args.start_rpm, end_rpm=args.end_rpm, duration=args.duration,
@@ -234,6 +247,22 @@ def build_parser() -> argparse.ArgumentParser:
     runup.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     runup.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     runup.set_defaults(run=_runup)
+
+    from .drive_cycle import DEFAULT_STEP as CYCLE_STEP
+    cycle = commands.add_parser("drive-cycle", help="the coupled system through a compressor speed profile: "
+                                "vibration, contact stress, friction losses and rating life over the cycle")
+    cycle.add_argument("--profile", dest="profile", type=Path, default=None, metavar="FILE.csv",
+                       help="speed profile, CSV columns time_s, speed_rpm (default: the built-in 60 s cycle)")
+    cycle.add_argument("--step", dest="step", type=float, default=CYCLE_STEP,
+                       help=f"communication step [s] (default {CYCLE_STEP:g})")
+    cycle.add_argument("--balance-grade", dest="balance_grade", type=float, default=2.5,
+                       help="the rotor's ISO 21940-11 balance grade G [mm/s] at the profile's top speed "
+                            "(default 2.5)")
+    cycle.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="number of balls (default 11)")
+    cycle.add_argument("--out", dest="out", type=Path, default=Path("out/cycle"), help="output folder")
+    cycle.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    cycle.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    cycle.set_defaults(run=_drive_cycle)
 
     stiff = commands.add_parser("stiffness", help="the contact stiffness K from the bearing's geometry (Hertz)")
     stiff.add_argument("--ball-diameter", dest="ball_diameter", type=float, default=4.762e-3, help="[m]")

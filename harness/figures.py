@@ -196,3 +196,39 @@ def sweep_figure(rows, varied, filename=None):
     if filename is not None:
         save_figure(fig, filename)
     return fig
+
+
+def drive_cycle_figure(table, profile, filename=None):
+    """Speed, vibration level, friction power and rating life over a drive cycle,
+    one panel each, sharing the time axis."""
+    t = table["time_s"]
+    after = t > 0.0
+    fig, axes = plt.subplots(4, 1, figsize=(11, 9.5), sharex=True, constrained_layout=True)
+    ax = axes[0]
+    ax.plot(profile[:, 0], profile[:, 1], color="0.6", lw=2.5, label="profile (speed command)")
+    ax.plot(t, table["speed_rpm"], color="C0", lw=1.0, label="rotor speed")
+    ax.set_ylabel("speed [rpm]")
+    ax.legend(loc="lower right", fontsize=8)
+    ax = axes[1]
+    ax.plot(t[after], table["displacement_rms_m"][after] * UM, color="C1", lw=0.9, label="displacement rms")
+    ax.set_ylabel("displacement rms [µm]", color="C1")
+    twin = ax.twinx()
+    twin.plot(t[after], table["acceleration_rms_m_s2"][after], color="C2", lw=0.7, alpha=0.8)
+    twin.set_ylabel("acceleration rms [m/s²]", color="C2")
+    ax.set_title("vibration level over each communication step", fontsize=9, loc="left")
+    ax = axes[2]
+    ax.plot(t[after], table["power_loss_w"][after], color="C3", lw=1.0)
+    ax.set_ylabel("friction power [W]")
+    energy = table["energy_loss_j"][-1]
+    ax.set_title(f"bearing friction (Palmgren): {energy:.0f} J over the cycle", fontsize=9, loc="left")
+    ax = axes[3]
+    ax.semilogy(t[after], table["l10_life_h"][after], color="C4", lw=1.0)
+    ax.set_ylabel("L10 life so far [h]")
+    ax.set_xlabel("time [s]")
+    ax.set_title(f"ISO 281 rating life from the load history so far: {table['l10_life_h'][-1]:.3g} h at the end",
+                 fontsize=9, loc="left")
+    for a in axes:
+        a.grid(alpha=0.3)
+    if filename is not None:
+        save_figure(fig, filename)
+    return fig

@@ -61,14 +61,17 @@ class _DeferredInterrupt:
 
 def dependency_order(system: System) -> list[str]:
     """Components sorted so that every connection runs from earlier to later
-    (Kahn's algorithm; declaration order breaks ties and cycles)."""
+    (Kahn's algorithm).  A cycle (the bearing's friction fed back to the drive)
+    is broken at the component with the fewest inputs still unknown: the one
+    that lags the least data by a step; declaration order breaks ties."""
     names = system.names
-    upstream = {n: {c.start_element for c in system.connections if c.end_element == n and c.start_element != n}
+    incoming = {n: [c.start_element for c in system.connections if c.end_element == n and c.start_element != n]
                 for n in names}
     order = []
     while len(order) < len(names):
-        ready = [n for n in names if n not in order and upstream[n] <= set(order)]
-        order.append(ready[0] if ready else next(n for n in names if n not in order))
+        left = [n for n in names if n not in order]
+        unknown = {n: sum(1 for source in incoming[n] if source not in order) for n in left}
+        order.append(min(left, key=lambda n: unknown[n]))
     return order
 
 
@@ -113,9 +116,12 @@ def _check_value(key, value):
 
 def co_simulate(system: System, stop_time: float, step: float, parameters: dict | None = None,
                 outputs: list[str] | None = None, algorithm: str = "jacobi", start_time: float | None = None,
-                progress: bool = False, timing: dict | None = None) -> np.ndarray:
+                progress: bool = False, timing: dict | None = None, inputs: dict | None = None) -> np.ndarray:
     """Run ``system``; return a structured array: ``time``, then one column per
     recorded ``Component.variable``, one row per communication point.
+
+    ``inputs`` maps unconnected ``"Component.variable"`` inputs to functions
+    of time, evaluated at the start of each communication step (a profile).
 
     With a ``timing`` dict, the seconds of the step loop spent inside each
     FMU's calls are put there (``{component: s, "loop": s}``)."""
@@ -154,15 +160,37 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
                     raise UserError(f"{comp}.{var} is an {info.causality}; only parameters and inputs can be set")
             recorded = _recorded(outputs, system, instances)
             plans, signals = _plan(system, instances, recorded, order)
+            external = _external_inputs(inputs, system, instances)
             for inst in instances.values():
                 inst.timed = timing is not None
             return _run(system, instances, plans, signals, recorded, overrides, order, algorithm, t0, step,
-                        n_full, last, n_rows, stop_time, progress, timing, interrupt)
+                        n_full, last, n_rows, stop_time, progress, timing, interrupt, external)
     finally:
         if quiet_before is None:
             os.environ.pop("ROTORBEARING_FMU_QUIET", None)
         else:
             os.environ["ROTORBEARING_FMU_QUIET"] = quiet_before
+
+
+def _external_inputs(inputs, system, instances):
+    """[(batch of one input, function of time)] for the inputs given as profiles."""
+    connected = {(c.end_element, c.end_connector) for c in system.connections}
+    external = []
+    for key, function in (inputs or {}).items():
+        comp, var = _split_name(key, system)
+        info = instances[comp].info(var)
+        if info.causality != "input" or info.type != "Real":
+            raise UserError(f"{key} is not a Real input: only inputs can follow a profile")
+        if (comp, var) in connected:
+            raise UserError(f"{key} is connected in the system: it cannot also follow a profile")
+        external.append((instances[comp].batch([var], "Real"), function))
+    return external
+
+
+def _apply_inputs(external, t):
+    for batch, function in external:
+        batch.values[0] = function(t)
+        batch.write_buffer()
 
 
 def _recorded(outputs, system, instances):
@@ -227,7 +255,7 @@ def _read_outputs(plan, values):
 
 
 def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
-         n_rows, stop_time, progress, timing, interrupt):
+         n_rows, stop_time, progress, timing, interrupt, external=()):
     signal_of = {}
     for plan in plans.values():
         for batch, index in plan.outputs.values():
@@ -245,6 +273,7 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
             instances[comp.name].set_value(var, value)
     for (comp, var), value in overrides.items():
         instances[comp].set_value(var, value)
+    _apply_inputs(external, t0)
     for name in order:
         _set_inputs(plans[name], values)
         plans[name].instance.exit_initialization()
@@ -256,7 +285,8 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
         inst.call_time = 0.0
     loop_start = time.perf_counter()
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
-    _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt)
+    _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt,
+          external)
     bar.close()
     if timing is not None:
         timing["loop"] = time.perf_counter() - loop_start
@@ -273,12 +303,15 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
     return result
 
 
-def _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt):
+def _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt,
+          external=()):
     for n in range(n_rows - 1):
         if interrupt.pending:
             raise KeyboardInterrupt
         t = t0 + n * step
         h = step if n < n_full else last
+        if external:
+            _apply_inputs(external, t)
         if algorithm == "gauss-seidel":
             for name in order:
                 plan = plans[name]

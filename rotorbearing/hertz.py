@@ -96,3 +96,21 @@ def stribeck_ratio(n_balls: int) -> float:
         if c > 0:
             total += c ** 2.5
     return n_balls / total
+
+
+def pressure_coefficient(ball_diameter: float, pitch_diameter: float, conformity: float = DEFAULT_CONFORMITY,
+                         modulus: float = STEEL_MODULUS, poisson: float = STEEL_POISSON) -> float:
+    """c [Pa/N^(1/3)] with the largest Hertzian contact pressure of a ball under
+    load Q, p_max = 3Q/(2 pi a b) = c * Q^(1/3), for the more stressed of its
+    inner and outer contacts (exact elliptic integrals).  The semi-axes are
+    a = (6 k^2 E_e Q R / (pi E'))^(1/3) and b = (6 E_e Q R / (pi k E'))^(1/3)."""
+    d, pd = ball_diameter, pitch_diameter
+    e_prime = modulus / (1 - poisson ** 2)
+    ry = conformity * d / (2 * conformity - 1)
+    largest = 0.0
+    for rx in (d * (pd - d) / (2 * pd), d * (pd + d) / (2 * pd)):
+        k, _, e_e = _ellipse(ry / rx, True)
+        r = 1 / (1 / rx + 1 / ry)
+        ab_per_q23 = (36.0 * k * e_e * e_e * r * r / (math.pi * math.pi * e_prime * e_prime)) ** (1.0 / 3.0)
+        largest = max(largest, 3.0 / (2.0 * math.pi * ab_per_q23))
+    return largest

@@ -76,14 +76,80 @@ def ball_loads(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, loads
 
 
 @njit
-def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
-                  fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
-    """Eqs. 11a/11b divided by m.  fix_* is the force fixed in space (load and
-    external force); (rot_a, rot_b) the force fixed in the rotor, in rotor axes."""
-    fbx, fby, _, _ = bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin)
+def _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
+                            fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
+    """Eqs. 11a/11b divided by m, and the bearing force they contain:
+    (ax, ay, Fx, Fy, largest ball load).  fix_* is the force fixed in space (load
+    and external force); (rot_a, rot_b) the force fixed in the rotor, in rotor axes."""
+    fbx, fby, _, max_load = bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin)
     fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
     fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
-    return fx * inv_mass, fy * inv_mass
+    return fx * inv_mass, fy * inv_mass, fbx, fby, max_load
+
+
+@njit
+def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
+                  fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
+    """Eqs. 11a/11b divided by m (see _acceleration_and_force)."""
+    ax, ay, _, _, _ = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
+                                              stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin)
+    return ax, ay
+
+
+#: interval statistics accumulated by ``advance`` (indices into its ``stats``
+#: array): sums weighted by the solver step, of the samples at the start of
+#: every solver step; x and y about the interval's first sample
+(ST_WEIGHT, ST_X, ST_Y, ST_XX, ST_YY, ST_AX, ST_AY, ST_AXX, ST_AYY, ST_X_MIN, ST_X_MAX, ST_Y_MIN, ST_Y_MAX,
+ ST_LOAD_PEAK, ST_FR15, ST_FR15_SPEED, ST_FR3_SPEED, ST_SPEED) = range(18)
+STATS_SIZE = 18
+
+
+def new_stats():
+    """A ``stats`` array for ``advance``, empty."""
+    stats = np.zeros(STATS_SIZE)
+    reset_stats(stats)
+    return stats
+
+
+@njit
+def reset_stats(stats):
+    for i in range(STATS_SIZE):
+        stats[i] = 0.0
+    stats[ST_X_MIN] = stats[ST_Y_MIN] = math.inf
+    stats[ST_X_MAX] = stats[ST_Y_MAX] = -math.inf
+
+
+@njit
+def _accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed):
+    """One sample (weight w: its solver step) into the interval statistics."""
+    stats[ST_WEIGHT] += w
+    stats[ST_X] += w * dx
+    stats[ST_Y] += w * dy
+    stats[ST_XX] += w * dx * dx
+    stats[ST_YY] += w * dy * dy
+    stats[ST_AX] += w * ax
+    stats[ST_AY] += w * ay
+    stats[ST_AXX] += w * ax * ax
+    stats[ST_AYY] += w * ay * ay
+    if dx < stats[ST_X_MIN]:
+        stats[ST_X_MIN] = dx
+    if dx > stats[ST_X_MAX]:
+        stats[ST_X_MAX] = dx
+    if dy < stats[ST_Y_MIN]:
+        stats[ST_Y_MIN] = dy
+    if dy > stats[ST_Y_MAX]:
+        stats[ST_Y_MAX] = dy
+    if max_load > stats[ST_LOAD_PEAK]:
+        stats[ST_LOAD_PEAK] = max_load
+    # the radial load carried (friction's load term goes as Fr^1.5, life as Fr^3 per revolution)
+    fr2 = fbx * fbx + fby * fby
+    fr = math.sqrt(fr2)
+    fr15 = fr * math.sqrt(fr)
+    revs = w * abs(speed)
+    stats[ST_FR15] += w * fr15
+    stats[ST_FR15_SPEED] += revs * fr15
+    stats[ST_FR3_SPEED] += revs * fr2 * fr
+    stats[ST_SPEED] += revs
 
 
 @njit
@@ -96,18 +162,23 @@ def unbalance_force(unbalance, omega, alpha):
 
 @njit
 def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clearance, stiffness,
-            fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit):
+            fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, stats):
     """Advance ``s`` in place by n_steps RK4 steps of h, then one of h_last (if > 0).
 
     Over the call the speed is omega + alpha*tau (tau from the call's start),
     the forces fixed in space (fix_*) and in the rotor (rot_*) are constant,
-    and the unbalance adds its own force at the current speed.
+    and the unbalance adds its own force at the current speed.  A ``stats``
+    array of STATS_SIZE accumulates the interval statistics of the samples at
+    the start of every step (x, y about stats' reference, s at the call's
+    start: see ``_accumulate``); an empty one collects nothing.
 
     Returns (status, steps done).  On a fault (non-finite state, or |x| or |y|
     beyond ``limit``) ``s`` holds the last good state and the count says
     after how many steps it happened.
     """
     x, y, vx, vy, phi0, psi0 = s[0], s[1], s[2], s[3], s[4], s[5]
+    collect = stats.size > 0
+    x_ref, y_ref = x, y
     inv_mass = 1.0 / mass
     n_total = n_steps + (1 if h_last > 0.0 else 0)
     accelerating = alpha != 0.0
@@ -159,8 +230,11 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 sphi_m = sphi * c_half_phi + cphi * s_half_phi
                 cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
                 sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
-        ax1, ay1 = _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
-                                 stiffness, fix_x, fix_y, ra, rb, ball_cos, ball_sin)
+        ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass,
+                                                              damping, clearance, stiffness, fix_x, fix_y, ra, rb,
+                                                              ball_cos, ball_sin)
+        if collect:
+            _accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
         vx2 = vx + hh * ax1
         vy2 = vy + hh * ay1
         ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,
@@ -200,16 +274,21 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     return OK, n_total
 
 
+#: ``advance``'s stats argument to collect nothing
+NO_STATS = np.zeros(0)
+
+
 @njit
 def integrate(s, n_records, steps_per_record, h, omega, cage_ratio, mass, damping, clearance,
               stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, record):
     """Run ``n_records`` output intervals at constant speed and forces,
     writing the state and bearing outputs after each into ``record``
     (shape (n_records, len(RECORD_COLUMNS))).  Returns (status, rows written)."""
+    no_stats = np.empty(0)          # a global array would be read-only inside numba
     for i in range(n_records):
         status, _ = advance(s, steps_per_record, h, 0.0, omega, 0.0, cage_ratio, mass, damping,
                             clearance, stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos,
-                            ball_sin, limit)
+                            ball_sin, limit, no_stats)
         if status != OK:
             return status, i
         write_record(s, clearance, stiffness, ball_cos, ball_sin, record[i])

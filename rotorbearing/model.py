@@ -49,6 +49,7 @@ class RotorBearingModel:
         self._tables = (p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
         self.solver_steps = 0       # whole RK4 steps done
         self.extra_time = 0.0       # s, sum of shortened last steps (usually 0)
+        self.stats = kernel.new_stats()   # the last advance's interval statistics (when collected)
 
     @property
     def time_since_start(self) -> float:
@@ -60,9 +61,10 @@ class RotorBearingModel:
         rot_b = inputs.F_rot * math.sin(inputs.F_rot_phase)
         return self.params.radial_load + inputs.F_ext_x, inputs.F_ext_y, rot_a, rot_b
 
-    def advance(self, duration: float, inputs: Inputs) -> None:
+    def advance(self, duration: float, inputs: Inputs, collect: bool = False) -> None:
         """Advance by ``duration`` [s]; raise DivergenceError if the run leaves
-        the physical range (the state then stays at the last good step)."""
+        the physical range (the state then stays at the last good step).
+        With ``collect`` the interval's statistics go to ``self.stats``."""
         if not (duration > 0.0 and math.isfinite(duration)):
             raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
         p = self.params
@@ -70,8 +72,11 @@ class RotorBearingModel:
         if split is None:
             split = self._splits[duration] = split_duration(duration, p.solver_step)
         n_steps, h_last = split
+        if collect:
+            kernel.reset_stats(self.stats)
         status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
-                                      self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables)
+                                      self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,
+                                      self.stats if collect else kernel.NO_STATS)
         if status != kernel.OK:
             t_fail = self.time_since_start + min(done, n_steps) * p.solver_step
             self.solver_steps += min(done, n_steps)

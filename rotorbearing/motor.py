@@ -1,13 +1,14 @@
 """The e-compressor drive's mechanical side: inertia, PI speed control, load.
 
-    J*domega/dt = T_motor - T_load(omega)
+    J*domega/dt = T_motor - T_load(omega) - T_bearing*tanh(omega/1 rad/s)
     T_motor = clamp(Kp*e + Ki*integral(e), -T_max, T_max),  e = omega_ref - omega
     T_load  = T0*tanh(omega/1 rad/s) + k*omega*|omega|
 
 The load is a scroll compressor's: a nearly constant torque from the gas
 compression (T0, smoothed through zero speed so that a start from rest has
 no discontinuity) plus a term growing with speed squared (gas flow, oil
-churning).  The PI controller has conditional-integration anti-windup: the
+churning).  T_bearing is the bearings' friction torque (a magnitude, the
+RotorBearing FMU's friction_torque), opposing the rotation.  The PI controller has conditional-integration anti-windup: the
 integral is frozen while the torque is saturated and the error would drive
 it further.
 
@@ -113,7 +114,7 @@ def load_torque(omega, mp):
 
 
 @njit
-def drive(t, omega, integral, mp, use_command, command):
+def drive(t, omega, integral, mp, use_command, command, bearing_torque):
     """(domega/dt, d integral/dt, motor torque) of the drive at time t."""
     reference = command if use_command else speed_reference(t, mp)
     error = reference - omega
@@ -121,11 +122,12 @@ def drive(t, omega, integral, mp, use_command, command):
     torque = min(max(demand, -mp[T_MAX]), mp[T_MAX])
     saturated = (demand > mp[T_MAX] and error > 0.0) or (demand < -mp[T_MAX] and error < 0.0)
     d_integral = 0.0 if saturated else error
-    return (torque - load_torque(omega, mp)) / mp[J], d_integral, torque
+    resisting = load_torque(omega, mp) + bearing_torque * math.tanh(omega / OMEGA_SMOOTH)
+    return (torque - resisting) / mp[J], d_integral, torque
 
 
 @njit
-def motor_advance(s, t0, n_steps, h, h_last, mp, use_command, command):
+def motor_advance(s, t0, n_steps, h, h_last, mp, use_command, command, bearing_torque):
     """RK4 of the drive state s = (omega, rotor angle, integral) in place."""
     omega, phi, integral = s[0], s[1], s[2]
     n_total = n_steps + (1 if h_last > 0.0 else 0)
@@ -133,13 +135,13 @@ def motor_advance(s, t0, n_steps, h, h_last, mp, use_command, command):
         step = h if k < n_steps else h_last
         t = t0 + k * h
         hh = 0.5 * step
-        a1, i1, _ = drive(t, omega, integral, mp, use_command, command)
+        a1, i1, _ = drive(t, omega, integral, mp, use_command, command, bearing_torque)
         w2 = omega + hh * a1
-        a2, i2, _ = drive(t + hh, w2, integral + hh * i1, mp, use_command, command)
+        a2, i2, _ = drive(t + hh, w2, integral + hh * i1, mp, use_command, command, bearing_torque)
         w3 = omega + hh * a2
-        a3, i3, _ = drive(t + hh, w3, integral + hh * i2, mp, use_command, command)
+        a3, i3, _ = drive(t + hh, w3, integral + hh * i2, mp, use_command, command, bearing_torque)
         w4 = omega + step * a3
-        a4, i4, _ = drive(t + step, w4, integral + step * i3, mp, use_command, command)
+        a4, i4, _ = drive(t + step, w4, integral + step * i3, mp, use_command, command, bearing_torque)
         sixth = step / 6.0
         phi += sixth * (omega + 2.0 * (w2 + w3) + w4)
         integral += sixth * (i1 + 2.0 * (i2 + i3) + i4)
@@ -148,9 +150,9 @@ def motor_advance(s, t0, n_steps, h, h_last, mp, use_command, command):
 
 
 @njit
-def motor_outputs(t, s, mp, use_command, command):
+def motor_outputs(t, s, mp, use_command, command, bearing_torque):
     """(omega, rotor angle, alpha, motor torque, load torque) of state s at time t."""
-    alpha, _, torque = drive(t, s[0], s[2], mp, use_command, command)
+    alpha, _, torque = drive(t, s[0], s[2], mp, use_command, command, bearing_torque)
     return s[0], s[1], alpha, torque, load_torque(s[0], mp)
 
 
@@ -168,12 +170,12 @@ class MotorLoadModel:
         self._use_command = bool(self.params.use_speed_command)
         self._splits = {}
 
-    def advance(self, t0: float, duration: float, command: float = 0.0) -> None:
+    def advance(self, t0: float, duration: float, command: float = 0.0, bearing_torque: float = 0.0) -> None:
         split = self._splits.get(duration)
         if split is None:
             split = self._splits[duration] = split_duration(duration, self.params.solver_step)
         motor_advance(self.state, t0, split[0], self.params.solver_step, split[1], self._mp,
-                      self._use_command, command)
+                      self._use_command, command, bearing_torque)
         omega, phi, integral = self.state.tolist()
         if not (math.isfinite(omega) and math.isfinite(phi) and math.isfinite(integral)) or abs(omega) > 1e6:
             raise ArithmeticError(
@@ -181,6 +183,6 @@ class MotorLoadModel:
                 f"solver_step = {self.params.solver_step!r} s (see speed_gain, speed_integral_gain, inertia, "
                 f"load_torque_coefficient)")
 
-    def outputs(self, t: float, command: float = 0.0):
+    def outputs(self, t: float, command: float = 0.0, bearing_torque: float = 0.0):
         """(omega, rotor angle, alpha, motor torque, load torque) at time t."""
-        return motor_outputs(t, self.state, self._mp, self._use_command, command)
+        return motor_outputs(t, self.state, self._mp, self._use_command, command, bearing_torque)

@@ -51,6 +51,19 @@ class RotorBearingParameters:
     vy_start: float = field(default=0.0, metadata=_meta("m/s", "initial velocity across the load"))
     displacement_limit: float = field(
         default=1e-4, metadata=_meta("m", "a displacement beyond this stops the run as diverged"))
+    # -- friction, contact stress and life (outputs only: they do not act on the radial motion)
+    lubricant_viscosity: float = field(
+        default=2e-5, metadata=_meta("m2/s", "kinematic viscosity of the grease's base oil at operating "
+                                             "temperature (Palmgren's viscous friction term)"))
+    viscous_friction_factor: float = field(
+        default=1.0, metadata=_meta("", "Palmgren's f0 of the viscous friction term (deep-groove ball bearing, "
+                                        "grease: 0.7 to 2)"))
+    dynamic_load_rating: float = field(
+        default=5600.0, metadata=_meta("N", "basic dynamic radial load rating C (NSK 6002: 5600 N)"))
+    static_load_rating: float = field(
+        default=2830.0, metadata=_meta("N", "basic static radial load rating C0 (NSK 6002: 2830 N)"))
+    groove_conformity: float = field(
+        default=0.52, metadata=_meta("", "groove radius over ball diameter of both races (Hertz contact stress)"))
 
     def __post_init__(self):
         validate(self)
@@ -100,6 +113,11 @@ RANGES = {
     "vx_start": (-10.0, True, 10.0, True),
     "vy_start": (-10.0, True, 10.0, True),
     "displacement_limit": (0.0, False, 1e-2, True),
+    "lubricant_viscosity": (0.0, False, 1e-2, True),
+    "viscous_friction_factor": (0.0, True, 100.0, True),
+    "dynamic_load_rating": (0.0, False, 1e9, True),
+    "static_load_rating": (0.0, False, 1e9, True),
+    "groove_conformity": (0.5, False, 1.0, False),
 }
 
 

@@ -57,13 +57,18 @@ def test_cli_writes_results_that_the_api_returns(ssp, tmp_path):
     for name in api.dtype.names:
         assert np.array_equal(npz[name], api[name]), name
         assert_allclose(csv[name], api[name], rtol=1e-15, err_msg=name)
-    assert_allclose(api["RotorBearing.f_vc"][-1], 324.8004, rtol=1e-6)
+    assert_allclose(api["RotorBearing.f_vc"][-1], 324.8004, rtol=3e-5)   # 3e-5: the friction's speed dip
 
 
 def test_default_system_and_outputs(ssp):
     r = harness.simulate(ssp, stop_time=0.01, outputs=["RotorBearing.x", "MotorLoad.omega"], algorithm="gauss-seidel")
     assert r.dtype.names == ("time", "RotorBearing.x", "MotorLoad.omega")
-    assert_allclose(r["MotorLoad.omega"], 5500 * 2 * np.pi / 60, rtol=1e-12)
+    # the drive holds 5500 rpm; the bearing's friction (3.1e-3 N.m, fed back from the first interval on)
+    # pulls it below by at most T/J = 3 rad/s^2 over the first steps, before the speed loop catches it
+    reference = 5500 * 2 * np.pi / 60
+    assert r["MotorLoad.omega"][0] == pytest.approx(reference, rel=1e-12)
+    assert np.all(r["MotorLoad.omega"] <= reference * (1 + 1e-15))
+    assert_allclose(r["MotorLoad.omega"], reference, rtol=5e-5)
 
 
 def test_stop_time_off_the_grid_ends_with_a_short_step(ssp):

@@ -59,22 +59,57 @@ void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing
     }
 }
 
-/* eqs. 11a/11b divided by m */
+/* eqs. 11a/11b divided by m, and the bearing force they contain */
 ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
-                         double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
-                         double rot_a, double rot_b, double *ax, double *ay) {
-    double fbx, fby, largest;
+                                double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
+                                double rot_a, double rot_b, double *ax, double *ay, double *fbx, double *fby,
+                                double *largest) {
     int loaded;
-    bearing_force(x, y, cpsi, spsi, b, &fbx, &fby, &loaded, &largest);
-    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - fbx;
-    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - fby;
+    bearing_force(x, y, cpsi, spsi, b, fbx, fby, &loaded, largest);
+    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
+    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
     *ax = fx * inv_mass;
     *ay = fy * inv_mass;
 }
 
+void rb_reset_stats(double *stats) {
+    for (int i = 0; i < RB_STATS_SIZE; i++) stats[i] = 0.0;
+    stats[RB_ST_X_MIN] = stats[RB_ST_Y_MIN] = INFINITY;
+    stats[RB_ST_X_MAX] = stats[RB_ST_Y_MAX] = -INFINITY;
+}
+
+/* kernel._accumulate: one sample (weight w, its solver step) into the interval statistics */
+ALWAYS_INLINE void accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx,
+                              double fby, double max_load, double speed) {
+    stats[RB_ST_WEIGHT] += w;
+    stats[RB_ST_X] += w * dx;
+    stats[RB_ST_Y] += w * dy;
+    stats[RB_ST_XX] += w * dx * dx;
+    stats[RB_ST_YY] += w * dy * dy;
+    stats[RB_ST_AX] += w * ax;
+    stats[RB_ST_AY] += w * ay;
+    stats[RB_ST_AXX] += w * ax * ax;
+    stats[RB_ST_AYY] += w * ay * ay;
+    if (dx < stats[RB_ST_X_MIN]) stats[RB_ST_X_MIN] = dx;
+    if (dx > stats[RB_ST_X_MAX]) stats[RB_ST_X_MAX] = dx;
+    if (dy < stats[RB_ST_Y_MIN]) stats[RB_ST_Y_MIN] = dy;
+    if (dy > stats[RB_ST_Y_MAX]) stats[RB_ST_Y_MAX] = dy;
+    if (max_load > stats[RB_ST_LOAD_PEAK]) stats[RB_ST_LOAD_PEAK] = max_load;
+    double fr2 = fbx * fbx + fby * fby;
+    double fr = sqrt(fr2);
+    double fr15 = fr * sqrt(fr);
+    double revs = w * fabs(speed);
+    stats[RB_ST_FR15] += w * fr15;
+    stats[RB_ST_FR15_SPEED] += revs * fr15;
+    stats[RB_ST_FR3_SPEED] += revs * fr2 * fr;
+    stats[RB_ST_SPEED] += revs;
+}
+
 int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega, double alpha,
-               const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, int64_t *done) {
+               const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, double *stats,
+               int64_t *done) {
     double x = s[0], y = s[1], vx = s[2], vy = s[3], phi0 = s[4], psi0 = s[5];
+    const double x_ref = x, y_ref = y;
     const double cage_ratio = b->cage_ratio, unbalance = b->unbalance, limit = b->limit;
     double inv_mass = 1.0 / b->mass;
     int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
@@ -131,17 +166,19 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                 sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi;
             }
         }
-        double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4;
-        acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1);
+        double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4, fbx, fby, largest;
+        acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1, &fbx, &fby,
+                     &largest);
+        if (stats) accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau);
         double vx2 = vx + hh * ax1, vy2 = vy + hh * ay1;
         acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                     fix_y, ra_m, rb, &ax2, &ay2);
+                     fix_y, ra_m, rb, &ax2, &ay2, &fbx, &fby, &largest);
         double vx3 = vx + hh * ax2, vy3 = vy + hh * ay2;
         acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                     fix_y, ra_m, rb, &ax3, &ay3);
+                     fix_y, ra_m, rb, &ax3, &ay3, &fbx, &fby, &largest);
         double vx4 = vx + step * ax3, vy4 = vy + step * ay3;
         acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
-                     fix_x, fix_y, ra_e, rb, &ax4, &ay4);
+                     fix_x, fix_y, ra_e, rb, &ax4, &ay4, &fbx, &fby, &largest);
         double sixth = step / 6.0;
         double x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4);
         double y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4);
@@ -206,7 +243,7 @@ double motor_load_torque(double omega, const double *mp) {
 }
 
 void motor_drive(double t, double omega, double integral, const double *mp, int use_command, double command,
-                 double *d_omega, double *d_integral, double *torque) {
+                 double bearing_torque, double *d_omega, double *d_integral, double *torque) {
     double reference = use_command ? command : motor_speed_reference(t, mp);
     double error = reference - omega;
     double demand = mp[MP_KP] * error + mp[MP_KI] * integral;
@@ -216,12 +253,13 @@ void motor_drive(double t, double omega, double integral, const double *mp, int 
     double applied = mp[MP_T_MAX] < lower ? mp[MP_T_MAX] : lower;
     int saturated = (demand > mp[MP_T_MAX] && error > 0.0) || (demand < -mp[MP_T_MAX] && error < 0.0);
     *d_integral = saturated ? 0.0 : error;
-    *d_omega = (applied - motor_load_torque(omega, mp)) / mp[MP_J];
+    double resisting = motor_load_torque(omega, mp) + bearing_torque * tanh(omega / OMEGA_SMOOTH);
+    *d_omega = (applied - resisting) / mp[MP_J];
     *torque = applied;
 }
 
 void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_last, const double *mp,
-                   int use_command, double command) {
+                   int use_command, double command, double bearing_torque) {
     double omega = s[0], phi = s[1], integral = s[2];
     int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
     for (int64_t k = 0; k < n_total; k++) {
@@ -229,13 +267,14 @@ void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_las
         double t = t0 + (double)k * h;
         double hh = 0.5 * step;
         double a1, i1, a2, i2, a3, i3, a4, i4, torque;
-        motor_drive(t, omega, integral, mp, use_command, command, &a1, &i1, &torque);
+        motor_drive(t, omega, integral, mp, use_command, command, bearing_torque, &a1, &i1, &torque);
         double w2 = omega + hh * a1;
-        motor_drive(t + hh, w2, integral + hh * i1, mp, use_command, command, &a2, &i2, &torque);
+        motor_drive(t + hh, w2, integral + hh * i1, mp, use_command, command, bearing_torque, &a2, &i2, &torque);
         double w3 = omega + hh * a2;
-        motor_drive(t + hh, w3, integral + hh * i2, mp, use_command, command, &a3, &i3, &torque);
+        motor_drive(t + hh, w3, integral + hh * i2, mp, use_command, command, bearing_torque, &a3, &i3, &torque);
         double w4 = omega + step * a3;
-        motor_drive(t + step, w4, integral + step * i3, mp, use_command, command, &a4, &i4, &torque);
+        motor_drive(t + step, w4, integral + step * i3, mp, use_command, command, bearing_torque, &a4, &i4,
+                    &torque);
         double sixth = step / 6.0;
         phi += sixth * (omega + 2.0 * (w2 + w3) + w4);
         integral += sixth * (i1 + 2.0 * (i2 + i3) + i4);
@@ -255,4 +294,79 @@ void unbalance_rotor_frame_force(double unbalance, double phase, double omega, d
 void unbalance_to_fixed_frame(double amplitude, double direction, double rotor_angle, double *fx, double *fy) {
     *fx = amplitude * cos(rotor_angle + direction);
     *fy = amplitude * sin(rotor_angle + direction);
+}
+
+/* -- friction (rotorbearing/friction.py) ------------------------------------------ */
+double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0) {
+    double nu_n = viscosity * 1e6 * fabs(omega) * 60.0 / (2.0 * RB_PI);    /* cSt * rpm */
+    double dm3 = pow(pitch_diameter * 1e3, 3.0);                             /* mm^3 */
+    if (nu_n >= 2000.0) return 1e-7 * f0 * pow(nu_n, 2.0 / 3.0) * dm3 * 1e-3;
+    return 160e-7 * f0 * dm3 * 1e-3;
+}
+
+double rb_load_torque_coefficient(double pitch_diameter, double static_load_rating) {
+    return 0.0007 * pitch_diameter / sqrt(static_load_rating);
+}
+
+/* -- Hertz contact pressure (rotorbearing/hertz.py) ----------------------------------- */
+/* complete elliptic integrals K(m), E(m) by the arithmetic-geometric mean */
+static void elliptic_integrals(double m, double *k_integral, double *e_integral) {
+    double a = 1.0, b = sqrt(1.0 - m), sum = 0.5 * m, power = 0.5;
+    for (int i = 0; i < 40 && fabs(a - b) > 1e-17 * a; i++) {
+        double c = 0.5 * (a - b);
+        double next = 0.5 * (a + b);
+        b = sqrt(a * b);
+        a = next;
+        power *= 2.0;
+        sum += power * c * c;
+    }
+    *k_integral = RB_PI / (2.0 * a);
+    *e_integral = *k_integral * (1.0 - sum);
+}
+
+/* the ellipticity k = a/b of a contact with radius ratio alpha_r = Ry/Rx (> 1), and E_e */
+static void ellipse(double alpha_r, double *k, double *e_e) {
+    double lo = 1.0 + 1e-9, hi = 1e3;
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; i++) {        /* bisection: the residual grows with k */
+        double mid = 0.5 * (lo + hi), fk, ek;
+        elliptic_integrals(1.0 - 1.0 / (mid * mid), &fk, &ek);
+        if ((mid * mid * ek - fk) / (fk - ek) - alpha_r < 0.0) lo = mid;
+        else hi = mid;
+    }
+    double fk;
+    *k = 0.5 * (lo + hi);
+    elliptic_integrals(1.0 - 1.0 / (*k * *k), &fk, e_e);
+}
+
+double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, double conformity, double modulus,
+                               double poisson) {
+    double d = ball_diameter, pd = pitch_diameter;
+    double e_prime = modulus / (1.0 - pow(poisson, 2.0));
+    double ry = conformity * d / (2.0 * conformity - 1.0);
+    double radii[2] = {d * (pd - d) / (2.0 * pd), d * (pd + d) / (2.0 * pd)};
+    double largest = 0.0;
+    for (int i = 0; i < 2; i++) {
+        double rx = radii[i], k, e_e;
+        ellipse(ry / rx, &k, &e_e);
+        double r = 1.0 / (1.0 / rx + 1.0 / ry);
+        double ab_per_q23 = pow(36.0 * k * e_e * e_e * r * r / (RB_PI * RB_PI * e_prime * e_prime), 1.0 / 3.0);
+        double c = 3.0 / (2.0 * RB_PI * ab_per_q23);
+        if (c > largest) largest = c;
+    }
+    return largest;
+}
+
+/* -- rating life (rotorbearing/life.py) ------------------------------------------------ */
+static double rating_life_hours(double dynamic_load_rating, double equivalent_load, double speed_rpm) {
+    if (!(equivalent_load > 0.0 && fabs(speed_rpm) > 0.0)) return RB_UNLOADED_LIFE_H;
+    double hours = pow(dynamic_load_rating / equivalent_load, 3.0) * 1e6 / (60.0 * fabs(speed_rpm));
+    return hours < RB_UNLOADED_LIFE_H ? hours : RB_UNLOADED_LIFE_H;
+}
+
+double rb_life_from_history(double dynamic_load_rating, double cube_load_revolutions, double revolutions,
+                            double duration) {
+    if (!(revolutions > 0.0 && duration > 0.0)) return RB_UNLOADED_LIFE_H;
+    double equivalent = pow(cube_load_revolutions / revolutions, 1.0 / 3.0);
+    double mean_rpm = revolutions / duration * 60.0 / (2.0 * RB_PI);
+    return rating_life_hours(dynamic_load_rating, equivalent, mean_rpm);
 }

@@ -28,10 +28,31 @@ void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBear
 /* The contact load of each ball [N] (0 where it is out of contact). */
 void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads);
 
+/* interval statistics, as kernel.ST_*: sums weighted by the solver step of the
+ * samples at the start of every step, x and y about the call's first sample */
+enum { RB_ST_WEIGHT, RB_ST_X, RB_ST_Y, RB_ST_XX, RB_ST_YY, RB_ST_AX, RB_ST_AY, RB_ST_AXX, RB_ST_AYY, RB_ST_X_MIN,
+       RB_ST_X_MAX, RB_ST_Y_MIN, RB_ST_Y_MAX, RB_ST_LOAD_PEAK, RB_ST_FR15, RB_ST_FR15_SPEED, RB_ST_FR3_SPEED,
+       RB_ST_SPEED, RB_STATS_SIZE };
+
+void rb_reset_stats(double *stats);
+
 /* Advance s[6] by n_steps RK4 steps of h and one of h_last (if > 0); the
- * speed is omega + alpha*tau.  Returns the status; *done the steps done. */
+ * speed is omega + alpha*tau.  Accumulates into stats unless it is NULL.
+ * Returns the status; *done the steps done. */
 int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega, double alpha,
-               const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, int64_t *done);
+               const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, double *stats,
+               int64_t *done);
+
+/* -- friction, contact stress, life (rotorbearing/friction.py, hertz.py, life.py) -- */
+double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0);
+double rb_load_torque_coefficient(double pitch_diameter, double static_load_rating);
+double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, double conformity, double modulus,
+                               double poisson);
+double rb_life_from_history(double dynamic_load_rating, double cube_load_revolutions, double revolutions,
+                            double duration);
+#define RB_UNLOADED_LIFE_H 1e12
+#define RB_STEEL_MODULUS 208e9
+#define RB_STEEL_POISSON 0.3
 
 /* A duration as whole steps of solver_step plus a shortened last one. */
 void rb_split_duration(double duration, double solver_step, int64_t *n, double *rest);
@@ -46,9 +67,9 @@ enum { MP_J, MP_T0, MP_K_LOAD, MP_T_MAX, MP_KP, MP_KI, MP_SPEED, MP_SPEED_START,
 double motor_speed_reference(double t, const double *mp);
 double motor_load_torque(double omega, const double *mp);
 void motor_drive(double t, double omega, double integral, const double *mp, int use_command, double command,
-                 double *d_omega, double *d_integral, double *torque);
+                 double bearing_torque, double *d_omega, double *d_integral, double *torque);
 void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_last, const double *mp,
-                   int use_command, double command);
+                   int use_command, double command, double bearing_torque);
 
 /* -- the unbalance (rotorbearing/unbalance.py) ------------------------------ */
 void unbalance_rotor_frame_force(double unbalance, double phase, double omega, double alpha,

@@ -45,7 +45,8 @@ static void set_up(Instance *inst) {
 static void update_outputs(Instance *inst, double t) {
     ModelData *m = &inst->d.model;
     double alpha, d_integral, torque;
-    motor_drive(t, m->state[0], m->state[2], m->mp, m->use_command, V(speed_command), &alpha, &d_integral, &torque);
+    motor_drive(t, m->state[0], m->state[2], m->mp, m->use_command, V(speed_command), V(bearing_torque), &alpha,
+                &d_integral, &torque);
     V(omega) = m->state[0];
     V(rotor_angle) = m->state[1];
     V(alpha) = alpha;
@@ -76,7 +77,8 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     double t0 = instance_time(inst), rest;
     int64_t n_steps;
     rb_split_duration(h, V(solver_step), &n_steps, &rest);
-    motor_advance(m->state, t0, n_steps, V(solver_step), rest, m->mp, m->use_command, V(speed_command));
+    motor_advance(m->state, t0, n_steps, V(solver_step), rest, m->mp, m->use_command, V(speed_command),
+                  V(bearing_torque));
     double omega = m->state[0];
     if (!(isfinite(omega) && isfinite(m->state[1]) && isfinite(m->state[2])) || fabs(omega) > 1e6) {
         char text[64], step[64];

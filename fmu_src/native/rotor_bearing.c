@@ -59,6 +59,48 @@ static void set_up_bearing(Instance *inst) {
     b->cage_ratio = rb_cage_ratio(V(inner_race_radius), V(outer_race_radius));
     b->n_balls = (int)V(n_balls);
     rb_ball_tables(b->n_balls, b->ball_cos, b->ball_sin);
+    ModelData *m = &inst->d.model;
+    m->pitch_diameter = V(inner_race_radius) + V(outer_race_radius);
+    m->pressure = rb_pressure_coefficient(V(ball_diameter), m->pitch_diameter, V(groove_conformity),
+                                          RB_STEEL_MODULUS, RB_STEEL_POISSON);
+    m->load_friction = rb_load_torque_coefficient(m->pitch_diameter, V(static_load_rating));
+}
+
+static double positive(double value) { return value > 0.0 ? value : 0.0; }
+
+/* rotorbearing/interval.py's interval_outputs, operation for operation */
+static void interval_outputs(Instance *inst, double x_ref, double y_ref, double omega, double alpha, double duration) {
+    ModelData *m = &inst->d.model;
+    const double *st = m->stats;
+    double w = st[RB_ST_WEIGHT];
+    double mx = st[RB_ST_X] / w, my = st[RB_ST_Y] / w;
+    double var = positive(st[RB_ST_XX] / w - mx * mx) + positive(st[RB_ST_YY] / w - my * my);
+    double mean_ax = st[RB_ST_AX] / w, mean_ay = st[RB_ST_AY] / w;
+    double var_a = positive(st[RB_ST_AXX] / w - mean_ax * mean_ax) + positive(st[RB_ST_AYY] / w - mean_ay * mean_ay);
+    double speeds[3] = {omega, omega + 0.5 * alpha * duration, omega + alpha * duration}, viscous[3];
+    for (int i = 0; i < 3; i++)
+        viscous[i] = rb_viscous_torque(speeds[i], V(lubricant_viscosity), m->pitch_diameter, V(viscous_friction_factor));
+    double m0 = (viscous[0] + 4.0 * viscous[1] + viscous[2]) / 6.0;
+    double p0 = (viscous[0] * fabs(speeds[0]) + 4.0 * viscous[1] * fabs(speeds[1]) + viscous[2] * fabs(speeds[2])) / 6.0;
+    double torque = m0 + m->load_friction * st[RB_ST_FR15] / w;
+    double power = p0 + m->load_friction * st[RB_ST_FR15_SPEED] / w;
+    m->energy += power * duration;
+    m->cube_load_revolutions += st[RB_ST_FR3_SPEED];
+    m->revolutions += st[RB_ST_SPEED];
+    m->duration += w;
+    double peak = st[RB_ST_LOAD_PEAK];
+    V(x_mean) = x_ref + mx;
+    V(y_mean) = y_ref + my;
+    V(x_p2p) = st[RB_ST_X_MAX] - st[RB_ST_X_MIN];
+    V(y_p2p) = st[RB_ST_Y_MAX] - st[RB_ST_Y_MIN];
+    V(displacement_rms) = sqrt(var);
+    V(acceleration_rms) = sqrt(var_a);
+    V(max_ball_load_peak) = peak;
+    V(max_contact_pressure) = m->pressure * pow(peak, 1.0 / 3.0);
+    V(friction_torque) = torque;
+    V(power_loss) = power;
+    V(energy_loss) = m->energy;
+    V(l10_life) = rb_life_from_history(V(dynamic_load_rating), m->cube_load_revolutions, m->revolutions, m->duration);
 }
 
 static void update_outputs(Instance *inst) {
@@ -93,6 +135,14 @@ int model_initialize(Instance *inst, char *msg, size_t size) {
     m->speed = V(omega);
     m->initialized = 1;
     update_outputs(inst);
+    /* interval.initial_outputs: the state itself, nothing spread yet */
+    V(x_mean) = V(x_start);
+    V(y_mean) = V(y_start);
+    V(x_p2p) = V(y_p2p) = V(displacement_rms) = V(acceleration_rms) = 0.0;
+    V(max_ball_load_peak) = V(max_ball_load);
+    V(max_contact_pressure) = m->pressure * pow(V(max_ball_load), 1.0 / 3.0);
+    V(friction_torque) = V(power_loss) = V(energy_loss) = 0.0;
+    V(l10_life) = RB_UNLOADED_LIFE_H;
     return 0;
 }
 
@@ -104,8 +154,10 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     rb_split_duration(h, solver_step, &n_steps, &h_last);
     double rot_a = V(F_rot) * cos(V(F_rot_phase));
     double rot_b = V(F_rot) * sin(V(F_rot_phase));
+    double x_ref = m->state[0], y_ref = m->state[1];
+    rb_reset_stats(m->stats);
     int status = rb_advance(m->state, n_steps, solver_step, h_last, V(omega), V(alpha), &m->bearing,
-                            V(radial_load) + V(F_ext_x), V(F_ext_y), rot_a, rot_b, &done);
+                            V(radial_load) + V(F_ext_x), V(F_ext_y), rot_a, rot_b, m->stats, &done);
     if (status != RB_OK) {
         int64_t whole = done < n_steps ? done : n_steps;
         double t_fail = (double)m->solver_steps * solver_step + m->extra_time + (double)whole * solver_step;
@@ -121,6 +173,7 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     m->solver_steps += n_steps;
     m->extra_time += h_last;
     m->speed = V(omega) + V(alpha) * h;
+    interval_outputs(inst, x_ref, y_ref, V(omega), V(alpha), h);
     update_outputs(inst);
     return 0;
 }
@@ -142,7 +195,8 @@ int model_restored(Instance *inst, char *msg, size_t size) {
     set_up_bearing(inst);
     for (int i = 0; i < RB_STATE_SIZE; i++)
         if (!isfinite(m->state[i])) { snprintf(msg, size, "the state vector is not valid"); return 1; }
-    if (m->solver_steps < 0 || !isfinite(m->extra_time) || !isfinite(m->speed)) {
+    if (m->solver_steps < 0 || !isfinite(m->extra_time) || !isfinite(m->speed) || !isfinite(m->energy)
+        || !isfinite(m->cube_load_revolutions) || !isfinite(m->revolutions) || !isfinite(m->duration)) {
         snprintf(msg, size, "the state's step count is not valid");
         return 1;
     }

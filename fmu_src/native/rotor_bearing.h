@@ -13,6 +13,11 @@ typedef struct {
     int64_t solver_steps;           /* whole RK4 steps done */
     double extra_time;              /* s, sum of shortened last steps */
     double speed;                   /* rad/s at the communication point, for f_vc */
+    double stats[RB_STATS_SIZE];    /* the last interval's statistics */
+    /* the interval outputs' constants, derived from the parameters */
+    double pitch_diameter, pressure, load_friction;
+    /* the run's totals: friction energy [J], load history of the life */
+    double energy, cube_load_revolutions, revolutions, duration;
 } ModelData;
 
 #endif

@@ -1,0 +1,162 @@
+"""What a system-level simulation reads from the bearing: interval statistics,
+contact pressure, friction, power and energy, rating life; the friction fed
+back to the drive; the drive cycle.  Each checked against an independent
+computation."""
+import json
+import math
+
+import fmpy
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+from scipy.special import ellipe, ellipk
+
+import harness
+import rotorbearing as rb
+from rotorbearing import friction, hertz, interval, life
+
+STEP = 1e-2          # the system-level communication step
+
+
+def _recorded_samples(params, stop_time):
+    """Every solver step of a run of the core, recorded (the independent side)."""
+    return rb.simulate(params, stop_time=stop_time, output_interval=params.solver_step)
+
+
+def _palmgren_nmm(nu_cst, n_rpm, dm_mm, f0, fr, c0):
+    """Palmgren's friction torque [N.mm], transcribed from Harris & Kotzalas (not the model's code)."""
+    m0 = 1e-7 * f0 * (nu_cst * n_rpm) ** (2 / 3) * dm_mm ** 3 if nu_cst * n_rpm >= 2000 else 160e-7 * f0 * dm_mm ** 3
+    f1 = 0.0007 * (fr / c0) ** 0.5
+    return m0 + f1 * fr * dm_mm
+
+
+@pytest.mark.parametrize("flavour", ["pythonfmu", "native"])
+def test_interval_outputs_are_the_statistics_of_every_solver_step(flavour, fmu_dir):
+    params = rb.RotorBearingParameters(n_balls=9)
+    stop = 0.3
+    path = fmu_dir / "RotorBearing.fmu" if flavour == "pythonfmu" else fmu_dir / "native" / "fmi2" / "RotorBearing.fmu"
+    names = list(interval.OUTPUTS)
+    fmu = fmpy.simulate_fmu(str(path), stop_time=stop, output_interval=STEP, step_size=STEP,
+                            start_values={"n_balls": 9}, output=names)
+    rec = _recorded_samples(params, stop)
+    per = int(round(STEP / params.solver_step))
+    # the rotor's acceleration at every recorded state, from eqs. 11a/11b (balanced, no external force)
+    ax = (params.radial_load - params.damping * rec["vx"] - rec["bearing_force_x"]) / params.rotor_mass
+    ay = (-params.damping * rec["vy"] - rec["bearing_force_y"]) / params.rotor_mass
+    fr = np.hypot(rec["bearing_force_x"], rec["bearing_force_y"])
+    dm = params.inner_race_radius + params.outer_race_radius
+    n_rpm = params.speed_rpm
+    energy, cube, revolutions = 0.0, 0.0, 0.0
+    for i in range(1, len(fmu)):
+        s = slice((i - 1) * per, i * per)          # the samples at the start of each solver step of interval i
+        x, y = rec["x"][s], rec["y"][s]
+        expected = {
+            "x_mean": x.mean(), "y_mean": y.mean(), "x_p2p": np.ptp(x), "y_p2p": np.ptp(y),
+            "displacement_rms": math.sqrt(np.mean((x - x.mean()) ** 2 + (y - y.mean()) ** 2)),
+            "acceleration_rms": math.sqrt(np.mean((ax[s] - ax[s].mean()) ** 2 + (ay[s] - ay[s].mean()) ** 2)),
+            "max_ball_load_peak": rec["max_ball_load"][s].max(),
+        }
+        # friction: Palmgren at each sample, averaged; power = torque x speed at constant speed
+        torque = np.mean([_palmgren_nmm(params.lubricant_viscosity * 1e6, n_rpm, dm * 1e3, 1.0, f,
+                                        params.static_load_rating) for f in fr[s]]) * 1e-3
+        expected["friction_torque"] = torque
+        expected["power_loss"] = torque * params.omega
+        energy += torque * params.omega * STEP
+        expected["energy_loss"] = energy
+        cube += np.sum(fr[s] ** 3)
+        revolutions += per
+        p_equivalent = (cube / revolutions) ** (1 / 3)
+        expected["l10_life"] = (params.dynamic_load_rating / p_equivalent) ** 3 * 1e6 / (60 * n_rpm)
+        for name, value in expected.items():
+            assert fmu[name][i] == pytest.approx(value, rel=1e-9, abs=1e-30), (name, i)
+    assert 1e-8 < fmu["x_p2p"][-1] < 1e-6 and fmu["friction_torque"][-1] > 1e-3
+
+
+def test_friction_torque_at_two_operating_points_and_both_of_palmgrens_regimes():
+    dm, c0 = 23.8e-3, 2830.0
+    for omega, fr, nu in ((5500 * rb.RPM, 6.0, 2e-5), (8000 * rb.RPM, 40.0, 5e-5), (10 * rb.RPM, 6.0, 2e-5)):
+        expected = _palmgren_nmm(nu * 1e6, omega / rb.RPM, dm * 1e3, 1.5, fr, c0) * 1e-3
+        assert friction.friction_torque(omega, fr, nu, dm, 1.5, c0) == pytest.approx(expected, rel=1e-12)
+    # the slow point is below nu*n = 2000: the viscous term is the constant one there
+    assert friction.viscous_torque(10 * rb.RPM, 2e-5, dm, 1.5) == pytest.approx(160e-7 * 1.5 * 23.8 ** 3 * 1e-3)
+
+
+def test_contact_pressure_is_3Q_over_2_pi_a_b_with_an_independent_hertz_solution():
+    d, pd, f, e, nu = 4.762e-3, 23.8e-3, 0.52, 208e9, 0.3
+    q = 3.7                                     # N, a ball load
+    e_prime = e / (1 - nu * nu)
+    pressures = []
+    for rx in (d * (pd - d) / (2 * pd), d * (pd + d) / (2 * pd)):
+        ry = f * d / (2 * f - 1)
+        alpha = ry / rx
+        kappa = brentq(lambda k: (k * k * ellipe(1 - 1 / k ** 2) - ellipk(1 - 1 / k ** 2))
+                       / (ellipk(1 - 1 / k ** 2) - ellipe(1 - 1 / k ** 2)) - alpha, 1.0001, 50.0, xtol=1e-15)
+        e_e = ellipe(1 - 1 / kappa ** 2)
+        r = rx * ry / (rx + ry)
+        a = (6 * kappa ** 2 * e_e * q * r / (math.pi * e_prime)) ** (1 / 3)
+        b = (6 * e_e * q * r / (math.pi * kappa * e_prime)) ** (1 / 3)
+        pressures.append(3 * q / (2 * math.pi * a * b))
+    assert pressures[0] > pressures[1]          # the inner contact, the more conformal ... less so: more stressed
+    coefficient = hertz.pressure_coefficient(d, pd, f, e, nu)
+    assert coefficient * q ** (1 / 3) == pytest.approx(max(pressures), rel=1e-9)
+    # ISO 76's static rating corresponds to 4200 MPa at the most loaded ball: C0 = 2830 N gives about that
+    q_c0 = 5 * 2830.0 / 11                      # Stribeck: the most loaded ball of 11 under C0
+    assert 3900e6 < coefficient * q_c0 ** (1 / 3) < 4600e6
+
+
+def test_rating_life_at_constant_load_is_iso_281():
+    for c, p, n in ((5600.0, 6.0, 5500.0), (5600.0, 560.0, 3000.0)):
+        assert life.rating_life_hours(c, p, n) == pytest.approx((c / p) ** 3 * 1e6 / (60 * n), rel=1e-12)
+    # the same load over the history: the cube mean is that load
+    revolutions = 2 * math.pi * 5500 / 60 * 10.0
+    assert life.life_from_history(5600.0, 40.0 ** 3 * revolutions, revolutions, 10.0) == \
+        pytest.approx(life.rating_life_hours(5600.0, 40.0, 5500.0), rel=1e-12)
+    assert life.life_from_history(5600.0, 0.0, 0.0, 0.0) == life.UNLOADED_LIFE_H
+
+
+def test_friction_does_not_move_the_radial_motion_of_the_paper_case(fmu_dir, monkeypatch):
+    """Friction acts on the rotation: with it fed back, the drive's speed loop holds 5500 rpm and
+    the settled x and y are those of a bearing without friction."""
+    monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
+    common = {"RotorBearing.n_balls": 9}
+    with_friction = harness.simulate(stop_time=1.0, parameters=common, outputs=["RotorBearing.x", "RotorBearing.y",
+                                                                               "RotorBearing.friction_torque"])
+    without = harness.simulate(stop_time=1.0, parameters={**common, "RotorBearing.viscous_friction_factor": 0.0,
+                                                          "RotorBearing.static_load_rating": 1e9},
+                               outputs=["RotorBearing.x", "RotorBearing.y", "RotorBearing.friction_torque"])
+    settled = with_friction["time"] >= 0.5
+    assert with_friction["RotorBearing.friction_torque"][-1] > 100 * without["RotorBearing.friction_torque"][-1]
+    for name in ("RotorBearing.x", "RotorBearing.y"):
+        a, b = with_friction[name][settled], without[name][settled]
+        assert np.max(np.abs(a - b)) <= 1e-4 * np.ptp(b), name
+
+
+def test_drive_cycle_writes_its_files_and_its_summary_is_the_tables(fmu_dir, tmp_path, monkeypatch):
+    from harness.drive_cycle import run_drive_cycle
+    monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
+    profile = np.array([[0.0, 0.0], [0.5, 6000.0], [1.0, 6000.0], [1.5, 4000.0]])
+    summary = run_drive_cycle(tmp_path, profile=profile, progress=False)
+    table = np.genfromtxt(tmp_path / "drive_cycle.csv", delimiter=",", names=True)
+    assert len(table) == 151 and (tmp_path / "drive_cycle.png").stat().st_size > 10000
+    assert json.loads((tmp_path / "drive_cycle.json").read_text()) == summary
+    assert summary["energy_loss_j"] == pytest.approx(table["energy_loss_j"][-1])
+    # the energy is the integral of the interval powers
+    assert summary["energy_loss_j"] == pytest.approx(np.sum(table["power_loss_w"][1:]) * 0.01, rel=1e-9)
+    assert summary["l10_life_h"] == pytest.approx(table["l10_life_h"][-1])
+    # the rotor follows the profile (the speed loop's lag is small at 10 Hz)
+    command = np.interp(table["time_s"], profile[:, 0], profile[:, 1])
+    assert np.max(np.abs(table["speed_rpm"][20:] - command[20:])) < 60.0
+
+
+def test_a_bad_profile_is_refused_naming_what_is_wrong(tmp_path):
+    from harness.drive_cycle import read_profile
+    cases = {"time_s,speed\n0,0\n1,100\n": "needs the columns time_s and speed_rpm",
+             "time_s,speed_rpm\n0,0\n1,abc\n": "line 3",
+             "time_s,speed_rpm\n0,0\n1,100\n1,200\n": "must increase",
+             "time_s,speed_rpm\n1,0\n2,100\n": "must start at 0",
+             "time_s,speed_rpm\n0,0\n1,1e9\n": "speed_rpm = 1000000000.0 is not allowed"}
+    for text, said in cases.items():
+        path = tmp_path / "p.csv"
+        path.write_text(text)
+        with pytest.raises(harness.UserError, match=said):
+            read_profile(path)
