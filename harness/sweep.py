@@ -4,8 +4,9 @@ Each point is one constant-speed run of the rotor on its bearing (the core
 kernel, or the RotorBearing FMU with ``via_fmu``), reduced to a row of
 figures.  Points run on a local cluster (the machine's cores) or on an
 existing scheduler; each finished point is appended to ``DIR/sweep.csv`` at
-once (one complete line per write), so an interrupted sweep loses nothing
-finished and a rerun computes only the missing points.  A failed point is
+once (one complete line per write; a line cut short by a kill is dropped when
+the store is opened again), so an interrupted sweep loses nothing finished,
+stores nothing twice, and a rerun computes only the missing points.  A failed point is
 written to ``DIR/sweep_errors.csv`` with its error and does not stop the
 others.
 """
@@ -203,7 +204,18 @@ def _key(point: dict, names) -> tuple:
 
 
 class SweepStore:
-    """sweep.csv (finished points), sweep_errors.csv (failed ones), sweep.json (the definition)."""
+    """sweep.csv (finished points), sweep_errors.csv (failed ones), sweep.json (the definition).
+
+    Both CSV files are append-only journals of whole lines: each row is one
+    ``write`` on an O_APPEND descriptor, then fsync.  A process killed during
+    that write leaves at most the end of the last line missing; opening the
+    store again puts such a file back to its last complete line (an atomic
+    rewrite) before anything is appended, so a later row never lands on a
+    partial one.  A row counts as stored only when its line is complete and
+    every figure in it reads back; a point is stored once.  While a store is
+    open it holds an exclusive lock on sweep.json: two sweeps cannot write
+    into one folder at the same time.
+    """
 
     def __init__(self, out: Path, names: list[str], definition: dict):
         self.out, self.names = Path(out), names
@@ -220,23 +232,46 @@ class SweepStore:
         else:
             from .results import _atomic
             _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
+        self._lock = _lock(meta)
         self.path = self.out / "sweep.csv"
         self.errors = self.out / "sweep_errors.csv"
         self.header = names + list(METRICS)
         self.done = {}
-        self._load()
+        try:
+            self._load()
+            _repair(self.errors, self.names + ["error"], lambda row: len(row) == len(self.names) + 1)
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self):
+        if self._lock is not None:
+            os.close(self._lock)          # releases the lock
+            self._lock = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _valid(self, row) -> bool:
+        if len(row) != len(self.header):
+            return False
+        figures = dict(zip(METRICS, row[len(self.names):]))
+        try:
+            for name in METRICS:
+                if name != "motion_class":
+                    float(figures[name])
+        except ValueError:
+            return False
+        return bool(figures["motion_class"]) and all(row[:len(self.names)])
 
     def _load(self):
-        if not self.path.is_file():
-            return
-        with open(self.path, newline="") as f:
-            rows = list(csv.reader(f))
-        if not rows or rows[0] != self.header:
-            raise UserError(f"{self.path}: its columns do not match this sweep")
-        for row in rows[1:]:
-            if len(row) == len(self.header):        # a line cut short by a crash is ignored
-                point = {n: _parse(v) for n, v in zip(self.names, row)}
-                self.done[_key(point, self.names)] = row
+        rows = _repair(self.path, self.header, self._valid, unique=len(self.names))
+        for row in rows:
+            point = {n: _parse(v) for n, v in zip(self.names, row)}
+            self.done[_key(point, self.names)] = row
 
     def _append(self, path, header, row):
         new = not path.is_file() or path.stat().st_size == 0
@@ -254,15 +289,70 @@ class SweepStore:
             os.close(fd)
 
     def add(self, point, metrics):
+        key = _key(point, self.names)
+        if key in self.done:
+            return                          # stored once
         row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in METRICS]
         self._append(self.path, self.header, row)
-        self.done[_key(point, self.names)] = row
+        self.done[key] = row
 
     def add_error(self, point, message):
-        self._append(self.errors, self.names + ["error"], [_format(point[n]) for n in self.names] + [message])
+        one_line = " ".join(str(message).splitlines())      # a journal row is one line
+        self._append(self.errors, self.names + ["error"], [_format(point[n]) for n in self.names] + [one_line])
 
     def missing(self, points):
         return [p for p in points if _key(p, self.names) not in self.done]
+
+
+def _lock(path: Path):
+    """An exclusive lock on ``path`` (a descriptor to close), or a UserError."""
+    try:
+        import fcntl
+    except ImportError:             # not POSIX: no lock
+        return None
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        raise UserError(f"{path.parent} is in use by another sweep; wait for it or give another --out") from None
+    return fd
+
+
+def _repair(path: Path, header, valid, unique: int | None = None) -> list[list[str]]:
+    """The rows of the journal ``path`` that are complete and ``valid`` (with
+    ``unique``, only the first row of each value of its first ``unique``
+    fields).  When the file held anything else (a line cut short, a row that
+    does not read back, a repeat), it is rewritten atomically to hold just
+    the header and those rows."""
+    if not path.is_file():
+        return []
+    complete, _, tail = path.read_bytes().rpartition(b"\n")
+    lines = complete.split(b"\n") if complete else []
+    rows, seen = [], set()
+    if lines:
+        first = next(csv.reader([lines[0].decode(errors="replace")]), [])
+        if first != header:
+            raise UserError(f"{path}: its columns do not match this sweep")
+        for line in lines[1:]:
+            try:
+                row = next(csv.reader([line.decode()]), None)
+            except (UnicodeDecodeError, csv.Error):
+                continue
+            if row is None or not valid(row):
+                continue
+            if unique is not None:
+                key = tuple(row[:unique])
+                if key in seen:
+                    continue
+                seen.add(key)
+            rows.append(row)
+    if tail or len(lines) != (len(rows) + 1 if lines else 0):
+        from .results import _atomic
+        buffer = io.StringIO()
+        csv.writer(buffer, lineterminator="\n").writerows([header] + rows if lines else [])
+        _atomic(path, lambda f: f.write(buffer.getvalue().encode()))
+    return rows
 
 
 def _format(value):
@@ -323,37 +413,37 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
     definition = {"vary": {n: v for n, v in varies}, "set": sets,
                   "settings": dataclasses.asdict(settings)}
     point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
-    store = SweepStore(out, names, definition)
-    todo = store.missing(points)
-    counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
-    if not todo:
+    with SweepStore(out, names, definition) as store:
+        todo = store.missing(points)
+        counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
+        if not todo:
+            _figure(store, [n for n, _ in varies])
+            return counts
+        from dask.distributed import as_completed
+        bar = Progress(len(todo), enabled=progress, label="sweep")
+        with _Cluster(workers, scheduler) as client:
+            futures = client.map(evaluate_point, todo, settings=settings, pure=False)
+            try:
+                for done, future in enumerate(as_completed(futures), start=1):
+                    try:
+                        point, metrics, error = future.result()
+                    except Exception as crash:          # e.g. a worker killed while computing it
+                        point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
+                    if error is None:
+                        store.add(point, metrics)
+                        counts["computed"] += 1
+                    else:
+                        store.add_error(point, error)
+                        counts["failed"] += 1
+                        print(f"\npoint {point} failed: {error}", file=sys.stderr)
+                    bar.update(done)
+            finally:
+                pending = [f for f in futures if not f.done()]
+                if pending:                  # interrupted: what finished is already stored
+                    client.cancel(pending)
+                bar.close()
         _figure(store, [n for n, _ in varies])
         return counts
-    from dask.distributed import as_completed
-    bar = Progress(len(todo), enabled=progress, label="sweep")
-    with _Cluster(workers, scheduler) as client:
-        futures = client.map(evaluate_point, todo, settings=settings, pure=False)
-        try:
-            for done, future in enumerate(as_completed(futures), start=1):
-                try:
-                    point, metrics, error = future.result()
-                except Exception as crash:          # e.g. a worker killed while computing it
-                    point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
-                if error is None:
-                    store.add(point, metrics)
-                    counts["computed"] += 1
-                else:
-                    store.add_error(point, error)
-                    counts["failed"] += 1
-                    print(f"\npoint {point} failed: {error}", file=sys.stderr)
-                bar.update(done)
-        finally:
-            pending = [f for f in futures if not f.done()]
-            if pending:                  # interrupted: what finished is already stored
-                client.cancel(pending)
-            bar.close()
-    _figure(store, [n for n, _ in varies])
-    return counts
 
 
 def _figure(store: SweepStore, varied):

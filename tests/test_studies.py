@@ -59,13 +59,118 @@ def test_sweep_stores_each_point_resumes_and_reports_failures(tmp_path):
     assert set(rows[0]) >= {"mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov"}
     errors = (out / "sweep_errors.csv").read_text()
     assert errors.count("radial_clearance = -1e-06 is not allowed") == 4
-    # an interrupted write (a line cut short) is ignored and its point recomputed
-    with open(out / "sweep.csv", "a") as f:
-        f.write("8000.0,2e-06,10,2.7")
     again = run_sweep(varies, {"n_balls": 10}, out, workers=1, settings=FAST, progress=False)
     assert again["computed"] == 0 and again["skipped"] == 4 and again["failed"] == 4
     with pytest.raises(UserError, match="holds a different sweep"):
         run_sweep(varies, {"n_balls": 11}, out, workers=1, settings=FAST, progress=False)
+
+
+@pytest.fixture(scope="module")
+def scheduler():
+    """One Dask cluster for the store tests (a rerun then costs a connection, not a cluster)."""
+    from dask.distributed import LocalCluster
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                      scheduler_kwargs={"dashboard": False}) as cluster:
+        yield cluster.scheduler_address
+
+
+STORE_VARIES = "speed_rpm=3000:6000:3"
+
+
+def store_sweep(out, scheduler):
+    return run_sweep([parse_vary(STORE_VARIES)], {"n_balls": 9}, out, scheduler=scheduler, settings=FAST,
+                     progress=False)
+
+
+def stored_rows(out):
+    """sweep.csv as csv.DictReader reads it; every row whole."""
+    with open(out / "sweep.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert all(None not in r and None not in r.values() for r in rows), rows
+    return rows
+
+
+@pytest.fixture(scope="module")
+def clean_sweep(tmp_path_factory, scheduler):
+    out = tmp_path_factory.mktemp("clean") / "sweep"
+    assert store_sweep(out, scheduler)["computed"] == 3
+    return out, (out / "sweep.csv").read_bytes()
+
+
+def assert_same_points(out, clean):
+    """Each point stored exactly once, with the figures of the uncut run."""
+    rows = stored_rows(out)
+    expected = {r["speed_rpm"]: r for r in csv.DictReader(clean.decode().splitlines())}
+    assert sorted(r["speed_rpm"] for r in rows) == sorted(expected), rows
+    for r in rows:
+        assert r == expected[r["speed_rpm"]]
+
+
+def test_a_cut_short_only_copy_of_a_point_is_recomputed_and_stored_once(tmp_path, clean_sweep, scheduler):
+    # the last line is the only copy of its point: cut it at several bytes,
+    # as a process killed while writing it would; rerun, twice
+    clean_out, clean = clean_sweep
+    last = clean.rindex(b"\n", 0, len(clean) - 1) + 1
+    cuts = sorted({last, last + 1, last + 5, (last + len(clean)) // 2, len(clean) - 2, len(clean) - 1})
+    for cut in cuts:
+        out = tmp_path / f"cut{cut}"
+        out.mkdir()
+        (out / "sweep.json").write_bytes((clean_out / "sweep.json").read_bytes())
+        (out / "sweep.csv").write_bytes(clean[:cut])
+        counts = store_sweep(out, scheduler)
+        assert counts["computed"] == 1 and counts["skipped"] == 2, (cut, counts)
+        assert (out / "sweep.csv").read_bytes().endswith(b"\n")
+        assert_same_points(out, clean)
+        assert store_sweep(out, scheduler)["computed"] == 0, cut
+        assert_same_points(out, clean)
+    # a cut inside the header (no row whole yet): every point is computed
+    out = tmp_path / "header"
+    out.mkdir()
+    (out / "sweep.json").write_bytes((clean_out / "sweep.json").read_bytes())
+    (out / "sweep.csv").write_bytes(clean[:7])
+    assert store_sweep(out, scheduler)["computed"] == 3
+    assert_same_points(out, clean)
+
+
+KILL_MID_WRITE = """
+import os, signal, sys
+sys.path.insert(0, {root!r})
+real_write = os.write
+rows = []
+def write(fd, data):
+    # the second row of sweep.csv: half of it reaches the file, then the process dies
+    if os.readlink(f"/proc/self/fd/{{fd}}").endswith("sweep.csv"):
+        rows.append(data)
+        if len(rows) == 2:
+            real_write(fd, data[:len(data) // 2])
+            os.kill(os.getpid(), signal.SIGKILL)
+    return real_write(fd, data)
+os.write = write
+from harness.sweep import SweepSettings, parse_vary, run_sweep
+run_sweep([parse_vary({varies!r})], {{"n_balls": 9}}, {out!r}, scheduler={scheduler!r},
+          settings=SweepSettings(transient=0.3, window=0.3, revolutions=20, lyapunov=False), progress=False)
+"""
+
+
+def test_a_sweep_killed_while_writing_a_row_loses_no_point(tmp_path, clean_sweep, scheduler):
+    from conftest import ROOT
+    out = tmp_path / "sweep"
+    script = KILL_MID_WRITE.format(root=str(ROOT), varies=STORE_VARIES, out=str(out), scheduler=scheduler)
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert run.returncode == -9, run.stderr[-2000:]         # killed, in the middle of the second row
+    torn = (out / "sweep.csv").read_bytes()
+    assert not torn.endswith(b"\n") and torn.count(b"\n") == 2, torn
+    counts = store_sweep(out, scheduler)
+    assert counts["computed"] == 2 and counts["skipped"] == 1, counts
+    assert_same_points(out, clean_sweep[1])
+
+
+def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path):
+    from harness.sweep import SweepStore
+    with SweepStore(tmp_path, ["speed_rpm"], {"vary": {}}):
+        with pytest.raises(UserError, match="in use by another sweep"):
+            SweepStore(tmp_path, ["speed_rpm"], {"vary": {}})
+    SweepStore(tmp_path, ["speed_rpm"], {"vary": {}}).close()      # free again
 
 
 def test_sweep_cli_and_via_fmu_agree(tmp_path, fmu_dir):
