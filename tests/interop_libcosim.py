@@ -38,10 +38,15 @@ def main():
     out = {}
     ex = CosimExecution.from_ssp_file(ssp_path=ssp, step_size=step_ns)
     out["system_default"] = series(ex, "RotorBearing", "x", 50_000_000, step_ns)
-    ex = CosimExecution.from_ssp_file(ssp_path=ssp, step_size=step_ns)
+    # a run-up after the start transient (see test_interop.RUN_UP), at the step and half of it,
+    # and with an unbalance 10 % too large
     runup = {("MotorLoad", "speed_start_rpm"): 3000.0, ("MotorLoad", "speed_end_rpm"): 6000.0,
-             ("MotorLoad", "ramp_start"): 0.01, ("MotorLoad", "ramp_time"): 0.1, ("Unbalance", "unbalance"): 2e-6}
-    out["system_runup"] = series(ex, "RotorBearing", "x", 150_000_000, step_ns, runup)
+             ("MotorLoad", "ramp_start"): 0.15, ("MotorLoad", "ramp_time"): 0.1, ("Unbalance", "unbalance"): 2e-6}
+    for key, step, unbalance in (("system_runup", step_ns, 2e-6), ("system_runup_half_step", step_ns // 2, 2e-6),
+                                 ("system_runup_wrong_unbalance", step_ns, 2.2e-6)):
+        ex = CosimExecution.from_ssp_file(ssp_path=ssp, step_size=step)
+        out[key] = series(ex, "RotorBearing", "x", 300_000_000, step,
+                          {**runup, ("Unbalance", "unbalance"): unbalance})
     for name, variable in (("RotorBearing", "x"), ("MotorLoad", "omega"), ("Unbalance", "F_rot")):
         ex = CosimExecution.from_step_size(step_size=step_ns)
         ex.add_local_slave(CosimLocalSlave(fmu_path=f"{fmu_dir}/{name}.fmu", instance_name=name))

@@ -37,24 +37,59 @@ def test_monolithic_reference_matches_an_independent_dop853_run():
     assert np.abs(ref["x"] - sol.y[0]).max() < 1e-11
 
 
-def coupling_error(reference, step, algorithm):
-    params = {f"MotorLoad.{k}": v for k, v in RUN_UP.items()}
-    params["Unbalance.unbalance"] = UNBALANCE
-    r = harness.simulate(stop_time=STOP, step=step, parameters=params, algorithm=algorithm,
-                         outputs=["RotorBearing.x", "MotorLoad.omega"])
-    every = int(round(4e-4 / step))
-    x = r["RotorBearing.x"][::every]
-    assert_allclose(r["time"][::every], reference["time"], atol=1e-12)
-    return np.sqrt(np.mean((x - reference["x"]) ** 2)) / np.ptp(reference["x"])
+#: the start transient from x_start (1 µm off the 2.7 µm equilibrium) decays at
+#: c/2m = 83 /s: by 0.15 s it is below 1e-11 m, against a settled peak-to-peak
+#: of x of 2.8e-7 m (2.4e-6 m over the whole run, the transient's)
+SETTLED = 0.15
+_runs = {}
+
+
+def settled_error(time, x, reference):
+    """RMS of x - reference on the settled response, over its peak-to-peak there."""
+    settled = reference["time"] >= SETTLED
+    assert_allclose(time, reference["time"], atol=1e-12)
+    return np.sqrt(np.mean((x - reference["x"])[settled] ** 2)) / np.ptp(reference["x"][settled])
+
+
+def coupling_error(reference, step, algorithm, unbalance=UNBALANCE):
+    """The co-simulation's settled error against the monolithic reference, whose
+    Unbalance is always UNBALANCE (``unbalance`` builds a wrong system)."""
+    key = (step, algorithm, unbalance)
+    if key not in _runs:
+        params = {f"MotorLoad.{k}": v for k, v in RUN_UP.items()}
+        params["Unbalance.unbalance"] = unbalance
+        r = harness.simulate(stop_time=STOP, step=step, parameters=params, algorithm=algorithm,
+                             outputs=["RotorBearing.x", "MotorLoad.omega"])
+        every = int(round(4e-4 / step))
+        _runs[key] = settled_error(r["time"][::every], r["RotorBearing.x"][::every], reference)
+    return _runs[key]
+
+
+#: steps at which each algorithm is checked to 1 % of the settled peak-to-peak:
+#: Jacobi at the default 1e-4 s; Gauss-Seidel hands RotorBearing the speed at
+#: t_n+1 and shifts the rotor angle by alpha*H*t (0.03 rad at the end of the
+#: ramp at 1e-4 s), 2 % of the settled peak-to-peak there, first order in H:
+#: it reaches 1 % below 5e-5 s
+ACCURATE_STEP = {"jacobi": 1e-4, "gauss-seidel": 2.5e-5}
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
 def test_coupled_run_up_agrees_with_the_monolithic_reference(reference, algorithm):
-    errors = [coupling_error(reference, h, algorithm) for h in (4e-4, 2e-4, 1e-4)]
-    print(algorithm, "rms error / p2p at 4e-4, 2e-4, 1e-4 s:", errors)
-    assert errors[-1] < 0.01          # default step 1e-4 s: within 1 % of the peak-to-peak
+    steps = (4e-4, 2e-4, 1e-4)
+    errors = [coupling_error(reference, h, algorithm) for h in steps]
+    print(algorithm, "settled rms error / p2p at 4e-4, 2e-4, 1e-4 s:", errors)
     ratios = np.array(errors[:-1]) / np.array(errors[1:])
     assert np.all(ratios > 1.8), ratios   # falls at least linearly with the step
+    h = ACCURATE_STEP[algorithm]
+    assert coupling_error(reference, h, algorithm) <= 0.01, (h, coupling_error(reference, h, algorithm))
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_an_unbalance_force_10_percent_too_large_fails_the_same_check(reference, algorithm):
+    h = ACCURATE_STEP[algorithm]
+    wrong = coupling_error(reference, h, algorithm, unbalance=1.1 * UNBALANCE)
+    print(algorithm, f"10 % too much unbalance at {h} s: settled rms error / p2p", wrong)
+    assert wrong > 0.01
 
 
 def test_jacobi_is_the_more_accurate_for_this_system(reference):

@@ -42,17 +42,57 @@ def test_ssp_system_in_libcosim_equals_the_harness_at_constant_speed(libcosim, f
     assert np.array_equal(a, b)
 
 
-def test_ssp_run_up_in_libcosim_agrees_with_the_harness(libcosim, fmu_dir):
+#: the run-up that interop_libcosim.py runs: 3000 -> 6000 rpm from 0.15 s to 0.25 s,
+#: after the start transient (settled from 0.15 s, see test_coupling.SETTLED), to 0.3 s
+RUN_UP = {"MotorLoad.speed_start_rpm": 3000.0, "MotorLoad.speed_end_rpm": 6000.0, "MotorLoad.ramp_start": 0.15,
+          "MotorLoad.ramp_time": 0.1}
+UNBALANCE = 2e-6
+
+
+@pytest.fixture(scope="module")
+def run_up_reference():
+    from rotorbearing.coupled import simulate_coupled
+    from rotorbearing.motor import MotorParameters
+    from rotorbearing.unbalance import UnbalanceParameters
+    motor = MotorParameters(**{k.split(".")[1]: v for k, v in RUN_UP.items()})
+    return simulate_coupled(rb.RotorBearingParameters(unbalance=0.0), motor, UnbalanceParameters(unbalance=UNBALANCE),
+                            stop_time=0.3, output_interval=1e-4)
+
+
+def settled_rms(times, values, reference):
+    """RMS of values - reference x on the settled run-up, over the reference's peak-to-peak there."""
+    from test_coupling import SETTLED
+    a, b = on_common_times(reference, "x", times, values)
+    settled = reference["time"][np.isin(np.round(reference["time"], 9), np.round(times, 9))] >= SETTLED
+    return np.sqrt(np.mean((a - b)[settled] ** 2)) / np.ptp(a[settled])
+
+
+def test_ssp_run_up_in_libcosim_agrees_with_the_monolithic_reference(libcosim, run_up_reference):
+    # the same check as the harness's (test_coupling): settled RMS error within 1 % of the
+    # settled peak-to-peak at 1e-4 s, and an unbalance 10 % too large fails it
+    right = settled_rms(*libcosim["system_runup"], run_up_reference)
+    wrong = settled_rms(*libcosim["system_runup_wrong_unbalance"], run_up_reference)
+    print(f"libcosim, settled rms error / p2p: {right:.3g}; with 10 % too much unbalance {wrong:.3g}")
+    assert right <= 0.01 < wrong
+
+
+def test_ssp_run_up_in_libcosim_agrees_with_the_harness(libcosim, fmu_dir, run_up_reference):
     # libcosim's fixed-step algorithm passes a feedthrough output (the Unbalance
     # force) on one step late; the harness propagates it within the step.  The
-    # difference is first order in the step: 0.4 % of the peak-to-peak at 1e-4 s.
-    times, values = libcosim["system_runup"]
-    params = {"MotorLoad.speed_start_rpm": 3000.0, "MotorLoad.speed_end_rpm": 6000.0, "MotorLoad.ramp_start": 0.01,
-              "MotorLoad.ramp_time": 0.1, "Unbalance.unbalance": 2e-6}
-    ours = harness.simulate(fmu_dir / "EVCompressor.ssp", stop_time=0.15, outputs=["RotorBearing.x"], parameters=params)
-    a, b = on_common_times(ours, "RotorBearing.x", times, values)
-    assert np.max(np.abs(a - b)) < 0.01 * np.ptp(a)
-    assert np.max(np.abs(a - b)) > 0.0
+    # difference is first order in the step: 0.12 % of the settled peak-to-peak
+    # at 1e-4 s, 0.06 % at 5e-5 s.
+    from test_coupling import SETTLED
+    differences = []
+    for key, step in (("system_runup", 1e-4), ("system_runup_half_step", 5e-5)):
+        times, values = libcosim[key]
+        ours = harness.simulate(fmu_dir / "EVCompressor.ssp", stop_time=0.3, step=step, outputs=["RotorBearing.x"],
+                                parameters={**RUN_UP, "Unbalance.unbalance": UNBALANCE})
+        a, b = on_common_times(ours, "RotorBearing.x", times, values)
+        settled = ours["time"][np.isin(np.round(ours["time"], 9), np.round(times, 9))] >= SETTLED
+        differences.append(np.max(np.abs(a - b)[settled]) / np.ptp(a[settled]))
+    print("libcosim against the harness, settled max difference / p2p at 1e-4 and 5e-5 s:", differences)
+    assert 0.0 < differences[0] <= 0.01
+    assert 1.8 < differences[0] / differences[1] < 2.2        # first order in the step
 
 
 def test_each_fmu_alone_in_libcosim(libcosim):
