@@ -49,7 +49,84 @@ def test_papers_physical_claims(study):
     mean = [doc[n]["mean_x_um"] for n in ("9", "10", "11")]
     assert amp[0] > amp[1] > amp[2]          # fewer balls, stronger varying compliance
     assert mean[0] > mean[1] > mean[2]       # more balls, stiffer: the centre moves toward zero
-    assert 2.6 < mean[2] < mean[0] < 2.9
+
+
+# -- an independent solution of the paper's equations ---------------------------------
+# Table 1 (K in N/m^1.5, see rotorbearing.parameters), eq. (4) for the cage,
+# eqs. (8)-(11) with F_u = 0, x0 = y0 = 1 µm at rest, 5500 rpm: transcribed here,
+# integrated by scipy's DOP853, sharing nothing with the project's kernel.
+PAPER = dict(m=1.2, c=200.0, W=6.0, K=7.055e9, gamma=2e-6, R_b=9.37e-3, R_a=14.43e-3, rpm=5500.0)
+FIGURES = ("mean_x_um", "p2p_x_um", "p2p_y_um", "amp_fvc_x_um", "amp_fvc_y_um")
+
+
+def paper_settled_figures(n_balls, K=PAPER["K"], settle=0.5):
+    """The settled figures from the paper's equations.  At constant speed they
+    are periodic in t with the ball-passage period T_vc (the balls' angles
+    repeat, shifted by one ball), and the response settles onto that periodic
+    orbit (exponents of -83, -21, -26 /s): integrate through the study's 0.5 s
+    transient, then one period, whose figures are those of any settled window
+    (mean and the line at f_vc exactly, from its Fourier series)."""
+    import math
+    from scipy.integrate import solve_ivp
+    m, c, W, gamma = PAPER["m"], PAPER["c"], PAPER["W"], PAPER["gamma"]
+    w_cage = PAPER["rpm"] * 2 * math.pi / 60 * PAPER["R_b"] / (PAPER["R_a"] + PAPER["R_b"])    # eq. (4)
+    start = 2 * math.pi / n_balls * np.arange(n_balls)
+
+    def rhs(t, s):
+        x, y, vx, vy = s
+        theta = start + w_cage * t                                         # eq. (10)
+        cos, sin = np.cos(theta), np.sin(theta)
+        deflection = x * cos + y * sin - gamma
+        f = K * np.where(deflection > 0.0, deflection, 0.0) ** 1.5         # eq. (6), [.]_+
+        return [vx, vy, (W - c * vx - f @ cos) / m, (-c * vy - f @ sin) / m]     # eq. (11)
+
+    tight = dict(method="DOP853", rtol=1e-10, atol=[1e-16, 1e-16, 1e-13, 1e-13])
+    transient = solve_ivp(rhs, (0.0, settle), [1e-6, 1e-6, 0.0, 0.0], **tight)
+    period = 2 * math.pi / (n_balls * w_cage)
+    orbit = solve_ivp(rhs, (settle, settle + period), transient.y[:, -1], dense_output=True, **tight)
+    assert transient.success and orbit.success
+    n = 4096
+    x, y = orbit.sol(settle + period * np.arange(n) / n)[:2]
+    fine_x, fine_y = orbit.sol(np.linspace(settle, settle + period, 20001))[:2]
+    p2p = np.array([np.ptp(fine_x), np.ptp(fine_y)])
+    # settled: one period later the orbit is back where it started (to 1e-3 of its size)
+    assert np.all(np.abs(orbit.y[:2, -1] - orbit.y[:2, 0]) < 1e-3 * p2p), (orbit.y[:2, [0, -1]], p2p)
+    line = lambda s: 2 * abs(np.fft.rfft(s)[1]) / n                      # amplitude of the line at f_vc
+    return dict(mean_x_um=x.mean() * 1e6, p2p_x_um=p2p[0] * 1e6, p2p_y_um=p2p[1] * 1e6,
+                amp_fvc_x_um=line(x) * 1e6, amp_fvc_y_um=line(y) * 1e6)
+
+
+@pytest.fixture(scope="module")
+def paper_reference():
+    return {str(n): paper_settled_figures(n) for n in (9, 10, 11)}
+
+
+def differences(report, reference):
+    return {k: report[k] / reference[k] - 1 for k in FIGURES}
+
+
+def within_tolerance(diff):
+    # 1 % (amplitudes 2 %): the study samples at 1e-4 s over 812 periods and reads the
+    # line from a Hann-windowed spectrum with 4x padding (up to 0.6 % low); its RK4 at
+    # 1e-5 s is good to 1e-4 of the vibration.  Measured: at most 0.07 % (the lines).
+    return all(abs(d) <= (0.02 if k.startswith("amp") else 0.01) for k, d in diff.items())
+
+
+def test_study_matches_an_independent_dop853_solution_of_the_papers_equations(study, paper_reference):
+    _, doc, _ = study
+    for n in ("9", "10", "11"):
+        diff = differences(doc[n], paper_reference[n])
+        print(n, "balls: study / DOP853 - 1:", {k: f"{d:+.2e}" for k, d in diff.items()})
+        assert within_tolerance(diff), (n, diff, doc[n], paper_reference[n])
+
+
+def test_a_contact_stiffness_1_percent_off_fails_that_check(paper_reference):
+    # the check has teeth: the 9-ball figures of a stiffness 1 % too large are outside
+    # it (the peak-to-peak of y moves by 1.9 %)
+    stiffer = paper_settled_figures(9, K=1.01 * PAPER["K"])
+    diff = differences(stiffer, paper_reference["9"])
+    print("K + 1 %, 9 balls:", {k: f"{d:+.2e}" for k, d in diff.items()})
+    assert not within_tolerance(diff)
 
 
 def test_balanced_rotor_is_periodic_at_the_ball_passage(study):
