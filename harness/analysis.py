@@ -141,7 +141,8 @@ def _hermite(p0, m0, p1, m1, s, h):
 
 def poincare_section(time, x, y, vx, vy, angle, period: float = 2 * math.pi, angle_rate=None,
                      transient: float = 0.0) -> Section:
-    """Samples where ``angle`` crosses k*period (k integer), interpolated.
+    """Samples where ``angle`` crosses k*period (k integer), interpolated; the
+    angle may run either way (a negative speed turns it backwards).
 
     The crossing instant is found on the angle (cubic Hermite with
     ``angle_rate``, e.g. the speed, when given; linear otherwise), and the
@@ -150,12 +151,16 @@ def poincare_section(time, x, y, vx, vy, angle, period: float = 2 * math.pi, ang
     """
     time, angle = np.asarray(time, float), np.asarray(angle, float)
     mask = settled_mask(time, transient)
-    cycles = np.floor(angle / period)
-    k = np.nonzero(mask[1:] & (cycles[1:] > cycles[:-1]))[0]
-    if len(k) and np.any(cycles[k + 1] - cycles[k] > 1):
+    # a crossing forwards is a rise of floor(angle/period), one backwards a fall of
+    # ceil(angle/period): either way the sample that reaches k*period counts it
+    floor, ceil = np.floor(angle / period), np.ceil(angle / period)
+    rise, fall = floor[1:] - floor[:-1], ceil[1:] - ceil[:-1]
+    crossed = np.where(rise > 0, rise, np.minimum(fall, 0.0))
+    k = np.nonzero(mask[1:] & (crossed != 0))[0]
+    if len(k) and np.any(np.abs(crossed[k]) > 1):
         raise UserError("the angle advances by more than one section period between samples: "
                         "record more often")
-    target = cycles[k + 1] * period
+    target = np.where(crossed[k] > 0, floor[k + 1], ceil[k + 1]) * period
     h = time[k + 1] - time[k]
     a0, a1 = angle[k], angle[k + 1]
     s = (target - a0) / (a1 - a0)

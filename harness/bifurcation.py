@@ -17,7 +17,7 @@ import numpy as np
 
 from .errors import UserError
 from .results import _atomic
-from .sweep import _Cluster, parse_vary, point_parameters
+from .sweep import _Cluster, check_samples, parse_vary, point_parameters
 
 
 @dataclass(frozen=True)
@@ -38,10 +38,8 @@ def run_branch(name: str, values, base: dict, direction: str, settings: BranchSe
     for i, value in enumerate(ordered):
         point = {**base, name: value}
         params = point_parameters(point)
-        f_rot = abs(params.omega) / (2 * math.pi)
         settle = settings.first_settle if i == 0 else settings.settle
-        span = settle + settings.revolutions / max(f_rot, 1e-9)
-        stop = math.ceil(span / settings.output_interval) * settings.output_interval
+        stop = branch_stop_time(params, settle, settings)
         r = rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state)
         last = r[-1]
         state = [last["x"], last["y"], last["vx"], last["vy"], last["rotor_angle"], last["cage_angle"]]
@@ -56,6 +54,19 @@ def run_branch(name: str, values, base: dict, direction: str, settings: BranchSe
         rows.append((value, sec.x, float(np.ptp(r["x"][settled])), float(np.ptp(r["y"][settled])),
                      float(np.mean(r["x"][settled]))))
     return rows
+
+
+def branch_stop_time(params, settle: float, settings: BranchSettings) -> float:
+    """settle + the sampled revolutions at ``params``' speed; a standing rotor is
+    refused (no revolutions, so no Poincaré section)."""
+    f_rot = abs(params.omega) / (2 * math.pi)
+    if f_rot == 0.0:
+        raise UserError(f"speed_rpm = {params.speed_rpm!r} is not allowed in a bifurcation diagram: the Poincaré "
+                        f"section samples the rotor once per revolution, and a standing rotor makes none")
+    n = math.ceil((settle + settings.revolutions / f_rot) / settings.output_interval)
+    check_samples(n, f"speed_rpm = {params.speed_rpm!r}: settling + {settings.revolutions} revolutions",
+                  settings.output_interval)
+    return n * settings.output_interval
 
 
 def _branch_task(args):
@@ -79,8 +90,10 @@ def run_bifurcation(vary: str, n_balls, sets: dict, out, workers=None, scheduler
     if len(values) < 2:
         raise UserError("a bifurcation diagram needs at least two values")
     balls = list(n_balls)
-    for n in balls:
-        point_parameters({**sets, "n_balls": n, name: values[0]})     # bad input fails before the cluster
+    for n in balls:                 # bad input fails before the cluster starts
+        for value in values:
+            params = point_parameters({**sets, "n_balls": n, name: value})
+            branch_stop_time(params, max(settings.settle, settings.first_settle), settings)
     tasks = [(name, values, {**sets, "n_balls": n}, d, settings, n) for n in balls for d in ("up", "down")]
     from dask.distributed import as_completed
 

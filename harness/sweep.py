@@ -46,9 +46,26 @@ class SweepSettings:
     fmu_path: str | None = None
 
     def stop_time(self, speed_rpm: float) -> float:
-        window = max(self.window, self.revolutions / max(abs(speed_rpm) / 60.0, 1e-9))
+        """transient + window, the window long enough for ``revolutions`` when the
+        rotor turns (a standing rotor has none: the window is then ``window``)."""
+        f_rot = abs(speed_rpm) / 60.0
+        window = max(self.window, self.revolutions / f_rot) if f_rot > 0.0 else self.window
         n = math.ceil((self.transient + window) / self.output_interval)
+        check_samples(n, f"speed_rpm = {speed_rpm!r}: transient + {self.revolutions} revolutions",
+                      self.output_interval)
         return n * self.output_interval
+
+
+#: the most output samples one run may record (1000 s at 1e-4 s, 56 MB per column set)
+MAX_SAMPLES = 10_000_000
+
+
+def check_samples(n: int, what: str, output_interval: float):
+    """Refuse a run of ``n`` samples beyond MAX_SAMPLES (it would end in a MemoryError)."""
+    if n > MAX_SAMPLES:
+        raise UserError(f"{what} take {n * output_interval:.4g} s of simulation ({n:.3g} samples at "
+                        f"{output_interval:g} s), more than {MAX_SAMPLES:.0e}: give a higher speed or "
+                        f"fewer revolutions")
 
 
 # -- the grid ------------------------------------------------------------------
@@ -413,6 +430,8 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
     definition = {"vary": {n: v for n, v in varies}, "set": sets,
                   "settings": dataclasses.asdict(settings)}
     point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
+    for point in points:           # and so does a run too long to record
+        settings.stop_time(point.get("speed_rpm", 5500.0))
     with SweepStore(out, names, definition) as store:
         todo = store.missing(points)
         counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}

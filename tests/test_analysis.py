@@ -51,6 +51,22 @@ def test_poincare_section_of_an_analytic_orbit_with_a_varying_speed():
         assert_allclose(sec.y, np.sin(0.5 * 2 * np.pi * k) * 1e-6, atol=1e-3 * 1e-6)
 
 
+def test_poincare_section_of_an_orbit_turning_backwards():
+    # the analytic orbit above with the angle running backwards (a negative speed):
+    # the section crosses -2 pi k at the same instants, x is even in the angle, y odd
+    w0, acc, dt = 300.0, 400.0, 1e-4
+    t = np.arange(0.0, 1.0, dt)
+    angle, rate = -(w0 * t + 0.5 * acc * t ** 2), -(w0 + acc * t)
+    x, vx = np.cos(1.37 * angle) * 1e-6, -1.37 * rate * np.sin(1.37 * angle) * 1e-6
+    y, vy = np.sin(0.5 * angle) * 1e-6, 0.5 * rate * np.cos(0.5 * angle) * 1e-6
+    sec = an.poincare_section(t, x, y, vx, vy, angle, angle_rate=rate)
+    k = np.arange(1, len(sec.time) + 1)
+    assert len(k) == int((w0 + 0.5 * acc) / (2 * np.pi))
+    assert_allclose(sec.time, (-w0 + np.sqrt(w0 ** 2 + 2 * acc * 2 * np.pi * k)) / acc, atol=1e-9)
+    assert_allclose(sec.x, np.cos(1.37 * 2 * np.pi * k) * 1e-6, atol=2e-3 * 1e-6)
+    assert_allclose(sec.y, -np.sin(0.5 * 2 * np.pi * k) * 1e-6, atol=1e-3 * 1e-6)
+
+
 def section_of(signal, velocity, w, t):
     return an.poincare_section(t, signal, 0 * signal, velocity, 0 * velocity, w * t, angle_rate=np.full_like(t, w))
 

@@ -245,6 +245,47 @@ def test_contact_stiffness_from_geometry_in_a_sweep_point():
     assert error is None and metrics["mean_x_um"] > 2.0
 
 
+def test_a_rotor_turning_backwards_is_the_mirror_image():
+    # -5500 rpm with y_start mirrored is the +5500 rpm run mirrored in x (y -> -y): the
+    # same figures and the same motion class, the Poincaré section included
+    forward = evaluate_point({"speed_rpm": 5500.0, "n_balls": 9}, FAST)[1]
+    backward = evaluate_point({"speed_rpm": -5500.0, "n_balls": 9, "y_start": -1e-6}, FAST)[1]
+    assert forward["motion_class"] == backward["motion_class"] != "undetermined (too few revolutions)"
+    for key in ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz"):
+        assert_allclose(backward[key], forward[key], rtol=1e-9)
+    from harness import analysis as an
+    runs = [rb.simulate(rb.RotorBearingParameters(n_balls=9, omega=sign * 5500 * rb.RPM, y_start=sign * 1e-6),
+                        stop_time=0.5, output_interval=1e-4) for sign in (1, -1)]
+    a, b = (an.poincare_section(r["time"], r["x"], r["y"], r["vx"], r["vy"], r["rotor_angle"], 2 * math.pi,
+                                np.full(len(r), sign * 5500 * rb.RPM), 0.2) for r, sign in zip(runs, (1, -1)))
+    assert len(a.x) == len(b.x) == 27             # 0.3 s at 91.7 rev/s
+    assert_allclose(b.time, a.time, rtol=1e-12)
+    assert_allclose(b.x, a.x, rtol=1e-9)
+    assert_allclose(b.y, -a.y, rtol=1e-9, atol=1e-9 * np.abs(a.y).max())
+
+
+def test_a_standing_rotor_in_a_sweep_is_sized_in_time_and_settles_statically(tmp_path):
+    from test_physics import static_root
+    point, metrics, error = evaluate_point({"speed_rpm": 0.0, "n_balls": 9}, FAST)
+    assert error is None, error
+    p = rb.RotorBearingParameters(n_balls=9, omega=0.0)
+    assert_allclose(metrics["mean_x_um"], static_root(p, 0.0) * 1e6, rtol=1e-9)   # the static equilibrium
+    assert metrics["p2p_x_um"] < 1e-6 and metrics["motion_class"] == "undetermined (too few revolutions)"
+    assert_allclose(FAST.stop_time(0.0), FAST.transient + FAST.window, rtol=1e-12)
+    # a speed whose revolutions would take years is refused before any cluster starts
+    with pytest.raises(UserError, match=r"speed_rpm = 1e-06: .* more than 1e\+07"):
+        run_sweep([parse_vary("speed_rpm=0:1e-6:2")], {}, tmp_path / "s", settings=FAST, progress=False)
+    assert not (tmp_path / "s" / "sweep.csv").exists()
+
+
+def test_a_bifurcation_diagram_refuses_a_standing_rotor(tmp_path):
+    from harness.bifurcation import run_bifurcation
+    with pytest.raises(UserError, match="speed_rpm = 0.0 is not allowed in a bifurcation diagram"):
+        run_bifurcation("speed_rpm=0:1000:2", [9], {}, tmp_path, progress=False)
+    with pytest.raises(UserError, match="more than 1e\\+07"):
+        run_bifurcation("speed_rpm=1e-6:1000:2", [9], {}, tmp_path, progress=False)
+
+
 def test_sweep_runs_unchanged_on_an_existing_scheduler(tmp_path):
     from dask.distributed import LocalCluster
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
