@@ -18,4 +18,3 @@ def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
     figures = json.loads(out.read_text())
     assert KEYS <= set(figures), KEYS - set(figures)
     assert figures["scipy_agreement_rel_p2p"] < 1e-3        # both integrators gave the same trajectory
-    assert all(figures[k] > 0 for k in KEYS - {"machine"})

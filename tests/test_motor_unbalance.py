@@ -27,11 +27,8 @@ def test_pi_speed_step_follows_the_critically_damped_closed_form():
 
 
 def test_saturated_drive_accelerates_at_the_torque_limit_and_does_not_wind_up():
-    p = MotorParameters(load_torque_coefficient=0.0, speed_rpm=1000.0, torque_limit=2.0)
-    model = MotorLoadModel(p)          # starts at 1000 rpm in equilibrium
-    w0 = model.state[0]
+    w0 = MotorLoadModel(MotorParameters(speed_rpm=1000.0)).state[0]      # 1000 rpm
     target = 3000 * rb.RPM
-    model.advance(0.0, 0.05, command=0.0)
     p2 = MotorParameters(load_torque_coefficient=0.0, torque_limit=2.0, use_speed_command=1)
     model = MotorLoadModel(p2, command=w0)
     model.advance(0.0, 0.1, command=target)

@@ -34,10 +34,8 @@ def test_bad_value_is_refused_with_its_name_and_value(name, value):
     with pytest.raises(ParameterError) as info:
         RotorBearingParameters(**{name: value})
     message = str(info.value)
-    assert message.startswith(f"{name} = "), message
-    assert "must be" in message, message
-    shown = repr(value)
-    assert shown in message or repr(value) in message, message
+    # the name, the value as given (a float as Python prints it) and what is allowed
+    assert message.startswith(f"{name} = {value!r} is not allowed: must be "), message
 
 
 def test_geometry_relations_are_checked():

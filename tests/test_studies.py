@@ -192,15 +192,44 @@ def test_sweep_cli_and_via_fmu_agree(tmp_path, fmu_dir):
     assert bad.returncode == 2 and "unknown parameter 'speed'" in bad.stderr and "Traceback" not in bad.stderr
 
 
-def test_bifurcation_continuation_writes_data_and_figure(tmp_path):
-    run = cli("bifurcation", "--vary", "speed_rpm=8000:10000:6", "--n-balls", "9", "--settle", "0.1",
+def test_bifurcation_continuation_shows_the_jumps_and_hysteresis_near_8900_rpm(tmp_path):
+    # 9 balls: two responses coexist between about 8850 and 8950 rpm; going up the
+    # response stays on the lower one and jumps to the upper one after 8900 rpm, coming
+    # down it stays on the upper one and drops after 8900 (checked with 2 s of settling:
+    # the same figures)
+    run = cli("bifurcation", "--vary", "speed_rpm=8700:9100:5", "--n-balls", "9", "--settle", "0.3",
               "--revolutions", "20", "--workers", "2", "--quiet", "--out", tmp_path)
     assert run.returncode == 0, run.stderr
     rows = list(csv.DictReader(open(tmp_path / "response.csv")))
-    assert len(rows) == 12 and {r["direction"] for r in rows} == {"up", "down"}
+    assert len(rows) == 10 and {r["direction"] for r in rows} == {"up", "down"}
+    p2p = {(r["direction"], float(r["speed_rpm"])): float(r["p2p_x_um"]) for r in rows}
+    print(sorted(p2p.items()))
+    assert p2p["down", 8900.0] > 1.4 * p2p["up", 8900.0]                 # hysteresis: two responses
+    for speed in (8700.0, 9000.0, 9100.0):                              # one response
+        assert_allclose(p2p["up", speed], p2p["down", speed], rtol=0.02, err_msg=str(speed))
+    assert p2p["up", 9000.0] > 1.3 * p2p["up", 8900.0] and p2p["up", 8900.0] < 1.2 * p2p["up", 8800.0]   # jump up
+    assert p2p["down", 8900.0] > 1.5 * p2p["down", 8800.0]              # jump down
+    # the Poincaré samples of the two coexisting responses at 8900 rpm do not overlap
     samples = list(csv.DictReader(open(tmp_path / "bifurcation.csv")))
-    assert len(samples) >= 12 * 19
+    at = {d: [float(r["poincare_x_um"]) for r in samples if r["direction"] == d and float(r["speed_rpm"]) == 8900.0]
+          for d in ("up", "down")}
+    assert len(at["up"]) >= 19 and len(at["down"]) >= 19
+    assert np.ptp(at["down"]) > 1.4 * np.ptp(at["up"])
     assert (tmp_path / "bifurcation.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_response_falls_steeply_near_13400_rpm_the_same_both_ways():
+    # 9 balls: the resonance band ends in a fall of the peak-to-peak by 4x within
+    # 100 rpm, without hysteresis (up and down agree once settled for 1 s)
+    from harness.bifurcation import BranchSettings, run_branch
+    values = [13200.0, 13300.0, 13400.0, 13500.0]
+    settings = BranchSettings(settle=1.0, revolutions=60)
+    up, down = (run_branch("speed_rpm", values, {"n_balls": 9}, d, settings) for d in ("up", "down"))
+    p2p_up = np.array([row[2] for row in up])
+    p2p_down = np.array([row[2] for row in down])[::-1]
+    print("p2p x [µm] up", p2p_up * 1e6, "down", p2p_down * 1e6)
+    assert_allclose(p2p_up, p2p_down, rtol=0.02)
+    assert p2p_up[1] > 3.0 * p2p_up[2] and p2p_up[0] > p2p_up[1] and abs(p2p_up[3] / p2p_up[2] - 1) < 0.1
 
 
 def test_runup_spectrogram_follows_the_order_lines(tmp_path):
@@ -225,8 +254,6 @@ def test_hertz_stiffness_of_a_6002_gives_the_papers_value():
     assert _ellipse(1.0 + 1e-6, True)[0] == pytest.approx(1.0, abs=1e-3)
     for alpha in (2.0, 10.0, 50.0):
         assert_allclose(_ellipse(alpha, True)[0], alpha ** (2 / math.pi), rtol=0.04)
-    # the paper's radii leave R_out - R_in - D = 0.298 mm, not a 2 µm clearance
-    assert_allclose(14.43e-3 - 9.37e-3 - 4.762e-3, 0.298e-3, rtol=1e-3)
 
 
 def test_static_load_distribution_against_stribeck():
@@ -240,9 +267,30 @@ def test_static_load_distribution_against_stribeck():
         assert 4.0 < n * q_max / p.radial_load < 4.8
 
 
+def same(a, b):
+    """Equal sweep figures (the Lyapunov exponent, NaN when not computed, left out)."""
+    drop = lambda m: {k: v for k, v in m.items() if k != "lyapunov"}
+    return drop(a) == drop(b)
+
+
 def test_contact_stiffness_from_geometry_in_a_sweep_point():
-    point, metrics, error = evaluate_point({"speed_rpm": 5500.0, "contact_stiffness": "geometry"}, FAST)
-    assert error is None and metrics["mean_x_um"] > 2.0
+    # "geometry" is the Hertz stiffness of the point's own ball and races (conformity 0.52,
+    # E = 208 GPa, nu = 0.3): the same point as with that number given
+    from rotorbearing.hertz import stiffness_for
+    k = bearing_stiffness(4.762e-3, 9.37e-3 + 14.43e-3, 0.52, 0.52, 208e9, 0.3).total
+    assert_allclose(stiffness_for(4.762e-3, 9.37e-3, 14.43e-3), k, rtol=1e-12)
+    _, geometry, error = evaluate_point({"speed_rpm": 5500.0, "contact_stiffness": "geometry"}, FAST)
+    assert error is None, error
+    _, given, _ = evaluate_point({"speed_rpm": 5500.0, "contact_stiffness": stiffness_for(4.762e-3, 9.37e-3, 14.43e-3)},
+                                 FAST)
+    _, paper, _ = evaluate_point({"speed_rpm": 5500.0}, FAST)
+    assert same(geometry, given)
+    # 2 % stiffer than the paper's 7.055e9: the balls deflect less, (k/7.055e9)^(-2/3) at rest
+    assert geometry["mean_x_um"] < paper["mean_x_um"]
+    # the point's own ball diameter is used
+    small = {"speed_rpm": 5500.0, "ball_diameter": 4.0e-3}
+    assert same(evaluate_point({**small, "contact_stiffness": "geometry"}, FAST)[1],
+                evaluate_point({**small, "contact_stiffness": stiffness_for(4.0e-3, 9.37e-3, 14.43e-3)}, FAST)[1])
 
 
 def test_a_rotor_turning_backwards_is_the_mirror_image():
