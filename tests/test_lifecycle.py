@@ -142,36 +142,52 @@ def test_hostile_state_bytes_are_refused(fmu_dir):
         fmu.freeInstance()
 
 
-def test_no_memory_growth_over_200_cycles_and_10_million_steps(fmu_dir):
+def test_no_memory_growth_over_cycles_and_10_million_steps(fmu_dir):
+    # growth as a slope (least squares over RSS samples), against the cost of the
+    # leak it must catch, measured in the same process: a cycle that does not free
+    # its instance.  pythonfmu 0.7 re-imports the slave module at each instantiation
+    # and keeps each copy (a module and its class, about 17 KB): that is in the
+    # freed cycles' slope, a leaked instance costs about 6 times more.
     script = f"""
-import resource, fmpy
+import fmpy, numpy as np
 from fmpy.fmi2 import FMU2Slave
 def rss():
     with open('/proc/self/status') as f:
-        return next(int(l.split()[1]) for l in f if l.startswith('VmRSS')) / 1024.0
+        return next(int(l.split()[1]) for l in f if l.startswith('VmRSS')) * 1024.0
 path = {str(fmu_dir / 'RotorBearing.fmu')!r}
 md = fmpy.read_model_description(path); d = fmpy.extract(path)
 vr = {{v.name: v.valueReference for v in md.modelVariables}}
-def cycle(steps=5, h=1e-4):
+kept = []
+def instance():
     f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier='RotorBearing', instanceName='m')
     f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+    return f
+def cycle(free=True, steps=5, h=1e-4):
+    f = instance()
     for k in range(steps):
         f.doStep(k * h, h)
-    f.getReal([vr['x']]); f.terminate(); f.freeInstance()
+    f.getReal([vr['x']]); f.terminate()
+    f.freeInstance() if free else kept.append(f)
+def slope(run, n, every):
+    xs, ys = [], []
+    for i in range(n):
+        run(i)
+        if i % every == every - 1:
+            xs.append(i); ys.append(rss())
+    return np.polyfit(xs, ys, 1)[0]
 for _ in range(20):
     cycle()
-before = rss()
-for _ in range(200):
-    cycle()
-after_cycles = rss()
-cycle(steps=100_000, h=1e-3)          # 100 RK4 substeps each: 10 million steps
-after_steps = rss()
-print(before, after_cycles, after_steps)
+freed = slope(lambda i: cycle(), 200, 10)                 # bytes per cycle
+leaked = slope(lambda i: cycle(free=False), 40, 4)        # bytes per instance never freed
+f = instance()                                            # 100,000 steps of 100 RK4 substeps: 10 million
+per_step = slope(lambda k: f.doStep(k * 1e-3, 1e-3), 100_000, 5_000)   # bytes per doStep
+f.terminate(); f.freeInstance()
+print(freed, leaked, per_step)
 """
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr[-2000:]
-    before, after_cycles, after_steps = map(float, run.stdout.split())
-    print(f"RSS {before:.1f} MB after warm-up, {after_cycles:.1f} MB after 200 cycles, "
-          f"{after_steps:.1f} MB after 10 million steps")
-    assert after_cycles - before < 10.0
-    assert after_steps - after_cycles < 5.0
+    freed, leaked, per_step = map(float, run.stdout.split())
+    print(f"RSS growth: {freed / 1024:.1f} KB per freed cycle, {leaked / 1024:.1f} KB per instance never freed, "
+          f"{per_step:.2f} bytes per doStep")
+    assert freed < 0.5 * leaked
+    assert per_step < 24.0          # less than one Python float per doStep over 10 million RK4 steps

@@ -273,14 +273,19 @@ def test_jit_switch_runs_the_same_code_as_plain_python():
 
 def test_refusals_keep_the_host_process_healthy(rotor_bearing_fmu):
     # pythonfmu releases the instance's references when a call fails; the
-    # slave compensates. Many failed calls and free cycles in one process
-    # must leave reference counts balanced and the process able to exit.
+    # slave compensates. Many failed calls and free cycles in one process must
+    # leave no instance alive after its fmi2FreeInstance (too many references
+    # kept) and every instance usable until then (too few: it would be freed
+    # under the host, and the next call would crash the process).
     script = f"""
 import sys, math, gc, fmpy
 from fmpy.fmi2 import FMU2Slave
 path = {rotor_bearing_fmu!r}
 md = fmpy.read_model_description(path); d = fmpy.extract(path)
 vr = {{v.name: v.valueReference for v in md.modelVariables}}
+def alive():
+    gc.collect()
+    return sum(1 for o in gc.get_objects() if type(o).__name__ == 'RotorBearing' and hasattr(o, '_fault'))
 counts = []
 for cycle in range(60):
     f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier='RotorBearing', instanceName='i%d' % cycle)
@@ -292,15 +297,16 @@ for cycle in range(60):
             bad()
         except Exception:
             pass
+    if cycle in (0, 59):
+        assert alive() == 1              # the instance survived its 4 refused calls
     f.doStep(0.0, 1e-4)
     assert math.isfinite(f.getReal([vr['x']])[0])
     f.terminate(); f.freeInstance()
-    module = [m for n, m in sys.modules.items() if n == 'RotorBearing'][0]
-    gc.collect()
-    counts.append(sys.getrefcount(module.RotorBearing))
+    if cycle in (0, 10, 30, 59):
+        counts.append(alive())
 print(counts)
-# 4 refused calls a cycle: without the slave's compensation the count falls by 4 per cycle
-assert max(counts[5:]) - min(counts[5:]) <= 2, counts
+# freed instances are gone: without the compensation balanced, one would stay per cycle
+assert max(counts) == 0, counts
 """
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
                          env={**__import__("os").environ, "ROTORBEARING_FMU_QUIET": "1"})

@@ -57,19 +57,50 @@ def test_component_of_another_type_is_refused(tmp_path):
         harness.simulate(path, stop_time=0.001)
 
 
-def _interrupt_after(args, seconds, cwd=None):
-    process = subprocess.Popen([sys.executable, "-m", "harness", *map(str, args)], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, cwd=cwd)
-    time.sleep(seconds)
-    process.send_signal(signal.SIGINT)
-    out, err = process.communicate(timeout=120)
-    return process.returncode, out, err
+def harness_process(*args):
+    return subprocess.Popen([sys.executable, "-m", "harness", *map(str, args)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def wait_until(process, ready, what, timeout=600.0):
+    """Poll ``ready()`` until it holds; fail (never go on regardless) if the process
+    ends first or ``timeout`` passes: a slow machine waits longer, it does not
+    send the signal too early."""
+    deadline = time.monotonic() + timeout
+    while not ready():
+        if process.poll() is not None:
+            raise AssertionError(f"the process ended ({process.returncode}) before {what}: "
+                                 f"{process.stderr.read()[-2000:]}")
+        if time.monotonic() > deadline:
+            process.kill()
+            raise AssertionError(f"no {what} within {timeout} s")
+        time.sleep(0.1)
+
+
+def stored_rows(csv_path):
+    return len(csv_path.read_text().splitlines()) - 1 if csv_path.exists() else 0
 
 
 def test_interrupted_simulation_leaves_no_half_written_result(fmu_dir, tmp_path):
     out = tmp_path / "out"
-    code, _, err = _interrupt_after(["simulate", fmu_dir / "EVCompressor.ssp", "--stop-time", "60", "--out", out], 4.0)
-    assert code == 130 and "interrupted" in err and "Traceback" not in err
+    # the readiness signal: the first progress line (a quarter of the run done), so
+    # the interrupt lands in the step loop, not during start-up
+    process = harness_process("simulate", fmu_dir / "EVCompressor.ssp", "--stop-time", "20", "--progress",
+                              "--out", out)
+    watchdog = __import__("threading").Timer(600.0, process.kill)
+    watchdog.start()
+    try:
+        seen = []
+        for line in process.stderr:
+            seen.append(line)
+            if line.startswith("simulating ["):
+                break
+        assert seen and seen[-1].startswith("simulating ["), "".join(seen)[-2000:]
+        process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=300)
+    finally:
+        watchdog.cancel()
+    assert process.returncode == 130 and "interrupted" in err and "Traceback" not in err, err[-2000:]
     assert not out.exists() or not any(out.iterdir())
 
 
@@ -77,15 +108,10 @@ def test_interrupted_sweep_keeps_finished_points_and_resumes(tmp_path):
     out = tmp_path / "sweep"
     args = ["sweep", "--vary", "speed_rpm=2000:12000:400", "--set", "n_balls=10", "--transient", "0.3", "--window",
             "0.5", "--revolutions", "30", "--workers", "2", "--quiet", "--out", out]
-    process = subprocess.Popen([sys.executable, "-m", "harness", *map(str, args)], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline:      # interrupt once some points are stored
-        time.sleep(0.2)
-        if (out / "sweep.csv").exists() and len((out / "sweep.csv").read_text().splitlines()) > 10:
-            break
+    process = harness_process(*args)
+    wait_until(process, lambda: stored_rows(out / "sweep.csv") > 10, "ten stored points")
     process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=120)
+    _, err = process.communicate(timeout=300)
     code = process.returncode
     assert code == 130, err[-2000:]
     lines = (out / "sweep.csv").read_text().splitlines()
@@ -100,25 +126,24 @@ def test_interrupted_sweep_keeps_finished_points_and_resumes(tmp_path):
 
 
 def test_a_killed_worker_loses_no_finished_point(tmp_path):
-    import psutil
+    # the test runs the cluster, so it knows its workers' pids; the sweep uses it
+    import os
+
+    from dask.distributed import Client, LocalCluster
     out = tmp_path / "sweep"
-    args = [sys.executable, "-m", "harness", "sweep", "--vary", "speed_rpm=2000:12000:40", "--set", "n_balls=9",
-            "--transient", "0.3", "--window", "0.5", "--revolutions", "30", "--workers", "2", "--quiet",
-            "--out", str(out)]
-    process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    killed = False
-    while time.time() < deadline and not killed:
-        time.sleep(0.5)
-        csv = out / "sweep.csv"
-        if csv.exists() and len(csv.read_text().splitlines()) > 5:
-            workers = [p for p in psutil.Process(process.pid).children(recursive=True)
-                       if "spawn" in " ".join(p.cmdline()) or "multiprocessing" in " ".join(p.cmdline())]
-            if workers:
-                workers[-1].kill()
-                killed = True
-    stdout, stderr = process.communicate(timeout=300)
-    assert killed, "no worker process was found to kill"
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                      scheduler_kwargs={"dashboard": False}) as cluster, Client(cluster) as client:
+        pids = client.run(os.getpid)
+        assert len(pids) == 2
+        process = harness_process("sweep", "--vary", "speed_rpm=2000:12000:40", "--set", "n_balls=9", "--transient",
+                                  "0.3", "--window", "0.5", "--revolutions", "30", "--scheduler",
+                                  cluster.scheduler_address, "--quiet", "--out", out)
+        wait_until(process, lambda: stored_rows(out / "sweep.csv") >= 5, "five stored points")
+        victim = sorted(pids.values())[-1]
+        os.kill(victim, signal.SIGKILL)
+        stdout, stderr = process.communicate(timeout=600)
+        assert victim not in client.run(os.getpid).values()      # it was killed (the nanny started another)
+    assert process.returncode == 0, stderr[-2000:]
     lines = (out / "sweep.csv").read_text().splitlines()
     assert all(len(line.split(",")) == len(lines[0].split(",")) for line in lines)
     # dask reruns the killed worker's point elsewhere, or it is recorded as failed: nothing is lost
