@@ -162,7 +162,7 @@ def build(name: str, dest: Path) -> Path:
         staging = temp / "staging"
         staging.mkdir()
         project_files = stage_bundle(staging)
-        raw = FmuBuilder.build_FMU(script, dest=temp / "raw", project_files=project_files,
+        raw = FmuBuilder.build_FMU(_unique_script(script, temp), dest=temp / "raw", project_files=project_files,
                                    canGetAndSetFMUstate=True, canSerializeFMUstate=True,
                                    canHandleVariableCommunicationStepSize=True)
         final = dest / f"{name}.fmu"
@@ -175,6 +175,21 @@ def build(name: str, dest: Path) -> Path:
                 target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
         os.replace(partial, final)   # atomic: never a half-written FMU in dist/
     return final
+
+
+def _unique_script(script: Path, temp: Path) -> Path:
+    """A copy of the slave script named ``<FMU>_<hash of it and the core>.py``.
+
+    pythonfmu imports the slave module by that name (resources/slavemodule.txt)
+    and keeps it in sys.modules: two FMUs of different versions in one process
+    would otherwise both run the one imported first.  The class, and so the
+    model identifier, keep the FMU's name."""
+    digest = hashlib.sha256(script.read_bytes() + core_module_name().encode()).hexdigest()[:12]
+    folder = temp / "script"
+    folder.mkdir()
+    target = folder / f"{script.stem}_{digest}.py"
+    shutil.copy2(script, target)
+    return target
 
 
 def main(argv=None) -> int:

@@ -119,6 +119,100 @@ def test_instances_of_one_fmu_stay_independent(fmu_dir):
             f.freeInstance()
 
 
+#: two setups of each FMU, for instances side by side
+SETUPS = {"RotorBearing": ({"n_balls": 9}, {"n_balls": 11, "radial_load": 8.0}),
+          "MotorLoad": ({"ramp_time": 0.01, "speed_start_rpm": 3000.0, "speed_end_rpm": 4000.0}, {"speed_rpm": 2000.0}),
+          "Unbalance": ({"unbalance": 1e-6}, {"unbalance": 3e-6, "phase": 0.5})}
+#: a communication step that varies, each a whole number of the 1e-5 s solver step
+STEPS = [1e-4, 3e-4, 5e-5, 2e-4, 5e-4, 1.5e-4] * 6
+
+
+#: inputs held over the run (RotorBearing's alpha would make the speed depend on how the
+#: run is cut into steps: the host holds omega, the FMU extends it by alpha within a step)
+HELD = {**DRIVE, "RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7}}
+
+
+def begin_with(fmu, vr, name, setup):
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for k, v in setup.items():
+        (fmu.setInteger if isinstance(v, int) else fmu.setReal)([vr[k]], [v])
+    fmu.exitInitializationMode()
+    for k, v in HELD[name].items():
+        fmu.setReal([vr[k]], [v])
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_variable_communication_steps_and_instances_side_by_side(fmu_dir, name):
+    # each setup alone with the varying step, against a fixed step of 5e-5 s read at
+    # the same instants (the same 1e-5 s substeps, grouped otherwise); then both
+    # setups in two instances stepped in turn, each as it was alone
+    path = str(fmu_dir / f"{name}.fmu")
+    names = outputs_of(path)
+    times = np.cumsum(STEPS)
+    alone = []
+    for i, setup in enumerate(SETUPS[name]):
+        fmu, vr, _ = open_slave(path, f"alone{i}")
+        fixed, _, _ = open_slave(path, f"fixed{i}")
+        try:
+            begin_with(fmu, vr, name, setup)
+            rows, t = [], 0.0
+            for h in STEPS:
+                fmu.doStep(t, h)
+                t = t + h
+                rows.append(reals(fmu, vr, names))
+            alone.append(np.array(rows))
+            begin_with(fixed, vr, name, setup)
+            n = int(round(times[-1] / 5e-5))
+            grid = run(fixed, vr, names, 0.0, n, h=5e-5)
+            at = np.round(times / 5e-5).astype(int) - 1
+            # the same substeps: equal but for the roundoff of their times (t0 + n*h per step size)
+            scale = np.abs(grid).max(axis=0)
+            assert np.all(np.abs(alone[i] - grid[at]) <= 1e-12 * scale), (name, setup)
+        finally:
+            for f in (fmu, fixed):
+                f.terminate()
+                f.freeInstance()
+    assert not np.array_equal(alone[0], alone[1])       # the setups differ
+    pair = [open_slave(path, f"side{i}") for i in range(2)]
+    try:
+        for (fmu, vr, _), setup in zip(pair, SETUPS[name]):
+            begin_with(fmu, vr, name, setup)
+        rows, t = ([], []), 0.0
+        for h in STEPS:
+            for i, (fmu, vr, _) in enumerate(pair):
+                fmu.doStep(t, h)
+                rows[i].append(reals(fmu, vr, names))
+            t = t + h
+        for i in range(2):
+            assert np.array_equal(np.array(rows[i]), alone[i]), (name, i)
+    finally:
+        for fmu, _, _ in pair:
+            fmu.terminate()
+            fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_a_state_restored_into_another_instance_continues_the_run(fmu_dir, name):
+    path = str(fmu_dir / f"{name}.fmu")
+    names = outputs_of(path)
+    drive = {"RotorBearing": "omega", "MotorLoad": None, "Unbalance": "omega"}[name]
+    a, vr, _ = open_slave(path, "a")
+    b, _, _ = open_slave(path, "b")
+    try:
+        begin(a, vr, name)
+        run(a, vr, names, 0.0, 40, drive=drive)
+        blob = a.serializeFMUstate(a.getFMUstate())
+        reference = run(a, vr, names, 40e-4, 60, drive=drive)
+        begin(b, vr, name)                     # another instance, at the start of its own run
+        b.setFMUstate(b.deSerializeFMUstate(blob))
+        assert np.array_equal(run(b, vr, names, 40e-4, 60, drive=drive), reference)
+    finally:
+        for f in (a, b):
+            f.terminate()
+            f.freeInstance()
+
+
 def test_hostile_state_bytes_are_refused(fmu_dir):
     import pickle
     fmu, vr, messages = open_slave(str(fmu_dir / "RotorBearing.fmu"))

@@ -311,3 +311,93 @@ assert max(counts) == 0, counts
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
                          env={**__import__("os").environ, "ROTORBEARING_FMU_QUIET": "1"})
     assert run.returncode == 0, run.stderr[-2000:]
+
+
+TWO_VERSIONS = """
+import json, sys, fmpy, numpy as np
+from fmpy.fmi2 import FMU2Slave
+rows = []
+instances = []
+for i, path in enumerate(sys.argv[1:]):
+    md = fmpy.read_model_description(path)
+    f = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier='RotorBearing',
+                  instanceName='v%d' % i)
+    f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+    instances.append((f, {v.name: v.valueReference for v in md.modelVariables}))
+for k in range(500):                       # in turn, in one process
+    for f, vr in instances:
+        f.doStep(k * 1e-4, 1e-4)
+    rows.append([f.getReal([vr['x']])[0] for f, vr in instances])
+print(json.dumps(np.array(rows).T.tolist()))
+"""
+
+
+def test_two_versions_of_an_fmu_run_side_by_side_in_one_process(rotor_bearing_fmu, tmp_path):
+    # another version: the same sources but a default radial load of 8 N instead of 6 N
+    import shutil
+    from conftest import ROOT
+    source = tmp_path / "src"
+    for part in ("rotorbearing", "fmu_src"):
+        shutil.copytree(ROOT / part, source / part, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy2(ROOT / "build_fmu.py", source)
+    parameters = source / "rotorbearing" / "parameters.py"
+    text = parameters.read_text()
+    assert "radial_load: float = field(default=6.0," in text
+    parameters.write_text(text.replace("radial_load: float = field(default=6.0,", "radial_load: float = field(default=8.0,"))
+    build = subprocess.run([sys.executable, str(source / "build_fmu.py"), "--dest", str(tmp_path / "dist"),
+                            "RotorBearing"], capture_output=True, text=True, timeout=600, cwd=source,
+                           env={**__import__("os").environ, "PYTHONPATH": str(source)})
+    assert build.returncode == 0, build.stderr
+    other = tmp_path / "dist" / "RotorBearing.fmu"
+    run = subprocess.run([sys.executable, "-c", TWO_VERSIONS, rotor_bearing_fmu, str(other)], capture_output=True,
+                         text=True, timeout=600)
+    assert run.returncode == 0, run.stderr[-2000:]
+    ours, theirs = (np.array(x) for x in json.loads(run.stdout))
+    # each runs its own model: the core's result for its own radial load
+    for x, load in ((ours, 6.0), (theirs, 8.0)):
+        core = rb.simulate(rb.RotorBearingParameters(radial_load=load), stop_time=0.05, output_interval=1e-4)
+        assert_allclose(x, core["x"][1:], rtol=1e-12, err_msg=f"radial_load {load}")
+
+
+def test_refusals_on_stderr_unless_quiet(rotor_bearing_fmu):
+    script = ("import fmpy, sys\n"
+              "try:\n"
+              f"    fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.001, start_values={{'rotor_mass': -2.0}})\n"
+              "except Exception:\n"
+              "    sys.exit(3)\n")
+    said = "RotorBearing 'RotorBearing': rotor_mass = -2.0 is not allowed: must be a finite number in (0, 10000] [kg]"
+    env = {k: v for k, v in __import__("os").environ.items() if k != "ROTORBEARING_FMU_QUIET"}
+    for quiet, shown in ((None, True), ("0", True), ("1", False)):
+        run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                             env={**env, **({"ROTORBEARING_FMU_QUIET": quiet} if quiet else {})})
+        assert run.returncode == 3, run.stderr[-2000:]
+        assert (said in run.stderr) == shown, (quiet, run.stderr[-2000:])
+
+
+def test_the_core_is_cached_where_the_variables_say(rotor_bearing_fmu, tmp_path, monkeypatch):
+    from conftest import ROOT
+    sys.path.insert(0, str(ROOT / "fmu_src"))
+    try:
+        import rotorbearing_fmu_loader as loader
+    finally:
+        sys.path.remove(str(ROOT / "fmu_src"))
+    for name in ("ROTORBEARING_CACHE_DIR", "XDG_CACHE_HOME"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert loader.cache_root() == tmp_path / "home" / ".cache" / "rotorbearing" / "fmu-cores"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert loader.cache_root() == tmp_path / "xdg" / "rotorbearing" / "fmu-cores"
+    monkeypatch.setenv("ROTORBEARING_CACHE_DIR", str(tmp_path / "mine"))       # before XDG_CACHE_HOME
+    assert loader.cache_root() == tmp_path / "mine"
+    # a run copies the core there, and numba keeps the compiled kernel beside it
+    import json
+    import zipfile
+    with zipfile.ZipFile(rotor_bearing_fmu) as z:
+        module = json.loads(z.read("resources/core.json"))["module"]
+    run = subprocess.run([sys.executable, "-c", f"import fmpy; fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.001)"],
+                         capture_output=True, text=True, timeout=600,
+                         env={**__import__("os").environ, "ROTORBEARING_CACHE_DIR": str(tmp_path / "mine")})
+    assert run.returncode == 0, run.stderr[-2000:]
+    core = tmp_path / "mine" / module
+    assert (core / "kernel.py").is_file()
+    assert list((core / "__pycache__").glob("kernel.*.nbi")), sorted(p.name for p in core.rglob("*"))
