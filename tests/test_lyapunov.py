@@ -57,3 +57,26 @@ def test_rotor_exponent_negative_when_periodic_positive_when_chaotic():
     assert -200.0 < balanced < -20.0
     chaotic = rotor_lyapunov(rb.RotorBearingParameters(n_balls=9, unbalance=2e-5), transient=0.5, measure=2.0)
     assert chaotic > 10.0
+
+
+@pytest.mark.parametrize("n_balls,exponent", [(9, 59.0), (10, 54.0), (11, 57.0)])
+def test_an_unbalance_of_2e_5_is_chaotic_for_every_ball_count(n_balls, exponent):
+    # the paper study with --unbalance 2e-5 (6.6 N at 5500 rpm): its exponent (the
+    # study's own function) and the 0-1 test on the once-per-revolution section of
+    # the same 3 s run (the core: at constant speed the coupled system gives the same
+    # numbers, see test_coupling), 0.5 s left out
+    from harness import analysis as an
+    from harness.paper import case_lyapunov
+    lam = case_lyapunov(n_balls, 2e-5, 0.5)
+    print(f"{n_balls} balls: largest exponent {lam:.1f} /s")
+    assert lam > 10 * an.LYAPUNOV_CHAOS
+    assert lam == pytest.approx(exponent, abs=1.0)          # the README's figure, to its last digit
+    p = rb.RotorBearingParameters(n_balls=n_balls, unbalance=2e-5)
+    r = rb.simulate(p, stop_time=3.0, output_interval=1e-4)
+    section = an.poincare_section(r["time"], r["x"], r["y"], r["vx"], r["vy"], r["rotor_angle"], 2 * math.pi,
+                                  np.full(len(r), p.omega), 0.5)
+    settled = r["time"] >= 0.5
+    size = max(np.ptp(r["x"][settled]), np.ptp(r["y"][settled]))
+    motion = an.classify(np.c_[section.x, section.y], size, lyapunov=lam)
+    assert motion.motion_class == "chaotic"
+    assert motion.k_01 > 0.9, motion.k_01

@@ -344,3 +344,40 @@ def test_sweep_runs_unchanged_on_an_existing_scheduler(tmp_path):
     with pytest.raises(UserError, match="cannot reach the Dask scheduler"):
         run_sweep([parse_vary("speed_rpm=3000:6000:3")], {"n_balls": 9}, tmp_path / "t",
                   scheduler="tcp://127.0.0.1:9", settings=FAST, progress=False)
+
+
+def test_stiffness_command_prints_the_hertz_figures():
+    run = cli("stiffness")
+    assert run.returncode == 0, run.stderr
+    exact = bearing_stiffness(4.762e-3, 9.37e-3 + 14.43e-3, 0.52, 0.52, 208e9, 0.3)
+    approx = bearing_stiffness(4.762e-3, 9.37e-3 + 14.43e-3, exact=False)
+    assert f"exact {exact.total:.4g}" in run.stdout and f"Hamrock-Brewe {approx.total:.4g}" in run.stdout, run.stdout
+    assert f"for 11 balls, zero clearance: {stribeck_ratio(11):.4g}" in run.stdout, run.stdout
+    # the README's figures: 7.21e9 exact, 7.24e9 Hamrock-Brewe, 2 % from the paper's 7.055e9, Stribeck 4.364
+    assert (round(exact.total, -7), round(approx.total, -7), round(stribeck_ratio(11), 3)) == (7.21e9, 7.24e9, 4.364)
+    assert_allclose(exact.total / 7.055e9, 1.02, atol=0.005)
+
+
+def test_bearing_frequencies_against_a_published_bearing_and_the_papers_cage_ratio():
+    from rotorbearing.bearing_frequencies import characteristic_frequencies
+    # the Case Western Reserve bearing data centre's 6205-2RS (9 balls, D = 0.3126 in, pitch
+    # 1.537 in), in multiples of the shaft speed: BPFI 5.4152, BPFO 3.5848, FTF 0.39828,
+    # and 4.7135 for twice the ball spin
+    f = characteristic_frequencies(1.0, 9, 0.3126, 1.537)
+    assert_allclose([f.bpfi, f.bpfo, f.ftf, 2 * f.bsf], [5.4152, 3.5848, 0.39828, 4.7135], rtol=2e-4)
+    # the 6002 at 5500 rpm: the paper's f_vc (cage ratio R_in/(R_in+R_out)) is 1.6 % below the BPFO
+    p = rb.RotorBearingParameters(n_balls=9)
+    f_vc = rb.varying_compliance_frequency(p.omega, 9, p.inner_race_radius, p.outer_race_radius)
+    bpfo = characteristic_frequencies(p.omega / (2 * math.pi), 9, p.ball_diameter,
+                                      p.inner_race_radius + p.outer_race_radius).bpfo
+    assert_allclose(f_vc / bpfo - 1, -0.016, atol=0.0005)
+
+
+@pytest.mark.parametrize("n_balls,speed_rpm", [(9, 12200.0), (9, 13000.0), (9, 12100.0), (11, 5400.0), (10, 11800.0)])
+def test_the_balanced_rotor_stays_regular_where_its_exponent_is_largest(n_balls, speed_rpm):
+    # the five points of the README's 453-point sweep (1000-16000 rpm, 9-11 balls) with the
+    # largest exponents: +0.87, +0.56, +0.56, +0.22, +0.04 /s, all below chaos (+1 /s)
+    _, metrics, error = evaluate_point({"speed_rpm": speed_rpm, "n_balls": n_balls}, SweepSettings())
+    assert error is None, error
+    print(n_balls, speed_rpm, metrics["lyapunov"])
+    assert metrics["lyapunov"] <= 0.9 and metrics["motion_class"] == "quasi-periodic", metrics
