@@ -137,6 +137,7 @@ def test_balanced_rotor_is_periodic_at_the_ball_passage(study):
         assert abs(doc[n]["indicators"]["revolution"]["k_01"]) < 0.3
 
 
+@pytest.mark.slow
 def test_analyze_reproduces_the_study_post_processing(tmp_path, fmu_dir):
     import harness
     from harness.analyze import analyze_file

@@ -104,6 +104,7 @@ def test_interrupted_simulation_leaves_no_half_written_result(fmu_dir, tmp_path)
     assert not out.exists() or not any(out.iterdir())
 
 
+@pytest.mark.slow
 def test_interrupted_sweep_keeps_finished_points_and_resumes(tmp_path):
     out = tmp_path / "sweep"
     args = ["sweep", "--vary", "speed_rpm=2000:12000:400", "--set", "n_balls=10", "--transient", "0.3", "--window",
@@ -125,6 +126,7 @@ def test_interrupted_sweep_keeps_finished_points_and_resumes(tmp_path):
     assert len((out / "sweep.csv").read_text().splitlines()) == 401
 
 
+@pytest.mark.slow
 def test_a_killed_worker_loses_no_finished_point(tmp_path):
     # the test runs the cluster, so it knows its workers' pids; the sweep uses it
     import os

@@ -173,6 +173,7 @@ def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path)
     SweepStore(tmp_path, ["speed_rpm"], {"vary": {}}).close()      # free again
 
 
+@pytest.mark.slow
 def test_sweep_cli_and_via_fmu_agree(tmp_path, fmu_dir):
     common = ["--vary", "speed_rpm=4000:6000:2", "--set", "n_balls=11", "--transient", "0.3", "--window", "0.3",
               "--revolutions", "20", "--no-lyapunov", "--workers", "1", "--quiet"]
@@ -334,6 +335,7 @@ def test_a_bifurcation_diagram_refuses_a_standing_rotor(tmp_path):
         run_bifurcation("speed_rpm=1e-6:1000:2", [9], {}, tmp_path, progress=False)
 
 
+@pytest.mark.slow
 def test_sweep_runs_unchanged_on_an_existing_scheduler(tmp_path):
     from dask.distributed import LocalCluster
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
