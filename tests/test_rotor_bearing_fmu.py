@@ -343,7 +343,8 @@ def test_two_versions_of_an_fmu_run_side_by_side_in_one_process(rotor_bearing_fm
     parameters = source / "rotorbearing" / "parameters.py"
     text = parameters.read_text()
     assert "radial_load: float = field(default=6.0," in text
-    parameters.write_text(text.replace("radial_load: float = field(default=6.0,", "radial_load: float = field(default=8.0,"))
+    parameters.write_text(text.replace("radial_load: float = field(default=6.0,",
+                                       "radial_load: float = field(default=8.0,"))
     build = subprocess.run([sys.executable, str(source / "build_fmu.py"), "--dest", str(tmp_path / "dist"),
                             "RotorBearing"], capture_output=True, text=True, timeout=600, cwd=source,
                            env={**__import__("os").environ, "PYTHONPATH": str(source)})
@@ -394,7 +395,8 @@ def test_the_core_is_cached_where_the_variables_say(rotor_bearing_fmu, tmp_path,
     import zipfile
     with zipfile.ZipFile(rotor_bearing_fmu) as z:
         module = json.loads(z.read("resources/core.json"))["module"]
-    run = subprocess.run([sys.executable, "-c", f"import fmpy; fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.001)"],
+    simulate = f"import fmpy; fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.001)"
+    run = subprocess.run([sys.executable, "-c", simulate],
                          capture_output=True, text=True, timeout=600,
                          env={**__import__("os").environ, "ROTORBEARING_CACHE_DIR": str(tmp_path / "mine")})
     assert run.returncode == 0, run.stderr[-2000:]

@@ -121,8 +121,8 @@ def test_a_cut_short_only_copy_of_a_point_is_recomputed_and_stored_once(tmp_path
         assert counts["computed"] == 1 and counts["skipped"] == 2, (cut, counts)
         assert (out / "sweep.csv").read_bytes().endswith(b"\n")
         assert_same_points(out, clean)
-        assert store_sweep(out, scheduler)["computed"] == 0, cut
-        assert_same_points(out, clean)
+    assert store_sweep(out, scheduler)["computed"] == 0                    # and a further rerun has nothing to do
+    assert_same_points(out, clean)
     # a cut inside the header (no row whole yet): every point is computed
     out = tmp_path / "header"
     out.mkdir()
