@@ -11,8 +11,10 @@ parameters, and a full ModelStructure (Outputs, InitialUnknowns).
 from __future__ import annotations
 
 import argparse
+import hashlib
 import importlib
 import os
+import shutil
 import sys
 import tempfile
 import zipfile
@@ -21,7 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))
-from fmu_bundle import stage_bundle  # noqa: E402  (fmu_src/ is not a package)
+from fmu_bundle import core_module_name, stage_bundle  # noqa: E402  (fmu_src/ is not a package)
 from model_description import complete_model_description, declared_ranges  # noqa: E402
 
 #: FMU name -> slave script; the class in the script has the FMU's name
@@ -58,7 +60,7 @@ def build(name: str, dest: Path) -> Path:
         staging = temp / "staging"
         staging.mkdir()
         project_files = stage_bundle(staging)
-        raw = FmuBuilder.build_FMU(script, dest=temp / "raw", project_files=project_files,
+        raw = FmuBuilder.build_FMU(_unique_script(script, temp), dest=temp / "raw", project_files=project_files,
                                    canGetAndSetFMUstate=True, canSerializeFMUstate=True,
                                    canHandleVariableCommunicationStepSize=True)
         final = dest / f"{name}.fmu"
@@ -71,6 +73,21 @@ def build(name: str, dest: Path) -> Path:
                 target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
         os.replace(partial, final)   # atomic: never a half-written FMU in dist/
     return final
+
+
+def _unique_script(script: Path, temp: Path) -> Path:
+    """A copy of the slave script named ``<FMU>_<hash of it and the core>.py``.
+
+    pythonfmu imports the slave module by that name (resources/slavemodule.txt)
+    and keeps it in sys.modules: two FMUs of different versions in one process
+    would otherwise both run the one imported first.  The class, and so the
+    model identifier, keep the FMU's name."""
+    digest = hashlib.sha256(script.read_bytes() + core_module_name().encode()).hexdigest()[:12]
+    folder = temp / "script"
+    folder.mkdir()
+    target = folder / f"{script.stem}_{digest}.py"
+    shutil.copy2(script, target)
+    return target
 
 
 def main(argv=None) -> int:

@@ -38,9 +38,19 @@ def dop853(p: RotorBearingParameters, t_eval, omega=None, rtol=1e-11):
     return solve(p, t_eval, omega, "DOP853", rtol)
 
 
-def coupled_rhs(t, s, p: RotorBearingParameters, motor, unbalance):
+def palmgren_torque(omega, radial_load, p: RotorBearingParameters):
+    """Palmgren's bearing friction [N.m], in the catalogue's units (N.mm, cSt, rpm, mm)."""
+    nu_n = p.lubricant_viscosity * 1e6 * abs(omega) / (2 * np.pi / 60)
+    dm = (p.inner_race_radius + p.outer_race_radius) * 1e3
+    m0 = p.viscous_friction_factor * dm ** 3 * (1e-7 * nu_n ** (2 / 3) if nu_n >= 2000 else 160e-7)
+    m1 = 0.0007 * np.sqrt(radial_load / p.static_load_rating) * radial_load * dm
+    return (m0 + m1) * 1e-3
+
+
+def coupled_rhs(t, s, p: RotorBearingParameters, motor, unbalance, friction=True):
     """Drive + unbalance + rotor, transcribed independently of the package:
-    state x, y, vx, vy, rotor angle, speed, PI integral."""
+    state x, y, vx, vy, rotor angle, speed, PI integral.  With ``friction`` the
+    bearing's friction torque loads the drive."""
     x, y, vx, vy, phi, omega, integral = s
     rpm = 2 * np.pi / 60
     if motor.ramp_time > 0:
@@ -53,16 +63,19 @@ def coupled_rhs(t, s, p: RotorBearingParameters, motor, unbalance):
     torque = np.clip(demand, -motor.torque_limit, motor.torque_limit)
     frozen = (demand > motor.torque_limit and e > 0) or (demand < -motor.torque_limit and e < 0)
     load = motor.load_torque_constant * np.tanh(omega) + motor.load_torque_coefficient * omega * abs(omega)
+    cage = phi * p.inner_race_radius / (p.inner_race_radius + p.outer_race_radius)
+    theta_j = 2 * np.pi / p.n_balls * np.arange(p.n_balls) + cage
+    delta = x * np.cos(theta_j) + y * np.sin(theta_j) - p.radial_clearance
+    ball = p.contact_stiffness * np.where(delta > 0, delta, 0.0) ** 1.5
+    fbx, fby = np.sum(ball * np.cos(theta_j)), np.sum(ball * np.sin(theta_j))
+    if friction:
+        load += palmgren_torque(omega, np.hypot(fbx, fby), p) * np.tanh(omega)
     alpha = (torque - load) / motor.inertia
     # point mass at theta = phi + phase: the rotor feels -U * d2/dt2 (cos, sin)(theta)
     theta = phi + unbalance.phase
     u = unbalance.effective_unbalance
     fux = u * (omega ** 2 * np.cos(theta) + alpha * np.sin(theta))
     fuy = u * (omega ** 2 * np.sin(theta) - alpha * np.cos(theta))
-    cage = phi * p.inner_race_radius / (p.inner_race_radius + p.outer_race_radius)
-    theta_j = 2 * np.pi / p.n_balls * np.arange(p.n_balls) + cage
-    delta = x * np.cos(theta_j) + y * np.sin(theta_j) - p.radial_clearance
-    ball = p.contact_stiffness * np.where(delta > 0, delta, 0.0) ** 1.5
-    ax = (p.radial_load + fux - p.damping * vx - np.sum(ball * np.cos(theta_j))) / p.rotor_mass
-    ay = (fuy - p.damping * vy - np.sum(ball * np.sin(theta_j))) / p.rotor_mass
+    ax = (p.radial_load + fux - p.damping * vx - fbx) / p.rotor_mass
+    ay = (fuy - p.damping * vy - fby) / p.rotor_mass
     return [vx, vy, ax, ay, omega, alpha, 0.0 if frozen else e]

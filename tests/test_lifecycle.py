@@ -119,6 +119,100 @@ def test_instances_of_one_fmu_stay_independent(fmu_dir):
             f.freeInstance()
 
 
+#: two setups of each FMU, for instances side by side
+SETUPS = {"RotorBearing": ({"n_balls": 9}, {"n_balls": 11, "radial_load": 8.0}),
+          "MotorLoad": ({"ramp_time": 0.01, "speed_start_rpm": 3000.0, "speed_end_rpm": 4000.0}, {"speed_rpm": 2000.0}),
+          "Unbalance": ({"unbalance": 1e-6}, {"unbalance": 3e-6, "phase": 0.5})}
+#: a communication step that varies, each a whole number of the 1e-5 s solver step
+STEPS = [1e-4, 3e-4, 5e-5, 2e-4, 5e-4, 1.5e-4] * 6
+
+
+#: inputs held over the run (RotorBearing's alpha would make the speed depend on how the
+#: run is cut into steps: the host holds omega, the FMU extends it by alpha within a step)
+HELD = {**DRIVE, "RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7}}
+
+
+def begin_with(fmu, vr, name, setup):
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for k, v in setup.items():
+        (fmu.setInteger if isinstance(v, int) else fmu.setReal)([vr[k]], [v])
+    fmu.exitInitializationMode()
+    for k, v in HELD[name].items():
+        fmu.setReal([vr[k]], [v])
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_variable_communication_steps_and_instances_side_by_side(fmu_dir, name):
+    # each setup alone with the varying step, against a fixed step of 5e-5 s read at
+    # the same instants (the same 1e-5 s substeps, grouped otherwise); then both
+    # setups in two instances stepped in turn, each as it was alone
+    path = str(fmu_dir / f"{name}.fmu")
+    names = outputs_of(path)
+    times = np.cumsum(STEPS)
+    alone = []
+    for i, setup in enumerate(SETUPS[name]):
+        fmu, vr, _ = open_slave(path, f"alone{i}")
+        fixed, _, _ = open_slave(path, f"fixed{i}")
+        try:
+            begin_with(fmu, vr, name, setup)
+            rows, t = [], 0.0
+            for h in STEPS:
+                fmu.doStep(t, h)
+                t = t + h
+                rows.append(reals(fmu, vr, names))
+            alone.append(np.array(rows))
+            begin_with(fixed, vr, name, setup)
+            n = int(round(times[-1] / 5e-5))
+            grid = run(fixed, vr, names, 0.0, n, h=5e-5)
+            at = np.round(times / 5e-5).astype(int) - 1
+            # the same substeps: equal but for the roundoff of their times (t0 + n*h per step size)
+            scale = np.abs(grid).max(axis=0)
+            assert np.all(np.abs(alone[i] - grid[at]) <= 1e-12 * scale), (name, setup)
+        finally:
+            for f in (fmu, fixed):
+                f.terminate()
+                f.freeInstance()
+    assert not np.array_equal(alone[0], alone[1])       # the setups differ
+    pair = [open_slave(path, f"side{i}") for i in range(2)]
+    try:
+        for (fmu, vr, _), setup in zip(pair, SETUPS[name]):
+            begin_with(fmu, vr, name, setup)
+        rows, t = ([], []), 0.0
+        for h in STEPS:
+            for i, (fmu, vr, _) in enumerate(pair):
+                fmu.doStep(t, h)
+                rows[i].append(reals(fmu, vr, names))
+            t = t + h
+        for i in range(2):
+            assert np.array_equal(np.array(rows[i]), alone[i]), (name, i)
+    finally:
+        for fmu, _, _ in pair:
+            fmu.terminate()
+            fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_a_state_restored_into_another_instance_continues_the_run(fmu_dir, name):
+    path = str(fmu_dir / f"{name}.fmu")
+    names = outputs_of(path)
+    drive = {"RotorBearing": "omega", "MotorLoad": None, "Unbalance": "omega"}[name]
+    a, vr, _ = open_slave(path, "a")
+    b, _, _ = open_slave(path, "b")
+    try:
+        begin(a, vr, name)
+        run(a, vr, names, 0.0, 40, drive=drive)
+        blob = a.serializeFMUstate(a.getFMUstate())
+        reference = run(a, vr, names, 40e-4, 60, drive=drive)
+        begin(b, vr, name)                     # another instance, at the start of its own run
+        b.setFMUstate(b.deSerializeFMUstate(blob))
+        assert np.array_equal(run(b, vr, names, 40e-4, 60, drive=drive), reference)
+    finally:
+        for f in (a, b):
+            f.terminate()
+            f.freeInstance()
+
+
 def test_hostile_state_bytes_are_refused(fmu_dir):
     import pickle
     fmu, vr, messages = open_slave(str(fmu_dir / "RotorBearing.fmu"))
@@ -142,36 +236,52 @@ def test_hostile_state_bytes_are_refused(fmu_dir):
         fmu.freeInstance()
 
 
-def test_no_memory_growth_over_200_cycles_and_10_million_steps(fmu_dir):
+def test_no_memory_growth_over_cycles_and_10_million_steps(fmu_dir):
+    # growth as a slope (least squares over RSS samples), against the cost of the
+    # leak it must catch, measured in the same process: a cycle that does not free
+    # its instance.  pythonfmu 0.7 re-imports the slave module at each instantiation
+    # and keeps each copy (a module and its class, about 17 KB): that is in the
+    # freed cycles' slope, a leaked instance costs about 6 times more.
     script = f"""
-import resource, fmpy
+import fmpy, numpy as np
 from fmpy.fmi2 import FMU2Slave
 def rss():
     with open('/proc/self/status') as f:
-        return next(int(l.split()[1]) for l in f if l.startswith('VmRSS')) / 1024.0
+        return next(int(l.split()[1]) for l in f if l.startswith('VmRSS')) * 1024.0
 path = {str(fmu_dir / 'RotorBearing.fmu')!r}
 md = fmpy.read_model_description(path); d = fmpy.extract(path)
 vr = {{v.name: v.valueReference for v in md.modelVariables}}
-def cycle(steps=5, h=1e-4):
+kept = []
+def instance():
     f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier='RotorBearing', instanceName='m')
     f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+    return f
+def cycle(free=True, steps=5, h=1e-4):
+    f = instance()
     for k in range(steps):
         f.doStep(k * h, h)
-    f.getReal([vr['x']]); f.terminate(); f.freeInstance()
+    f.getReal([vr['x']]); f.terminate()
+    f.freeInstance() if free else kept.append(f)
+def slope(run, n, every):
+    xs, ys = [], []
+    for i in range(n):
+        run(i)
+        if i % every == every - 1:
+            xs.append(i); ys.append(rss())
+    return np.polyfit(xs, ys, 1)[0]
 for _ in range(20):
     cycle()
-before = rss()
-for _ in range(200):
-    cycle()
-after_cycles = rss()
-cycle(steps=100_000, h=1e-3)          # 100 RK4 substeps each: 10 million steps
-after_steps = rss()
-print(before, after_cycles, after_steps)
+freed = slope(lambda i: cycle(), 200, 10)                 # bytes per cycle
+leaked = slope(lambda i: cycle(free=False), 40, 4)        # bytes per instance never freed
+f = instance()                                            # 100,000 steps of 100 RK4 substeps: 10 million
+per_step = slope(lambda k: f.doStep(k * 1e-3, 1e-3), 100_000, 5_000)   # bytes per doStep
+f.terminate(); f.freeInstance()
+print(freed, leaked, per_step)
 """
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr[-2000:]
-    before, after_cycles, after_steps = map(float, run.stdout.split())
-    print(f"RSS {before:.1f} MB after warm-up, {after_cycles:.1f} MB after 200 cycles, "
-          f"{after_steps:.1f} MB after 10 million steps")
-    assert after_cycles - before < 10.0
-    assert after_steps - after_cycles < 5.0
+    freed, leaked, per_step = map(float, run.stdout.split())
+    print(f"RSS growth: {freed / 1024:.1f} KB per freed cycle, {leaked / 1024:.1f} KB per instance never freed, "
+          f"{per_step:.2f} bytes per doStep")
+    assert freed < 0.5 * leaked
+    assert per_step < 24.0          # less than one Python float per doStep over 10 million RK4 steps
