@@ -33,6 +33,40 @@ def bench_kernel(quick: bool) -> dict:
     return {"kernel_steps_per_s": span / p.solver_step / t, "kernel_span_s": span}
 
 
+def bench_interval_statistics(quick: bool) -> dict:
+    """What collecting the interval statistics costs the kernel: the same
+    advance with and without them, interleaved, medians."""
+    import rotorbearing as rb
+    from rotorbearing import kernel
+    p = rb.RotorBearingParameters()
+    model = rb.RotorBearingModel(p)
+    inputs = rb.Inputs(omega=p.omega)
+    span = 0.1 if quick else 0.5
+    model.advance(1e-3, inputs, collect=True)          # compile outside the timing
+    model.advance(1e-3, inputs)
+    with_stats, without = [], []
+    for _ in range(5 if quick else 9):
+        start = time.perf_counter()
+        model.advance(span, inputs, collect=True)
+        with_stats.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        model.advance(span, inputs)
+        without.append(time.perf_counter() - start)
+    assert model.stats[kernel.ST_WEIGHT] > 0
+    return {"interval_statistics_cost": statistics.median(with_stats) / statistics.median(without) - 1.0}
+
+
+def bench_drive_cycle(quick: bool) -> dict:
+    """The built-in drive cycle at its 1e-2 s step (the quick run: its first 15 s)."""
+    from .drive_cycle import DEFAULT_PROFILE, run_drive_cycle
+    profile = np.array(DEFAULT_PROFILE)
+    if quick:
+        profile = np.array([row for row in DEFAULT_PROFILE if row[0] <= 15.0] + [(15.0, 8000.0)])
+    with tempfile.TemporaryDirectory() as out:
+        summary = run_drive_cycle(out, profile=profile, progress=False, figure=False)
+    return {"drive_cycle_rtf": summary["real_time_factor"], "drive_cycle_s": summary["duration_s"]}
+
+
 def bench_scipy(quick: bool, steps_per_s: float) -> dict:
     import rotorbearing as rb
     from rotorbearing.reference import solve
@@ -220,11 +254,13 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
     native_fmu = str(dist_dir() / "native" / "fmi2" / "RotorBearing.fmu")
     figures = {"quick": quick, "machine": machine()}
     steps = [("kernel", lambda: bench_kernel(quick)),
+             ("interval statistics", lambda: bench_interval_statistics(quick)),
              ("scipy", lambda: bench_scipy(quick, figures["kernel_steps_per_s"])),
              ("fmu", lambda: bench_fmu(fmu, quick)), ("coupled", lambda: bench_coupled(quick)),
              ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
              ("start", lambda: bench_start(fmu)),
-             ("native", lambda: bench_native(native_fmu, quick, figures["kernel_steps_per_s"]))]
+             ("native", lambda: bench_native(native_fmu, quick, figures["kernel_steps_per_s"])),
+             ("drive cycle", lambda: bench_drive_cycle(quick))]
     for name, step in steps:
         if progress:
             print(f"bench: {name} ...", file=sys.stderr, flush=True)
