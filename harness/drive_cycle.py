@@ -70,7 +70,7 @@ def check_profile(profile: np.ndarray, where: str = "profile") -> np.ndarray:
     if bad.size:
         raise UserError(f"{where}: time_s must increase; {t[bad[0] + 1]!r} s follows {t[bad[0]]!r} s")
     if np.any(np.abs(n) > MAX_RPM):
-        worst = n[np.argmax(np.abs(n))]
+        worst = float(n[np.argmax(np.abs(n))])
         raise UserError(f"{where}: speed_rpm = {worst!r} is not allowed: must be within ±{MAX_RPM:g} rpm")
     return profile
 

@@ -23,7 +23,7 @@ FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
 #: after initialization, per Integer parameter 3 + 2, per input 6 values before and 6
 #: while stepping + wrong type, and 5 bad calls; a variable added without its cases,
 #: or cases lost, changes these (the README gives the total, 411)
-EXPECTED_CASES = {"RotorBearing": 208, "MotorLoad": 119, "Unbalance": 84}
+EXPECTED_CASES = {"RotorBearing": 248, "MotorLoad": 132, "Unbalance": 84}
 REAL_VALUES, INTEGER_VALUES = 6, 3
 
 
@@ -158,4 +158,4 @@ def test_the_harness_refuses_bad_values_for_every_parameter(fmu_dir):
                                      outputs=["RotorBearing.x"])
                 assert names_the_refused_value(str(info.value), v.name, value), (component, v.name, value,
                                                                                  str(info.value))
-    assert tried == 142, tried      # 3 non-finite or absurd values per parameter, plus 0 and -1 where excluded
+    assert tried == 166, tried      # 3 non-finite or absurd values per parameter, plus 0 and -1 where excluded

@@ -148,7 +148,9 @@ def test_variable_communication_steps_and_instances_side_by_side(fmu_dir, name):
     # the same instants (the same 1e-5 s substeps, grouped otherwise); then both
     # setups in two instances stepped in turn, each as it was alone
     path = str(fmu_dir / f"{name}.fmu")
-    names = outputs_of(path)
+    # the state outputs: the interval statistics are over each step, so they differ with the steps by design
+    from rotorbearing.interval import OUTPUTS as INTERVAL_OUTPUTS
+    names = [n for n in outputs_of(path) if n not in INTERVAL_OUTPUTS]
     times = np.cumsum(STEPS)
     alone = []
     for i, setup in enumerate(SETUPS[name]):

@@ -19,7 +19,7 @@ PARAMETERS = ["rotor_mass", "damping", "radial_load", "contact_stiffness", "n_ba
               "x_start", "y_start", "vx_start", "vy_start"]
 INPUTS = ["omega", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase"]
 OUTPUTS = ["x", "y", "vx", "vy", "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load",
-           "rotor_angle", "cage_angle", "f_vc"]
+           "rotor_angle", "cage_angle", "f_vc", *rb.interval.OUTPUTS]
 
 
 def test_fmpy_validate_finds_no_problem(rotor_bearing_fmu):
