@@ -8,11 +8,11 @@ the same Python tables as the pythonfmu FMUs'.  The FMI headers are fmpy's.
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 import uuid
 import zipfile
@@ -59,15 +59,16 @@ def _token(interface: md.Interface, fmi_version: int) -> str:
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "rotorbearing:" + digest.hexdigest())) + "}"
 
 
-def interface_of(name: str, slave_class) -> md.Interface:
+def interface_of(name: str, slave_class, fmi_version: int) -> md.Interface:
+    """What the native FMU declares: the slave's tables and metadata, and a token of them and the sources."""
     variables = tuple(slave_class.VARIABLES)
     arrays = tuple(getattr(slave_class, "ARRAY_OUTPUTS", ()))
     experiment = slave_class.default_experiment
-    bare = md.Interface(name, variables, md.declared_ranges(name, variables), slave_class.description,
-                        slave_class.author, slave_class.version,
-                        (experiment.start_time, experiment.stop_time, experiment.step_size), "",
-                        arrays, tuple(sorted({a.dimension for a in arrays})))
-    return bare
+    interface = md.Interface(name, variables, md.declared_ranges(name, variables), slave_class.description,
+                             slave_class.author, slave_class.version,
+                             (experiment.start_time, experiment.stop_time, experiment.step_size), "",
+                             arrays, tuple(sorted({a.dimension for a in arrays})))
+    return dataclasses.replace(interface, token=_token(interface, fmi_version))
 
 
 def compilers() -> dict[str, str | None]:
@@ -91,8 +92,7 @@ def _compile(compiler: str, platform: str, sources: Path, headers: Path, target:
 
 def build_native(name: str, fmi_version: int, slave_class, dest: Path, toolchains=None) -> tuple[Path, list[str]]:
     """Build dest/<name>.fmu; return it and the platforms it has binaries for."""
-    interface = interface_of(name, slave_class)
-    interface = md.Interface(**{**interface.__dict__, "token": _token(interface, fmi_version)})
+    interface = interface_of(name, slave_class, fmi_version)
     toolchains = compilers() if toolchains is None else toolchains
     if not toolchains.get("linux") and not toolchains.get("windows"):
         raise NativeBuildError(f"no C compiler found (looked for {LINUX_CC!r} and {WINDOWS_CC!r})")
@@ -130,6 +130,3 @@ def build_native(name: str, fmi_version: int, slave_class, dest: Path, toolchain
         os.replace(partial, final)      # atomic: never a half-written FMU in dist/
     return final, built
 
-
-if __name__ == "__main__":   # pragma: no cover - a debugging aid
-    print(compilers(), file=sys.stderr)

@@ -99,7 +99,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
     INSTANCE(c, GetReal);
     if (instance_check_references(inst, vr, nvr, 0, "Real") != STATUS_OK) return fmi2Error;
-    return (fmi2Status)instance_get(inst, vr, nvr, value, 0);
+    return (fmi2Status)instance_get(inst, vr, nvr, value);
 }
 
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
@@ -113,7 +113,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
     INSTANCE(c, SetReal);
     if (instance_check_references(inst, vr, nvr, 0, "Real") != STATUS_OK) return fmi2Error;
-    return (fmi2Status)instance_set(inst, vr, nvr, value, 0);
+    return (fmi2Status)instance_set(inst, vr, nvr, value);
 }
 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
@@ -123,7 +123,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     double *values = (double *)malloc((nvr ? nvr : 1) * sizeof(double));
     if (!values) return (fmi2Status)report(inst, "fmi2SetInteger failed: out of memory");
     for (size_t i = 0; i < nvr; i++) values[i] = value[i];
-    fmi2Status status = (fmi2Status)instance_set(inst, vr, nvr, values, 1);
+    fmi2Status status = (fmi2Status)instance_set(inst, vr, nvr, values);
     free(values);
     return status;
 }

@@ -199,7 +199,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
     fmi3Status status = check_kind(inst, vr, nvr, TYPE_FLOAT64, "Float64", 0);
     if (status != fmi3OK) return status;
     if (nValues != nvr) return wrong_count(inst, nvr, nValues);
-    return (fmi3Status)instance_set(inst, vr, nvr, values, TYPE_FLOAT64);
+    return (fmi3Status)instance_set(inst, vr, nvr, values);
 }
 
 #define INTEGER_ACCESS(Type, ctype, kind)                                                                        \
@@ -223,7 +223,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
         double *converted = (double *)malloc((nvr ? nvr : 1) * sizeof(double));                                 \
         if (!converted) return (fmi3Status)report(inst, "fmi3Set" #Type " failed: out of memory");              \
         for (size_t i = 0; i < nvr; i++) converted[i] = (double)values[i];                                      \
-        status = (fmi3Status)instance_set(inst, vr, nvr, converted, kind);                                      \
+        status = (fmi3Status)instance_set(inst, vr, nvr, converted);                                            \
         free(converted);                                                                                        \
         return status;                                                                                          \
     }

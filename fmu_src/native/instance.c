@@ -120,7 +120,7 @@ static int accepted(Instance *inst, unsigned int vr, double value) {
     return STATUS_OK;
 }
 
-int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double *values, int kind) {
+int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double *values) {
     if (n > 0 && !values) return report(inst, "the values are NULL");
     if (inst->d.phase == PHASE_TERMINATED) return report(inst, "setting values refused: the FMU is terminated");
     for (size_t i = 0; i < n; i++) {     /* all or nothing: check every value before storing any */
@@ -128,7 +128,6 @@ int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double 
         if (status != STATUS_OK) return status;
     }
     for (size_t i = 0; i < n; i++) inst->d.values[vr[i]] = values[i];
-    (void)kind;
     if (inst->d.phase == PHASE_STEPPING && !inst->d.faulted) {
         char msg[MESSAGE_SIZE];
         if (model_inputs_changed(inst, msg, sizeof msg) != 0) return report(inst, "%s", msg);
@@ -136,10 +135,9 @@ int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double 
     return STATUS_OK;
 }
 
-int instance_get(Instance *inst, const unsigned int *vr, size_t n, double *values, int kind) {
+int instance_get(Instance *inst, const unsigned int *vr, size_t n, double *values) {
     if (n > 0 && !values) return report(inst, "the value buffer is NULL");
     for (size_t i = 0; i < n; i++) values[i] = inst->d.values[vr[i]];
-    (void)kind;
     return STATUS_OK;
 }
 

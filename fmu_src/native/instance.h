@@ -52,8 +52,8 @@ void format_value(char *out, size_t size, double value);
 const char *type_name(const Instance *inst, unsigned int vr);
 
 /* value access: every reference and value checked before any is stored */
-int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double *values, int integer);
-int instance_get(Instance *inst, const unsigned int *vr, size_t n, double *values, int integer);
+int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double *values);
+int instance_get(Instance *inst, const unsigned int *vr, size_t n, double *values);
 int instance_check_references(Instance *inst, const unsigned int *vr, size_t n, int kind, const char *kind_name);
 
 int instance_setup_experiment(Instance *inst, double start_time);
