@@ -4,6 +4,8 @@
 
 Each FMU carries the model core under a name unique to its content, plus
 the small loader that imports it (see fmu_src/rotorbearing_fmu_loader.py).
+Its binary is the project's launcher, which starts the Python recorded at
+build time in a host that has none (see fmu_src/launcher_build.py).
 pythonfmu writes a bare modelDescription.xml; this script completes it from
 the slave's variable table: units and their definitions, min/max of the
 parameters, and a full ModelStructure (Outputs, InitialUnknowns).
@@ -23,6 +25,7 @@ ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))
 from fmu_bundle import stage_bundle  # noqa: E402  (fmu_src/ is not a package)
+from launcher_build import with_launcher  # noqa: E402
 from rotorbearing_fmi.fmi_variables import UNITS  # noqa: E402
 
 #: FMU name -> slave script; the class in the script has the FMU's name
@@ -140,8 +143,7 @@ def build(name: str, dest: Path) -> Path:
         final = dest / f"{name}.fmu"
         partial = dest / f".{name}.fmu.partial"
         with zipfile.ZipFile(raw) as source, zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as target:
-            for item in source.infolist():
-                data = source.read(item.filename)
+            for item, data in with_launcher(source, name):   # the launcher in front of pythonfmu's binary
                 if item.filename == "modelDescription.xml":
                     data = complete_model_description(data, variables, bounds)
                 target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
