@@ -425,7 +425,7 @@ static int describe_python(const char *resources, python_t *python) {
     if (chosen && *chosen) {
         char error[MAX_PATH_LEN + 256];
         snprintf(path, sizeof path, "%s%cpython_probe.py", resources, SEP);
-        snprintf(python->source, sizeof python->source, OVERRIDE_ENV "=%s", chosen);
+        snprintf(python->source, sizeof python->source, "the Python that " OVERRIDE_ENV " names (%s)", chosen);
         if (!file_exists(path)) {
             fail("%s is missing from the FMU", path);
             return 0;
@@ -436,7 +436,7 @@ static int describe_python(const char *resources, python_t *python) {
         }
     } else {
         snprintf(path, sizeof path, "%s%cpython.txt", resources, SEP);
-        snprintf(python->source, sizeof python->source, "the Python recorded at build time (%s)", path);
+        snprintf(python->source, sizeof python->source, "the Python recorded at build time in %s", path);
         if (!read_file(path, text, sizeof text)) {
             fail("%s is missing from the FMU (it names the Python the FMU was built with)", path);
             return 0;
@@ -444,7 +444,7 @@ static int describe_python(const char *resources, python_t *python) {
     }
     parse_description(text, python);
     if (strcmp(python->platform, PLATFORM) != 0) {
-        fail("%s describes a Python for %s, not for " PLATFORM, python->source,
+        fail("%s is one for %s, not for " PLATFORM, python->source,
              python->platform[0] ? python->platform : "no platform");
         return 0;
     }
@@ -702,7 +702,7 @@ static void prepare(fmi2String resource_location) {
         described = 1;
         lib = library_open(python.libpython, 1); /* global: the export library and numpy bind to it */
         if (!lib) {
-            fail("%s names %s, which cannot be loaded: %s", python.source, python.libpython, library_error());
+            fail("%s: its library %s cannot be loaded: %s", python.source, python.libpython, library_error());
             return;
         }
         snprintf(present, sizeof present, "%s", python.libpython);
@@ -730,8 +730,10 @@ static void prepare(fmi2String resource_location) {
 #endif
         if (!interpreter.ok) {
             /* it stays up (numpy cannot be started twice) and is finalized at exit */
-            fail("the Python at %s (%s) is not fit: %s", described && python.executable[0] ? python.executable : present,
-                 described ? python.source : "loaded by the host", interpreter.result);
+            if (described)
+                fail("%s (%s): %s", python.source, python.executable, interpreter.result);
+            else
+                fail("the Python the host loaded (%s): %s", present, interpreter.result);
             return;
         }
     } /* else a Python host (fmpy, libcosimpy): its interpreter, its environment */

@@ -4,9 +4,10 @@
  *
  *   fmu_host UNZIPPED_DIR MODEL_IDENTIFIER GUID OUTPUT_VR STOP STEP [VR=VALUE ...]
  *
- * A pythonfmu FMU needs libpython's symbols: the host loads the library named
- * by $FMU_HOST_LIBPYTHON with RTLD_GLOBAL first (or the process is started
- * with it in LD_PRELOAD).  See the note before the end of main on exiting. */
+ * The project's FMUs bring up their Python themselves.  Optionally the host
+ * loads the library named by $FMU_HOST_LIBPYTHON with RTLD_GLOBAL first, as a
+ * host of pythonfmu's plain binary must.  See the note before the end of main
+ * on exiting. */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -78,13 +79,13 @@ int main(int argc, char **argv) {
     }
     CHECK(Terminate(c))
     FreeInstance(c);
-    /* pythonfmu 0.7's export library resets a static shared_ptr from its
-     * destructor function after the C++ runtime has destroyed it, and the
-     * process aborts at exit.  Its own finalizePythonInterpreter, called while
-     * the library is alive, finalizes Python from the thread that started it
-     * and leaves nothing for the late reset to break. */
+    /* Only for pythonfmu's plain binary, with $FMU_HOST_FINALIZE set: its
+     * export library resets a static shared_ptr from its destructor function
+     * after the C++ runtime has destroyed it, and the process aborts at exit
+     * unless its finalizePythonInterpreter ran first.  The project's launcher
+     * exports no such function: it takes care of this itself. */
     void (*finalize)(void) = (void (*)(void))dlsym(lib, "finalizePythonInterpreter");
-    if (finalize && !getenv("FMU_HOST_SKIP_FINALIZE"))
+    if (finalize && getenv("FMU_HOST_FINALIZE"))
         finalize();
     return 0;
 }
