@@ -171,7 +171,7 @@ static const char *library_error(void) {
     DWORD code = GetLastError();
     int n = (int)FormatMessageA(FORMAT_MESSAGE_FROM_SYSTEM | FORMAT_MESSAGE_IGNORE_INSERTS, NULL, code, 0, text,
                                 sizeof text, NULL);
-    while (n > 0 && (text[n - 1] == '\n' || text[n - 1] == '\r' || text[n - 1] == ' ')) text[--n] = 0;
+    while (n > 0 && strchr("\r\n .", text[n - 1])) text[--n] = 0;
     if (n <= 0) snprintf(text, sizeof text, "error %lu", (unsigned long)code);
     return text;
 }
@@ -331,7 +331,15 @@ static int read_file(const char *path, char *text, size_t size) {
     return 1;
 }
 
-/* Run `EXECUTABLE PROBE` and collect what it prints on stdout. */
+/* The last line of a program's output that is not blank (in place). */
+static const char *last_line(char *text) {
+    size_t n = strlen(text);
+    while (n > 0 && strchr("\r\n \t", text[n - 1])) text[--n] = 0;
+    while (n > 0 && text[n - 1] != '\n') n--;
+    return text[n] ? text + n : "no output";
+}
+
+/* Run `EXECUTABLE PROBE` and collect what it prints. */
 static int run_probe(const char *executable, const char *probe, char *out, size_t size, char *error, size_t esize) {
     size_t n = 0;
 #ifdef _WIN32
@@ -349,13 +357,18 @@ static int run_probe(const char *executable, const char *probe, char *out, size_
     PROCESS_INFORMATION process;
     startup.cb = sizeof startup;
     startup.dwFlags = STARTF_USESTDHANDLES;
+    /* stdin NUL, stdout and stderr the pipe: Python refuses to start on a
+     * standard handle that is not valid, and its error is wanted anyway */
+    HANDLE null = CreateFileW(L"NUL", GENERIC_READ, FILE_SHARE_READ | FILE_SHARE_WRITE, &inherit, OPEN_EXISTING, 0,
+                              NULL);
     startup.hStdOutput = writer;
-    startup.hStdError = GetStdHandle(STD_ERROR_HANDLE);
-    startup.hStdInput = GetStdHandle(STD_INPUT_HANDLE);
+    startup.hStdError = writer;
+    startup.hStdInput = null;
     BOOL started = wcommand && CreateProcessW(NULL, wcommand, NULL, NULL, TRUE, CREATE_NO_WINDOW, NULL, NULL,
                                               &startup, &process);
     free(wcommand);
     CloseHandle(writer);
+    if (null != INVALID_HANDLE_VALUE) CloseHandle(null);
     if (!started) {
         snprintf(error, esize, "cannot run it: %s", library_error());
         CloseHandle(reader);
@@ -371,7 +384,7 @@ static int run_probe(const char *executable, const char *probe, char *out, size_
     CloseHandle(process.hThread);
     out[n] = 0;
     if (code != 0) {
-        snprintf(error, esize, "running it failed (exit status %lu)", (unsigned long)code);
+        snprintf(error, esize, "running it failed (exit status %lu): %s", (unsigned long)code, last_line(out));
         return 0;
     }
 #else
@@ -383,6 +396,7 @@ static int run_probe(const char *executable, const char *probe, char *out, size_
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], 1);
+    posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], 2); /* its error is wanted for the message */
     posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
     posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
     char *argv[] = {(char *)executable, (char *)probe, NULL};
@@ -408,8 +422,8 @@ static int run_probe(const char *executable, const char *probe, char *out, size_
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     out[n] = 0;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        snprintf(error, esize, "running it failed (%s %d)", WIFEXITED(status) ? "exit status" : "signal",
-                 WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
+        snprintf(error, esize, "running it failed (%s %d): %s", WIFEXITED(status) ? "exit status" : "signal",
+                 WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status), last_line(out));
         return 0;
     }
 #endif
