@@ -101,12 +101,14 @@ def test_rotor_bearing_fmu_in_a_c_host_agrees_with_fmpy(c_host, fmu_dir, tmp_pat
     assert np.array_equal(rows[:, 1], ref["x"])       # the same code on the same inputs: bit for bit
 
 
-def test_c_host_without_libpython_or_numba_is_told_why(c_host, fmu_dir, tmp_path):
+def test_c_host_that_preloads_libpython_with_a_broken_numba_is_told_why(c_host, fmu_dir, tmp_path):
+    # a host that loads libpython itself (as pythonfmu's plain binary needs): the FMU starts that Python;
+    # here PYTHONPATH puts a numba first that cannot be imported (a host without libpython: test_any_host.py)
     fmu = fmu_dir / "RotorBearing.fmu"
-    run = run_c_host(c_host, fmu, tmp_path, "x", 0.001, 1e-4, env={"FMU_HOST_LIBPYTHON": ""})
-    assert run.returncode != 0 and "undefined symbol: _Py" in run.stderr
     fake = tmp_path / "no_numba" / "numba"
     fake.mkdir(parents=True)
     (fake / "__init__.py").write_text('raise ImportError("No module named numba (simulated)")\n')
     run = run_c_host(c_host, fmu, tmp_path, "x", 0.001, 1e-4, env={"PYTHONPATH": str(fake.parent)})
-    assert run.returncode != 0 and "No module named numba" in run.stderr and "fmi2Instantiate failed" in run.stderr
+    assert run.returncode != 0 and "fmi2Instantiate failed" in run.stderr
+    assert "numba cannot be imported (ImportError: No module named numba (simulated))" in run.stderr
+    assert "ROTORBEARING_PYTHON" in run.stderr
