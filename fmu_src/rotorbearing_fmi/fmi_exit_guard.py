@@ -11,6 +11,11 @@ late reset finds nothing to do.
 
 Only where the process's main thread started Python (a Python host): in a
 C host pythonfmu's own thread runs Py_Finalize, and must be left alone.
+
+FMUs built with the project's launcher (fmu_src/launcher/) need none of
+this: their binary is the launcher, which exports no
+``finalizePythonInterpreter`` and clears pythonfmu's state itself at exit, so
+the hook finds nothing to call.  It stays for FMUs built without a C compiler.
 """
 import atexit
 import ctypes
