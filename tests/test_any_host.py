@@ -182,10 +182,11 @@ def test_a_virtual_environment_with_the_packages_runs_the_fmu(hosts, extracted, 
     assert_equal_to_fmpy(run, reference["RotorBearing"], 3)
 
 
-@pytest.mark.parametrize("mode", ["free", "unload", "keep"])
+@pytest.mark.parametrize("mode", ["free", "unload", "keep", "late"])
 def test_several_fmus_in_one_c_process_freed_reloaded_or_left_at_exit(hosts, extracted, fmu_dir, mode):
     # free: every FMU instantiated, freed, instantiated again; unload: dlclose between the two rounds;
-    # keep: the process exits with all instances alive and all libraries loaded
+    # keep: the process exits with all instances alive and all libraries loaded; late: the host frees them
+    # from an exit handler that runs after the FMUs' own (a C++ host's static destructors do)
     steps, args = 10, []
     for name, (output, _) in CASES.items():
         folder, md = extracted[name]
@@ -198,8 +199,9 @@ def test_several_fmus_in_one_c_process_freed_reloaded_or_left_at_exit(hosts, ext
     for _ in range(5):
         run = run_clean([str(hosts["lifecycle"]), mode, str(steps), *args])
         assert run.returncode == 0, (run.returncode, run.stderr[-3000:])
-        values = [line.split() for line in run.stdout.splitlines()]
-        assert len(values) == (3 if mode == "keep" else 6)
+        values = [line.split() for line in run.stdout.splitlines() if line != "freed late"]
+        assert len(values) == (6 if mode in ("free", "unload") else 3)
+        assert ("freed late" in run.stdout) == (mode == "late")
         for model, _, value in values:
             assert float(value) == expected[model], (model, value, expected[model])
 

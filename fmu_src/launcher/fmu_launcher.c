@@ -19,9 +19,10 @@
  *   is still alive (its own destructor would free it twice), then finalizes
  *   the interpreter it started, on the thread that started it.
  *
- * Once it has loaded the export library it never unloads: numba pins that
- * library anyway, and numpy cannot be initialized twice in one process, so an
- * interpreter finalized at dlclose could never come back for a later load.
+ * Once it has started Python it never unloads: numpy cannot be initialized
+ * twice in one process, so an interpreter finalized at dlclose could never come
+ * back for a later load.  (In a Python host it unloads as the host wishes; the
+ * export library stays, as numba's symbols pin it anyway.)
  *
  * The Python C API is reached by name at run time (no Python.h): the launcher
  * works with any Python 3.10 or newer, whichever the host or
@@ -752,7 +753,6 @@ static void prepare(fmi2String resource_location) {
         }
     } /* else a Python host (fmpy, libcosimpy): its interpreter, its environment */
     if (!load_export_library()) return;
-    pin_self();
 #ifndef _WIN32
     atexit(at_exit); /* after the export library and numpy/numba are loaded: see at_exit */
 #endif
@@ -780,26 +780,30 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     return fmu.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, functions, visible, loggingOn);
 }
 
-/* A component exists only if fmi2Instantiate succeeded, so the export library is loaded. */
-void fmi2FreeInstance(fmi2Component c) { if (c) fmu.FreeInstance(c); }
+/* A component exists only if fmi2Instantiate succeeded, so the export library
+ * is loaded.  After the exit handler ran (a host that frees its instances from
+ * its own exit handlers or static destructors, which run after it) Python is
+ * gone: the calls then do nothing and fail, and the memory goes with the process. */
+#define LIVE(c) ((c) && !exited)
+void fmi2FreeInstance(fmi2Component c) { if (LIVE(c)) fmu.FreeInstance(c); }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String categories[]) {
-    return c ? fmu.SetDebugLogging(c, on, n, categories) : fmi2Error;
+    return LIVE(c) ? fmu.SetDebugLogging(c, on, n, categories) : fmi2Error;
 }
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolerance_defined, fmi2Real tolerance, fmi2Real start,
                                fmi2Boolean stop_defined, fmi2Real stop) {
-    return c ? fmu.SetupExperiment(c, tolerance_defined, tolerance, start, stop_defined, stop) : fmi2Error;
+    return LIVE(c) ? fmu.SetupExperiment(c, tolerance_defined, tolerance, start, stop_defined, stop) : fmi2Error;
 }
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return c ? fmu.EnterInitializationMode(c) : fmi2Error; }
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return c ? fmu.ExitInitializationMode(c) : fmi2Error; }
-fmi2Status fmi2Terminate(fmi2Component c) { return c ? fmu.Terminate(c) : fmi2Error; }
-fmi2Status fmi2Reset(fmi2Component c) { return c ? fmu.Reset(c) : fmi2Error; }
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return LIVE(c) ? fmu.EnterInitializationMode(c) : fmi2Error; }
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return LIVE(c) ? fmu.ExitInitializationMode(c) : fmi2Error; }
+fmi2Status fmi2Terminate(fmi2Component c) { return LIVE(c) ? fmu.Terminate(c) : fmi2Error; }
+fmi2Status fmi2Reset(fmi2Component c) { return LIVE(c) ? fmu.Reset(c) : fmi2Error; }
 
 #define GETSET(Kind, type)                                                                                 \
     fmi2Status fmi2Get##Kind(fmi2Component c, const fmi2ValueReference vr[], size_t n, type value[]) {      \
-        return c ? fmu.Get##Kind(c, vr, n, value) : fmi2Error;                                             \
+        return LIVE(c) ? fmu.Get##Kind(c, vr, n, value) : fmi2Error;                                             \
     }                                                                                                      \
     fmi2Status fmi2Set##Kind(fmi2Component c, const fmi2ValueReference vr[], size_t n, const type value[]) { \
-        return c ? fmu.Set##Kind(c, vr, n, value) : fmi2Error;                                             \
+        return LIVE(c) ? fmu.Set##Kind(c, vr, n, value) : fmi2Error;                                             \
     }
 GETSET(Real, fmi2Real)
 GETSET(Integer, fmi2Integer)
@@ -807,47 +811,47 @@ GETSET(Boolean, fmi2Boolean)
 GETSET(String, fmi2String)
 #undef GETSET
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { return c ? fmu.GetFMUstate(c, s) : fmi2Error; }
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { return c ? fmu.SetFMUstate(c, s) : fmi2Error; }
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { return c ? fmu.FreeFMUstate(c, s) : fmi2Error; }
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { return LIVE(c) ? fmu.GetFMUstate(c, s) : fmi2Error; }
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { return LIVE(c) ? fmu.SetFMUstate(c, s) : fmi2Error; }
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { return LIVE(c) ? fmu.FreeFMUstate(c, s) : fmi2Error; }
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *size) {
-    return c ? fmu.SerializedFMUstateSize(c, s, size) : fmi2Error;
+    return LIVE(c) ? fmu.SerializedFMUstateSize(c, s, size) : fmi2Error;
 }
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte bytes[], size_t size) {
-    return c ? fmu.SerializeFMUstate(c, s, bytes, size) : fmi2Error;
+    return LIVE(c) ? fmu.SerializeFMUstate(c, s, bytes, size) : fmi2Error;
 }
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate *s) {
-    return c ? fmu.DeSerializeFMUstate(c, bytes, size, s) : fmi2Error;
+    return LIVE(c) ? fmu.DeSerializeFMUstate(c, bytes, size, s) : fmi2Error;
 }
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference unknown[], size_t n_unknown,
                                         const fmi2ValueReference known[], size_t n_known, const fmi2Real dv_known[],
                                         fmi2Real dv_unknown[]) {
-    return c ? fmu.GetDirectionalDerivative(c, unknown, n_unknown, known, n_known, dv_known, dv_unknown) : fmi2Error;
+    return LIVE(c) ? fmu.GetDirectionalDerivative(c, unknown, n_unknown, known, n_known, dv_known, dv_unknown) : fmi2Error;
 }
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                        const fmi2Integer order[], const fmi2Real value[]) {
-    return c ? fmu.SetRealInputDerivatives(c, vr, n, order, value) : fmi2Error;
+    return LIVE(c) ? fmu.SetRealInputDerivatives(c, vr, n, order, value) : fmi2Error;
 }
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                         const fmi2Integer order[], fmi2Real value[]) {
-    return c ? fmu.GetRealOutputDerivatives(c, vr, n, order, value) : fmi2Error;
+    return LIVE(c) ? fmu.GetRealOutputDerivatives(c, vr, n, order, value) : fmi2Error;
 }
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior) {
-    return c ? fmu.DoStep(c, t, h, no_prior) : fmi2Error;
+    return LIVE(c) ? fmu.DoStep(c, t, h, no_prior) : fmi2Error;
 }
-fmi2Status fmi2CancelStep(fmi2Component c) { return c ? fmu.CancelStep(c) : fmi2Error; }
+fmi2Status fmi2CancelStep(fmi2Component c) { return LIVE(c) ? fmu.CancelStep(c) : fmi2Error; }
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    return c ? fmu.GetStatus(c, s, value) : fmi2Error;
+    return LIVE(c) ? fmu.GetStatus(c, s, value) : fmi2Error;
 }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    return c ? fmu.GetRealStatus(c, s, value) : fmi2Error;
+    return LIVE(c) ? fmu.GetRealStatus(c, s, value) : fmi2Error;
 }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    return c ? fmu.GetIntegerStatus(c, s, value) : fmi2Error;
+    return LIVE(c) ? fmu.GetIntegerStatus(c, s, value) : fmi2Error;
 }
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    return c ? fmu.GetBooleanStatus(c, s, value) : fmi2Error;
+    return LIVE(c) ? fmu.GetBooleanStatus(c, s, value) : fmi2Error;
 }
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    return c ? fmu.GetStringStatus(c, s, value) : fmi2Error;
+    return LIVE(c) ? fmu.GetStringStatus(c, s, value) : fmi2Error;
 }

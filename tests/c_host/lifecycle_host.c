@@ -7,7 +7,10 @@
  *
  * MODE: "free"   instantiate, run and free each FMU, then once more each;
  *       "unload" the same, with dlclose after the first round and dlopen again;
- *       "keep"   instantiate and run each, then exit without freeing or unloading.
+ *       "keep"   instantiate and run each, then exit without freeing or unloading;
+ *       "late"   instantiate and run each, and free them from an exit handler
+ *                registered before the FMUs were loaded (as a C++ host's static
+ *                destructors do), so that it runs after the FMUs' own.
  * Prints "MODEL ROUND VALUE" per run; exit status 0 when every call succeeded. */
 #include <dlfcn.h>
 #include <stdarg.h>
@@ -49,6 +52,8 @@ static int load(fmu_t *f) {
 #define CHECK(call) if ((call) > fmi2Warning) { fprintf(stderr, "%s: %s failed\n", f->model, #call); return 0; }
 
 static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
+static fmu_t fmus[MAX_FMUS];
+static int n_fmus;
 
 static int run(fmu_t *f, int steps, int round) {
     char resources[4200];
@@ -72,22 +77,31 @@ static int finish(fmu_t *f) {
     return 1;
 }
 
+static void free_late(void) {
+    for (int i = 0; i < n_fmus; i++) {
+        fmu_t *f = &fmus[i];
+        SYMBOL(f, Terminate)(f->c);   /* may fail: the FMU may already have let go of Python */
+        SYMBOL(f, FreeInstance)(f->c);
+    }
+    printf("freed late\n");
+}
+
 int main(int argc, char **argv) {
     if (argc < 7 || (argc - 3) % 4 != 0 || (argc - 3) / 4 > MAX_FMUS) {
-        fprintf(stderr, "usage: %s free|unload|keep STEPS DIR MODEL GUID VR [DIR MODEL GUID VR ...]\n", argv[0]);
+        fprintf(stderr, "usage: %s free|unload|keep|late STEPS DIR MODEL GUID VR [DIR MODEL GUID VR ...]\n", argv[0]);
         return 2;
     }
     const char *mode = argv[1];
     int steps = atoi(argv[2]), n = (argc - 3) / 4;
-    fmu_t fmus[MAX_FMUS];
+    if (strcmp(mode, "late") == 0) atexit(free_late);
     for (int i = 0; i < n; i++) {
         fmus[i] = (fmu_t){argv[3 + 4 * i], argv[4 + 4 * i], argv[5 + 4 * i],
                           (fmi2ValueReference)atoi(argv[6 + 4 * i]), NULL, NULL};
         if (!load(&fmus[i])) return 3;
     }
-    for (int i = 0; i < n; i++)
+    for (int i = 0; i < n; i++, n_fmus++)
         if (!run(&fmus[i], steps, 1)) return 4;
-    if (strcmp(mode, "keep") == 0) return 0;   /* exit with all instances alive, all libraries loaded */
+    if (strcmp(mode, "keep") == 0 || strcmp(mode, "late") == 0) return 0;  /* instances alive at exit */
     for (int i = 0; i < n; i++)
         if (!finish(&fmus[i])) return 4;
     if (strcmp(mode, "unload") == 0) {
