@@ -470,6 +470,23 @@ static int describe_python(const char *resources, python_t *python) {
     return 1;
 }
 
+#ifdef _WIN32
+/* pythonfmu's DLL imports python3.dll (the stable ABI's) and the Visual C++
+ * runtime by name: Windows binds those names to modules already loaded, so
+ * load the ones a Python installation carries beside its python3X.dll. */
+static void preload_beside(const char *libpython) {
+    static const char *names[] = {"python3.dll", "vcruntime140.dll", "vcruntime140_1.dll", "msvcp140.dll"};
+    char path[MAX_PATH_LEN + 32];
+    const char *slash = strrchr(libpython, '\\'), *other = strrchr(libpython, '/');
+    if (other > slash) slash = other;
+    if (!slash) return;
+    for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
+        snprintf(path, sizeof path, "%.*s\\%s", (int)(slash - libpython), libpython, names[i]);
+        if (file_exists(path)) library_open(path, 1);
+    }
+}
+#endif
+
 /* -- starting Python ------------------------------------------------------------------------- */
 static int bind_python(library_t lib) {
 #define BIND(field, name) if (!(*(void **)&py.field = library_symbol(lib, name))) return 0;
@@ -721,6 +738,9 @@ static void prepare(fmi2String resource_location) {
             return;
         }
         snprintf(present, sizeof present, "%s", python.libpython);
+#ifdef _WIN32
+        preload_beside(python.libpython);
+#endif
     }
     if (!bind_python(lib)) {
         fail("%s lacks functions this FMU needs (is it Python 3.10 or newer?)", present);
