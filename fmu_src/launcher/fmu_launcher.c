@@ -488,8 +488,9 @@ static void preload_beside(const char *libpython) {
 #endif
 
 /* -- starting Python ------------------------------------------------------------------------- */
+static const char *missing_function; /* what bind_python did not find */
 static int bind_python(library_t lib) {
-#define BIND(field, name) if (!(*(void **)&py.field = library_symbol(lib, name))) return 0;
+#define BIND(field, name) if (!(*(void **)&py.field = library_symbol(lib, name))) { missing_function = name; return 0; }
     BIND(IsInitialized, "Py_IsInitialized") BIND(SetProgramName, "Py_SetProgramName")
     BIND(SetPythonHome, "Py_SetPythonHome") BIND(InitializeEx, "Py_InitializeEx") BIND(FinalizeEx, "Py_FinalizeEx")
     BIND(SaveThread, "PyEval_SaveThread") BIND(RestoreThread, "PyEval_RestoreThread")
@@ -743,7 +744,7 @@ static void prepare(fmi2String resource_location) {
 #endif
     }
     if (!bind_python(lib)) {
-        fail("%s lacks functions this FMU needs (is it Python 3.10 or newer?)", present);
+        fail("%s lacks %s, which the FMU calls to start it", present, missing_function);
         return;
     }
     if (!py.IsInitialized()) {
