@@ -317,3 +317,58 @@ def test_win64_binary_runs_under_wine_with_a_windows_python(wine, extracted, fmu
         # round-off is what can be asked (measured over 0.05 s: MotorLoad and Unbalance bit for bit,
         # RotorBearing within 5e-21 m of 3e-6 m)
         np.testing.assert_allclose(rows[:, 1], ref[output], rtol=1e-12, atol=0, err_msg=name)
+
+
+WINDOWS_PYTHON_HOST = r"""
+import ctypes, os, site, sys
+from ctypes import CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+site.addsitedir(os.path.join(sys.prefix, "Lib", "site-packages"))   # the embeddable Python's ._pth omits it
+dll, guid, resources, vr, steps = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
+LOGGER = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p)
+ALLOCATE, FREE = CFUNCTYPE(c_void_p, c_size_t, c_size_t), CFUNCTYPE(None, c_void_p)
+class Callbacks(Structure):
+    _fields_ = [("logger", LOGGER), ("allocate", ALLOCATE), ("free", FREE), ("stepFinished", c_void_p),
+                ("environment", c_void_p)]
+crt = ctypes.cdll.msvcrt
+crt.calloc.restype, crt.calloc.argtypes, crt.free.argtypes = c_void_p, [c_size_t, c_size_t], [c_void_p]
+callbacks = Callbacks(LOGGER(lambda e, n, status, c, message: print("[log]", status, message.decode())),
+                      ALLOCATE(lambda n, size: crt.calloc(n, size)), FREE(lambda p: crt.free(p)), None, None)
+fmu = ctypes.CDLL(dll)
+fmu.fmi2Instantiate.restype = c_void_p
+fmu.fmi2Instantiate.argtypes = [c_char_p, c_int, c_char_p, c_char_p, POINTER(Callbacks), c_int, c_int]
+fmu.fmi2SetupExperiment.argtypes = [c_void_p, c_int, c_double, c_double, c_int, c_double]
+fmu.fmi2DoStep.argtypes = [c_void_p, c_double, c_double, c_int]
+fmu.fmi2GetReal.argtypes = [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_double)]
+for name in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2FreeInstance"):
+    getattr(fmu, name).argtypes = [c_void_p]
+c = fmu.fmi2Instantiate(b"pyhost", 1, guid.encode(), resources.encode(), ctypes.byref(callbacks), 0, 0)
+assert c, "fmi2Instantiate returned NULL"
+assert fmu.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == 0
+assert fmu.fmi2EnterInitializationMode(c) == 0 and fmu.fmi2ExitInitializationMode(c) == 0
+for k in range(steps):
+    assert fmu.fmi2DoStep(c, k * 1e-4, 1e-4, 1) == 0
+value = c_double()
+assert fmu.fmi2GetReal(c, (c_uint * 1)(vr), 1, ctypes.byref(value)) == 0
+print("value", repr(value.value))
+fmu.fmi2Terminate(c)
+fmu.fmi2FreeInstance(c)
+"""
+
+
+@needs_wine
+@pytest.mark.skipif(not os.environ.get(WINDOWS_PYTHON_ENV),
+                    reason=f"{WINDOWS_PYTHON_ENV} names no Windows Python (.ci/run provides one)")
+def test_win64_binary_in_a_windows_python_host_uses_that_python(wine, extracted, fmu_dir):
+    # a Python host on Windows (as fmpy there would be): the FMU finds the process's python3*.dll and
+    # uses it; no ROTORBEARING_PYTHON, and the recorded (Linux) Python is not looked at
+    folder, md = extracted["RotorBearing"]
+    vr = {v.name: v.valueReference for v in md.modelVariables}["x"]
+    dll = folder / "binaries" / "win64" / "RotorBearing.dll"
+    run = subprocess.run([WINE, windows_path(os.environ[WINDOWS_PYTHON_ENV]), "-c", WINDOWS_PYTHON_HOST,
+                          windows_path(dll), md.guid, "file:///" + windows_path(folder / "resources").replace("\\", "/"),
+                          str(vr), "10"], capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL,
+                         env=wine[1])
+    assert run.returncode == 0, (run.stdout[-2000:], run.stderr[-2000:])
+    ref = fmpy.simulate_fmu(str(fmu_dir / "RotorBearing.fmu"), stop_time=10 * STEP, output_interval=STEP)
+    value = float(run.stdout.split("value")[-1])
+    assert value == pytest.approx(ref["x"][-1], rel=1e-12, abs=0)
