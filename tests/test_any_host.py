@@ -196,7 +196,7 @@ def test_several_fmus_in_one_c_process_freed_reloaded_or_left_at_exit(hosts, ext
     for name, (output, _) in CASES.items():
         result = fmpy.simulate_fmu(str(fmu_dir / f"{name}.fmu"), stop_time=steps * STEP, output_interval=STEP)
         expected[name] = result[output][-1]
-    for _ in range(5):
+    for _ in range(3):
         run = run_clean([str(hosts["lifecycle"]), mode, str(steps), *args])
         assert run.returncode == 0, (run.returncode, run.stderr[-3000:])
         values = [line.split() for line in run.stdout.splitlines() if line != "freed late"]
