@@ -122,3 +122,62 @@ def _write_csvs(out, name, balls, branches):
                 wr.writerow([n, d, repr(float(value)), repr(mean_x * 1e6), repr(p2p_x * 1e6), repr(p2p_y * 1e6)])
     _atomic(out / "bifurcation.csv", lambda f: f.write(samples.getvalue().encode()))
     _atomic(out / "response.csv", lambda f: f.write(response.getvalue().encode()))
+
+
+# -- jumps of a response curve ---------------------------------------------------------
+#: a change of the peak-to-peak by more than this factor between neighbouring values is a jump
+JUMP_FACTOR = 1.5
+#: up and down branches that differ by more than this (relative) hold two responses there
+COEXIST_TOLERANCE = 0.1
+
+
+@dataclass(frozen=True)
+class Jump:
+    direction: str           # the branch it was seen on: up or down
+    before: float            # parameter value before and after the jump (in the branch's order)
+    after: float
+    p2p_x_um: tuple          # peak-to-peak of x before and after [µm]
+    p2p_y_um: tuple
+
+    @property
+    def at(self) -> float:
+        return 0.5 * (self.before + self.after)
+
+
+def response_jumps(branches: dict, factor: float = JUMP_FACTOR) -> list[Jump]:
+    """The jumps of ``{"up": rows, "down": rows}`` (rows as ``run_branch`` returns them, in the
+    branch's order): where
+    the peak-to-peak of x or y changes by more than ``factor`` from one value to the next."""
+    jumps = []
+    for direction, rows in branches.items():
+        for a, b in zip(rows, rows[1:]):
+            ratios = [max(a[k], b[k]) / max(min(a[k], b[k]), 1e-300) for k in (2, 3)]
+            if max(ratios) > factor:
+                jumps.append(Jump(direction, float(a[0]), float(b[0]), (a[2] * 1e6, b[2] * 1e6),
+                                  (a[3] * 1e6, b[3] * 1e6)))
+    return jumps
+
+
+def coexisting(branches: dict, value: float, tolerance: float = COEXIST_TOLERANCE) -> bool:
+    """Whether the up and down branches hold different responses at ``value`` (one of their values)."""
+    at = {d: next(r for r in rows if math.isclose(r[0], value, rel_tol=1e-12, abs_tol=1e-12))
+          for d, rows in branches.items()}
+    up, down = at["up"], at["down"]
+    return any(abs(up[k] - down[k]) > tolerance * max(up[k], down[k]) for k in (2, 3))
+
+
+def jumps_near(n_balls: int, value: float, span: float, step: float, sets: dict | None = None,
+               name: str = "speed_rpm", settings: BranchSettings | None = None) -> dict:
+    """Continuation up and down over ``value`` ± ``span`` in steps of ``step`` for one ball
+    count (in this process); the jumps found, the nearest one and whether two responses
+    coexist at ``value``."""
+    settings = settings or BranchSettings()
+    count = int(round(2 * span / step)) + 1
+    values = [value - span + k * step for k in range(count)]
+    values[count // 2] = value            # exactly the value asked about
+    base = {**(sets or {}), "n_balls": n_balls}
+    branches = {"up": run_branch(name, values, base, "up", settings),
+                "down": run_branch(name, values, base, "down", settings)}
+    jumps = sorted(response_jumps(branches), key=lambda j: abs(j.at - value))
+    return {"parameter": name, "value": value, "span": span, "step": step, "jumps": jumps,
+            "nearest": jumps[0] if jumps else None, "coexisting": coexisting(branches, value)}

@@ -40,9 +40,20 @@ def _paper(args) -> int:
         print(f"{n:>5} {c['f_vc_hz']:>10.2f} {c['mean_x_um']:>12.4f} {c['p2p_x_um']:>11.4f} {c['p2p_y_um']:>11.4f} "
               f"{c['amp_fvc_x_um']:>11.4f} {c['amp_fvc_y_um']:>11.4f}  {c['motion_class']} / "
               f"{c['motion_class_ball_passage']}")
+    jumps = [(n, doc[str(n)]["nearest_jump"]) for n in CASES if "nearest_jump" in doc[str(n)]]
+    if jumps:
+        print("nearest jump of the response curve: " + "; ".join(f"{n} balls {_jump_words(j)}" for n, j in jumps))
     print(f"wrote {args.out}/paper_report.json, paper_report.md, fig_n9.png, fig_n10.png, fig_n11.png "
           f"({doc['study']['wall_time_s']:.1f} s)")
     return 0
+
+
+def _jump_words(jump: dict) -> str:
+    if jump["distance_rpm"] is None:
+        lo, hi = jump["searched_rpm"]
+        return f"none in {lo:g}-{hi:g} rpm"
+    coexist = ", two responses at this speed" if jump["coexisting_responses"] else ""
+    return f"{jump['distance_rpm']:g} rpm away ({jump['direction']}-sweep{coexist})"
 
 
 def _analyze(args) -> int:

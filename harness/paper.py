@@ -106,14 +106,43 @@ def analyse_case(result: np.ndarray, n_balls: int, transient: float, prefix: str
         an.classify(np.c_[vc.x, vc.y], size, lyapunov=lyapunov))
 
 
-def case_lyapunov(n_balls: int, unbalance: float, transient: float) -> float:
+def case_lyapunov(n_balls: int, unbalance: float, transient: float, params=None) -> float:
     """The case's largest Lyapunov exponent [1/s]: at constant speed the coupled
     system is the RotorBearing with the same unbalance inside (shown by the
-    coupling tests), so the core computes it."""
+    coupling tests), so the core computes it (with ``params``, when given, in
+    place of the paper's)."""
     import rotorbearing as rb
     from rotorbearing.lyapunov import rotor_lyapunov
-    params = rb.RotorBearingParameters(n_balls=n_balls, unbalance=unbalance, omega=SPEED_RPM * rb.RPM)
+    if params is None:
+        params = rb.RotorBearingParameters(n_balls=n_balls, unbalance=unbalance, omega=SPEED_RPM * rb.RPM)
     return rotor_lyapunov(params, transient=transient, measure=2.0)
+
+
+#: the columns ``analyse_case`` reads from a run
+CASE_COLUMNS = tuple(f"RotorBearing.{v}" for v in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle", "f_vc")) \
+    + ("MotorLoad.omega",)
+
+
+def core_case_result(params, stop_time: float = STOP_TIME, step: float = 1e-4) -> np.ndarray:
+    """A case run by the core kernel, laid out as the coupled system's result.
+
+    With a balanced rotor at constant speed the coupled system (MotorLoad
+    holding its speed, Unbalance giving no force) is the RotorBearing alone:
+    the RotorBearing FMU steps the same kernel with the same inputs, so x, y,
+    their velocities and the angles agree bit for bit (a test checks it), and
+    its f_vc output is ``varying_compliance_frequency`` at the speed."""
+    import rotorbearing as rb
+    if params.unbalance != 0.0:
+        raise UserError("core_case_result is for a balanced rotor (unbalance = 0)")
+    run = rb.simulate(params, stop_time=stop_time, output_interval=step)
+    result = np.empty(len(run), dtype=[("time", "f8")] + [(c, "f8") for c in CASE_COLUMNS])
+    result["time"] = run["time"]
+    for name in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle"):
+        result[f"RotorBearing.{name}"] = run[name]
+    result["RotorBearing.f_vc"] = rb.varying_compliance_frequency(params.omega, params.n_balls,
+                                                                   params.inner_race_radius, params.outer_race_radius)
+    result["MotorLoad.omega"] = params.omega
+    return result
 
 
 def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, progress: bool):
@@ -125,9 +154,31 @@ def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, prog
                     outputs=outputs + ["MotorLoad.omega"], progress=progress)
 
 
+#: the continuation that finds each case's nearest jump: the speed ± JUMP_SPAN_RPM in JUMP_STEP_RPM
+JUMP_SPAN_RPM = 1500.0
+JUMP_STEP_RPM = 25.0
+
+
+def nearest_jump(n_balls: int, unbalance: float = 0.0, speed_rpm: float = SPEED_RPM, span: float = JUMP_SPAN_RPM,
+                 step: float = JUMP_STEP_RPM) -> dict:
+    """How far ``speed_rpm`` is from the nearest jump of the case's response curve, from a
+    continuation up and down (the core at constant speed, as ``harness bifurcation``)."""
+    from .bifurcation import JUMP_FACTOR, jumps_near
+    found = jumps_near(n_balls, speed_rpm, span, step, sets={"unbalance": unbalance})
+    jump = found["nearest"]
+    entry = {"searched_rpm": [speed_rpm - span, speed_rpm + span], "step_rpm": step, "jump_factor": JUMP_FACTOR,
+             "coexisting_responses": found["coexisting"], "jumps_found": len(found["jumps"])}
+    if jump is None:
+        return {**entry, "distance_rpm": None, "speed_rpm": None}
+    return {**entry, "distance_rpm": round(abs(jump.at - speed_rpm), 3), "speed_rpm": round(jump.at, 3),
+            "direction": jump.direction, "between_rpm": [jump.before, jump.after],
+            "p2p_x_um": [round(v, 4) for v in jump.p2p_x_um], "p2p_y_um": [round(v, 4) for v in jump.p2p_y_um]}
+
+
 def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, transient: float = TRANSIENT,
-                    step: float = 1e-4, progress: bool = True, figures: bool = True) -> dict:
-    """Run the three cases, write paper_report.json, paper_report.md and the figures."""
+                    step: float = 1e-4, progress: bool = True, figures: bool = True, jumps: bool = True) -> dict:
+    """Run the three cases, write paper_report.json, paper_report.md and the figures
+    (``jumps``: also find each case's nearest jump of its response curve)."""
     if not (isinstance(unbalance, (int, float)) and math.isfinite(unbalance) and 0.0 <= unbalance <= 1.0):
         raise UserError(f"unbalance = {unbalance!r} is not allowed: must be a finite number in [0, 1] [kg.m]")
     if not (math.isfinite(transient) and 0.0 <= transient < stop_time):
@@ -146,6 +197,11 @@ def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, t
         case = analyse_case(result, n, transient, unbalance=unbalance, lyapunov=case_lyapunov(n, unbalance, transient))
         cases[n] = case
         report[str(n)] = case.report()
+        if jumps:
+            if progress:
+                print(f"case {n} balls: continuation over {SPEED_RPM - JUMP_SPAN_RPM:g}-{SPEED_RPM + JUMP_SPAN_RPM:g} "
+                      f"rpm, up and down ...", file=sys.stderr, flush=True)
+            report[str(n)]["nearest_jump"] = nearest_jump(n, unbalance)
     wall = clock.perf_counter() - started
     meta = {"speed_rpm": SPEED_RPM, "unbalance_kg_m": unbalance, "stop_time_s": stop_time,
             "transient_s": transient, "communication_step_s": step, "wall_time_s": round(wall, 2),
@@ -175,6 +231,42 @@ def _claims(doc) -> list[str]:
         f"{' > '.join(f'{m:.4f}' for m in mean)} µm: {'confirmed' if toward_zero else 'not confirmed'} "
         f"(the change is small, {mean[0] - mean[-1]:.3f} µm, because the static deflection is set "
         f"mostly by the 2 µm clearance and the one or two most loaded balls).",
+    ]
+
+
+def _jump_text(n: int, jump: dict, speed: float) -> str:
+    lo, hi = jump["searched_rpm"]
+    if jump["distance_rpm"] is None:
+        text = f"- **{n} balls**: no jump between {lo:g} and {hi:g} rpm."
+    else:
+        before, after = jump["between_rpm"]
+        text = (f"- **{n} balls**: {jump['distance_rpm']:g} rpm (±{jump['step_rpm'] / 2:g}) from {speed:g} rpm: "
+                f"the {jump['direction']}-sweep jumps between {before:g} and {after:g} rpm (peak-to-peak of x "
+                f"{jump['p2p_x_um'][0]:.3f} → {jump['p2p_x_um'][1]:.3f} µm, of y {jump['p2p_y_um'][0]:.3f} → "
+                f"{jump['p2p_y_um'][1]:.3f} µm).")
+    if jump["coexisting_responses"]:
+        text += (f" At {speed:g} rpm itself the up- and down-sweeps hold two different responses: which one a "
+                 f"run settles on depends on where it starts, and the run from the start values above is one of them.")
+    return text
+
+
+def _jump_section(doc) -> list[str]:
+    cases = [n for n in CASES if "nearest_jump" in doc[str(n)]]
+    if not cases:
+        return []
+    speed = doc["study"]["speed_rpm"]
+    step = doc[str(cases[0])]["nearest_jump"]["step_rpm"]
+    return [
+        "## How near each case is to a jump of its response curve",
+        "",
+        f"A continuation (each speed starting from the previous one's state, {step:g} rpm apart, up and then "
+        f"down, as `python -m harness bifurcation`) finds where the response jumps: the peak-to-peak of x or y "
+        f"changes by more than a factor {doc[str(cases[0])]['nearest_jump']['jump_factor']:g} from one speed to "
+        f"the next. A case near a jump can change its figures a lot for a small change of speed or of any "
+        f"input that moves the jump.",
+        "",
+        *[_jump_text(n, doc[str(n)]["nearest_jump"], speed) for n in cases],
+        "",
     ]
 
 
@@ -258,6 +350,7 @@ def markdown_report(doc: dict) -> str:
            "VALUE` studies." if not unbalanced else
            "With this unbalance the classes above come from the 0–1 test on the revolution section."),
         "",
+        *_jump_section(doc),
         "## The paper's physical claims",
         "",
         *_claims(doc),

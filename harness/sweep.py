@@ -203,10 +203,12 @@ def _key(point: dict, names) -> tuple:
 
 
 class SweepStore:
-    """sweep.csv (finished points), sweep_errors.csv (failed ones), sweep.json (the definition)."""
+    """sweep.csv (finished points), sweep_errors.csv (failed ones), sweep.json (the definition).
 
-    def __init__(self, out: Path, names: list[str], definition: dict):
-        self.out, self.names = Path(out), names
+    ``metrics`` names the figures stored after the point's ``names`` (default: a sweep's)."""
+
+    def __init__(self, out: Path, names: list[str], definition: dict, metrics=METRICS):
+        self.out, self.names, self.metrics = Path(out), names, tuple(metrics)
         self.out.mkdir(parents=True, exist_ok=True)
         meta = self.out / "sweep.json"
         if meta.is_file():
@@ -222,7 +224,7 @@ class SweepStore:
             _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
         self.path = self.out / "sweep.csv"
         self.errors = self.out / "sweep_errors.csv"
-        self.header = names + list(METRICS)
+        self.header = names + list(self.metrics)
         self.done = {}
         self._load()
 
@@ -254,7 +256,7 @@ class SweepStore:
             os.close(fd)
 
     def add(self, point, metrics):
-        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in METRICS]
+        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in self.metrics]
         self._append(self.path, self.header, row)
         self.done[_key(point, self.names)] = row
 
@@ -311,10 +313,43 @@ class _Cluster:
             self.cluster.close()
 
 
+def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int | None, scheduler: str | None,
+                   progress: bool = True, label: str = "sweep", **kwargs) -> tuple[int, int]:
+    """Run ``evaluate(point, **kwargs)`` -> (point, metrics, error) for every point of ``todo`` on
+    Dask, storing each as it finishes (a failure in the errors file, reported on stderr);
+    return (computed, failed).  An interruption cancels what is pending and keeps what is stored."""
+    from dask.distributed import as_completed
+
+    from .progress import Progress
+    computed = failed = 0
+    bar = Progress(len(todo), enabled=progress, label=label)
+    with _Cluster(workers, scheduler) as client:
+        futures = client.map(evaluate, todo, pure=False, **kwargs)
+        try:
+            for done, future in enumerate(as_completed(futures), start=1):
+                try:
+                    point, metrics, error = future.result()
+                except Exception as crash:          # e.g. a worker killed while computing it
+                    point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
+                if error is None:
+                    store.add(point, metrics)
+                    computed += 1
+                else:
+                    store.add_error(point, error)
+                    failed += 1
+                    print(f"\npoint {point} failed: {error}", file=sys.stderr)
+                bar.update(done)
+        finally:
+            pending = [f for f in futures if not f.done()]
+            if pending:                  # interrupted: what finished is already stored
+                client.cancel(pending)
+            bar.close()
+    return computed, failed
+
+
 def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
               settings: SweepSettings | None = None, progress: bool = True) -> dict:
     """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
-    from .progress import Progress
     settings = settings or SweepSettings()
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
         raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
@@ -329,29 +364,9 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
     if not todo:
         _figure(store, [n for n, _ in varies])
         return counts
-    from dask.distributed import as_completed
-    bar = Progress(len(todo), enabled=progress, label="sweep")
-    with _Cluster(workers, scheduler) as client:
-        futures = client.map(evaluate_point, todo, settings=settings, pure=False)
-        try:
-            for done, future in enumerate(as_completed(futures), start=1):
-                try:
-                    point, metrics, error = future.result()
-                except Exception as crash:          # e.g. a worker killed while computing it
-                    point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
-                if error is None:
-                    store.add(point, metrics)
-                    counts["computed"] += 1
-                else:
-                    store.add_error(point, error)
-                    counts["failed"] += 1
-                    print(f"\npoint {point} failed: {error}", file=sys.stderr)
-                bar.update(done)
-        finally:
-            pending = [f for f in futures if not f.done()]
-            if pending:                  # interrupted: what finished is already stored
-                client.cancel(pending)
-            bar.close()
+    computed, failed = compute_points(store, todo, evaluate_point, workers, scheduler, progress, "sweep",
+                                      settings=settings)
+    counts["computed"], counts["failed"] = computed, failed
     _figure(store, [n for n, _ in varies])
     return counts
 
