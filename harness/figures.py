@@ -196,3 +196,10 @@ def sweep_figure(rows, varied, filename=None):
     if filename is not None:
         save_figure(fig, filename)
     return fig
+
+
+def robustness_figure(doc, inputs, filename=None):
+    fig = plt.figure()
+    if filename:
+        save_figure(fig, filename)
+    return fig

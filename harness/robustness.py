@@ -1,0 +1,445 @@
+"""How robust are the paper's conclusions?  A global sensitivity and
+uncertainty study of the 9-, 10- and 11-ball cases.
+
+The uncertain inputs (contact stiffness through the groove conformity,
+radial clearance, damping, rotor mass, radial load, speed) are drawn by
+SALib's Sobol' sequence in Saltelli's scheme; each drawn set of inputs runs
+all three cases, as the paper study runs them (the core kernel at constant
+speed, the paper's window and post-processing: the same figures, bit for
+bit, at the paper's inputs), on Dask, stored point by point as the sweeps
+are (resumable, failures reported).  SALib then gives the first-order and
+total Sobol indices with bootstrap confidence intervals, and the sample the
+distribution of every figure and the probability of each of the paper's
+claims.
+
+Why SALib: it is the maintained, widely used Python library for
+variance-based sensitivity analysis (Herman & Usher 2017, Iwanaga et al.
+2022), implements Saltelli's sampling with the Saltelli (2010) first-order
+and Jansen (1999) total-order estimators and their bootstrap confidence
+intervals, and needs nothing beyond numpy and scipy.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import math
+import sys
+import time as clock
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import paper
+from .errors import UserError
+from .results import _atomic
+from .sweep import SweepStore, _parse, compute_points, point_parameters
+
+CASES = paper.CASES
+#: the figures of each case, as the paper study reports them, and the Lyapunov exponent
+NUMERIC = ("mean_x_um", "p2p_x_um", "p2p_y_um", "amp_fvc_x_um", "amp_fvc_y_um")
+FIGURES = NUMERIC + ("motion_class", "lyapunov_per_s")
+LABELS = {"mean_x_um": "mean x [µm]", "p2p_x_um": "peak-to-peak x [µm]", "p2p_y_um": "peak-to-peak y [µm]",
+          "amp_fvc_x_um": "amplitude at f_vc, x [µm]", "amp_fvc_y_um": "amplitude at f_vc, y [µm]",
+          "lyapunov_per_s": "largest Lyapunov exponent [1/s]"}
+QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
+DEFAULT_SAMPLES = 64
+DEFAULT_SEED = 2024
+#: an input whose total index reaches this is named as deciding a figure or a claim
+DECIDES = 0.1
+
+#: the paper's contact stiffness [N/m^1.5] and the NSK 6002's geometry
+PAPER_STIFFNESS = 7.055e9
+BALL_DIAMETER = 4.762e-3
+PITCH_DIAMETER = 9.37e-3 + 14.43e-3
+
+
+@dataclass(frozen=True)
+class Input:
+    """One uncertain input: its distribution over [low, high] and the paper's value."""
+    name: str
+    label: str
+    unit: str
+    nominal: float
+    distribution: str      # uniform, log-uniform, or fixed (at nominal)
+    low: float
+    high: float
+    why: str
+
+    def values(self, u: np.ndarray) -> np.ndarray:
+        """The inverse of the distribution function at ``u`` in (0, 1)."""
+        if self.distribution == "uniform":
+            return self.low + u * (self.high - self.low)
+        if self.distribution == "log-uniform":
+            return np.exp(math.log(self.low) + u * (math.log(self.high) - math.log(self.low)))
+        raise ValueError(f"{self.name} is fixed")
+
+    def fixed(self) -> "Input":
+        return dataclasses.replace(self, distribution="fixed", low=self.nominal, high=self.nominal)
+
+
+@functools.lru_cache(maxsize=None)
+def _hertz(conformity: float) -> float:
+    from rotorbearing.hertz import bearing_stiffness
+    return bearing_stiffness(BALL_DIAMETER, PITCH_DIAMETER, conformity, conformity).total
+
+
+@functools.lru_cache(maxsize=None)
+def paper_conformity() -> float:
+    """The groove conformity r/D (both grooves) at which Hertz theory gives the paper's K."""
+    from scipy.optimize import brentq
+    return float(brentq(lambda f: _hertz(f) - PAPER_STIFFNESS, 0.505, 0.6, xtol=1e-15))
+
+
+def contact_stiffness(conformity: float) -> float:
+    """K [N/m^1.5] at a conformity: the paper's K scaled by Hertz theory's ratio, so that the
+    paper's conformity gives exactly the paper's K."""
+    nominal = paper_conformity()
+    return PAPER_STIFFNESS if conformity == nominal else PAPER_STIFFNESS * (_hertz(conformity) / _hertz(nominal))
+
+
+def default_inputs(speed_rpm: float = paper.SPEED_RPM) -> list[Input]:
+    """The input distributions of the study, each with the reason for it."""
+    return [
+        Input("conformity", "groove conformity r/D (sets the contact stiffness)", "–", paper_conformity(),
+              "uniform", 0.515, 0.535,
+              "The paper gives K = 7.055e9 N/m^1.5 but not the conformity it follows from. Deep-groove ball "
+              "bearings have groove radii of 0.515–0.535 D (Harris & Kotzalas, *Rolling Bearing Analysis*; "
+              "Hamrock & Anderson, NASA RP-1105); both grooves take the same value. Hertz theory "
+              "(`rotorbearing.hertz`) gives the paper's K at r/D = 0.5213, and K from 7.97e9 (0.515) to "
+              "5.97e9 N/m^1.5 (0.535): +13 % to −15 %."),
+        Input("radial_clearance", "radial clearance γ", "µm", 2e-6, "uniform", 1.5e-6, 9e-6,
+              "ISO 5753-1, group N (normal clearance), bore over 10 up to 18 mm (the 6002's is 15 mm): a "
+              "radial internal clearance of 3–18 µm. ISO's clearance is the ring's whole radial travel, from one "
+              "extreme to the other; in the model the rotor travels γ each way before a ball engages, so "
+              "γ = 1.5–9 µm. The paper's 2 µm (4 µm of travel) is near the tight end of the band."),
+        Input("damping", "damping c", "N.s/m", 200.0, "log-uniform", 200.0 / 3.0, 600.0,
+              "An equivalent viscous value, the least known input: nothing in the paper fixes it. A factor "
+              "of 3 either side of its 200 N.s/m, each factor equally likely (damping ratios of about 0.7 % "
+              "to 6 % at the bearing's stiffness)."),
+        Input("rotor_mass", "rotor mass m", "kg", 1.2, "uniform", 1.2 * 0.97, 1.2 * 1.03,
+              "A production tolerance of ±3 % on the 1.2 kg rotor (shaft, laminations, magnets)."),
+        Input("radial_load", "radial load W", "N", 6.0, "uniform", 6.0 * 0.95, 6.0 * 1.05,
+              "±5 %: the 6 N is about half the rotor's weight, plus a small magnetic pull that varies from "
+              "motor to motor; taken independent of the mass."),
+        Input("speed_rpm", "speed", "rpm", float(speed_rpm), "uniform", speed_rpm * 0.99, speed_rpm * 1.01,
+              "The drive's regulation band: ±1 % of the set speed, as an inverter-fed sensorless drive holds it."),
+    ]
+
+
+def fixed_inputs(names, speed_rpm: float = paper.SPEED_RPM) -> list[Input]:
+    """The default inputs with ``names`` (or every one, for "all") held at the paper's values."""
+    inputs = default_inputs(speed_rpm)
+    known = [i.name for i in inputs]
+    names = known if names == "all" or "all" in names else list(names)
+    for name in names:
+        if name not in known:
+            raise UserError(f"--fix {name!r} is not allowed: must be all or one of {', '.join(known)}")
+    return [i.fixed() if i.name in names else i for i in inputs]
+
+
+@dataclass(frozen=True)
+class RobustnessSettings:
+    stop_time: float = paper.STOP_TIME     # s of each run, as the paper study
+    transient: float = paper.TRANSIENT     # s left out before the analysis
+    step: float = 1e-4                     # s between recorded samples (the paper's communication step)
+
+
+# -- the design ------------------------------------------------------------------------
+def _problem(varied: list[Input]) -> dict:
+    return {"num_vars": len(varied), "names": [i.name for i in varied], "bounds": [[0.0, 1.0]] * len(varied)}
+
+
+def design(inputs: list[Input], samples: int, seed: int) -> np.ndarray:
+    """Rows of input values (columns in the order of ``inputs``): Saltelli's N (D + 2) rows for
+    the D inputs that vary, none when none does."""
+    varied = [i for i in inputs if i.distribution != "fixed"]
+    if not varied:
+        return np.empty((0, len(inputs)))
+    from SALib.sample import sobol
+    unit = sobol.sample(_problem(varied), samples, calc_second_order=False, scramble=True, seed=seed)
+    rows = np.empty((len(unit), len(inputs)))
+    columns = iter(unit.T)
+    for j, spec in enumerate(inputs):
+        rows[:, j] = spec.nominal if spec.distribution == "fixed" else spec.values(next(columns))
+    return rows
+
+
+def _point(sample: int, n_balls: int, inputs: list[Input], values) -> dict:
+    point = {"sample": sample, "n_balls": n_balls}
+    point.update({spec.name: float(v) for spec, v in zip(inputs, values)})
+    point["contact_stiffness"] = contact_stiffness(point["conformity"])
+    return point
+
+
+def model_point(point: dict) -> dict:
+    """The model's parameters of a study point (as a sweep point)."""
+    keep = ("n_balls", "contact_stiffness", "radial_clearance", "damping", "rotor_mass", "radial_load", "speed_rpm")
+    return {k: point[k] for k in keep}
+
+
+def evaluate_case(point: dict, settings: RobustnessSettings):
+    """(point, figures, None) or (point, None, error message): the case as the paper study
+    computes it, from the core kernel (identical at constant speed; see
+    ``paper.core_case_result``).  Never raises."""
+    try:
+        params = point_parameters(model_point(point))
+        n = params.n_balls
+        result = paper.core_case_result(params, settings.stop_time, settings.step)
+        lyapunov = paper.case_lyapunov(n, 0.0, settings.transient, params=params)
+        report = paper.analyse_case(result, n, settings.transient, lyapunov=lyapunov).report()
+        figures = {k: report[k] for k in NUMERIC}
+        figures.update(motion_class=report["motion_class"], lyapunov_per_s=lyapunov)
+        return point, figures, None
+    except Exception as error:
+        return point, None, f"{type(error).__name__}: {error}"
+
+
+# -- the analysis ----------------------------------------------------------------------
+def _wilson(p: float, n: int, z: float = 1.96) -> list[float]:
+    """Wilson's 95 % interval of a proportion ``p`` observed in ``n`` independent draws."""
+    if n <= 0:
+        return [0.0, 1.0]
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return [round(max(0.0, centre - half), 4), round(min(1.0, centre + half), 4)]
+
+
+def sobol_indices(varied: list[Input], y: np.ndarray, seed: int) -> dict | None:
+    """First-order and total indices of every varied input, each [value, 95 % half-width]; None
+    when the output does not vary (the indices are undefined)."""
+    y = np.asarray(y, float)
+    if not varied or not np.all(np.isfinite(y)) or np.ptp(y) == 0.0:
+        return None
+    from SALib.analyze import sobol
+    r = sobol.analyze(_problem(varied), y, calc_second_order=False, num_resamples=200, conf_level=0.95, seed=seed)
+    out = {}
+    for key in ("S1", "ST"):
+        out[key] = {spec.name: [round(float(r[key][j]), 4), round(float(r[f"{key}_conf"][j]), 4)]
+                    for j, spec in enumerate(varied)}
+    return out
+
+
+def deciding(indices: dict | None) -> list[str]:
+    """The inputs whose total index reaches DECIDES, the largest first."""
+    if not indices:
+        return []
+    ranked = sorted(indices["ST"].items(), key=lambda kv: -kv[1][0])
+    return [name for name, (value, _) in ranked if value >= DECIDES]
+
+
+def _quantiles(values: np.ndarray) -> dict:
+    values = np.asarray(values, float)
+    q = np.quantile(values, QUANTILES)
+    out = {f"q{int(round(100 * p)):02d}": round(float(v), 6) for p, v in zip(QUANTILES, q)}
+    out.update(min=round(float(values.min()), 6), max=round(float(values.max()), 6),
+               mean=round(float(values.mean()), 6), std=round(float(values.std()), 6))
+    return out
+
+
+def _terciles(spec: Input, x: np.ndarray, holds: np.ndarray) -> list[dict]:
+    """The claim's probability in the lower, middle and upper third of an input's range."""
+    edges = spec.values(np.array([0.0, 1 / 3, 2 / 3, 1.0])) if spec.distribution != "fixed" else None
+    if edges is None:
+        return []
+    out = []
+    for lo, hi in zip(edges, edges[1:]):
+        inside = (x >= lo) & (x <= hi)
+        if inside.any():
+            out.append({"from": float(lo), "to": float(hi), "probability": round(float(holds[inside].mean()), 4),
+                        "samples": int(inside.sum())})
+    return out
+
+
+CLAIMS = (
+    ("amp_fvc_x_um", "The amplitude at f_vc in x (the load direction) falls as balls are added: 9 > 10 > 11"),
+    ("mean_x_um", "The centre of oscillation, mean x, moves toward zero as balls are added: 9 > 10 > 11"),
+)
+
+
+def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict, samples: int, seed: int) -> dict:
+    """The distributions, indices and claim probabilities from the evaluated points.
+
+    ``figures[n][k]`` is the figure dict of row k for n balls (None if it failed), ``nominal[n]``
+    the figures at the paper's inputs."""
+    varied = [i for i in inputs if i.distribution != "fixed"]
+    columns = {spec.name: rows[:, j] for j, spec in enumerate(inputs)}
+    cases, complete = {}, True
+    for n in CASES:
+        got = figures.get(n, [])
+        ok = [f for f in got if f is not None]
+        complete &= bool(varied) and len(ok) == len(rows)
+        sample = ok if varied else [nominal[n]]
+        entry = {"nominal": {k: nominal[n][k] for k in FIGURES}, "evaluated": len(ok) if varied else 1,
+                 "failed": len(got) - len(ok), "figures": {}}
+        for k in NUMERIC + ("lyapunov_per_s",):
+            values = np.array([f[k] for f in sample], float)
+            stats = {"quantiles": _quantiles(values)}
+            stats["sobol"] = sobol_indices(varied, values, seed) if complete else None
+            stats["deciding_inputs"] = deciding(stats["sobol"])
+            if k == "lyapunov_per_s":
+                stats["note"] = "the motion class's numeric proxy: chaos above +1 /s"
+            entry["figures"][k] = stats
+        classes = [f["motion_class"] for f in sample]
+        entry["figures"]["motion_class"] = {
+            "fractions": {c: round(classes.count(c) / len(classes), 4) for c in sorted(set(classes))},
+            "note": "categorical: its distribution, not Sobol indices; see lyapunov_per_s for a numeric proxy"}
+        cases[str(n)] = entry
+    claims = []
+    for key, text in CLAIMS:
+        if varied and complete:
+            v = np.array([[figures[n][r][key] for n in CASES] for r in range(len(rows))])
+        else:
+            v = np.array([[nominal[n][key] for n in CASES]])
+        holds = np.all(v[:, :-1] > v[:, 1:], axis=1)
+        margin = np.min(v[:, :-1] - v[:, 1:], axis=1)
+        indices = sobol_indices(varied, holds.astype(float), seed) if varied and complete else None
+        claim = {"claim": text, "figure": key, "holds_at_paper_inputs": bool(
+                 all(nominal[a][key] > nominal[b][key] for a, b in zip(CASES, CASES[1:]))),
+                 "probability": round(float(holds.mean()), 4),
+                 # the 2N rows of Saltelli's matrices A and B are the independent draws
+                 "interval_95": _wilson(float(holds.mean()), 2 * samples) if varied else [float(holds.mean())] * 2,
+                 "margin_um": _quantiles(margin), "sobol": indices, "deciding_inputs": deciding(indices),
+                 "margin_sobol": sobol_indices(varied, margin, seed) if varied and complete else None}
+        claim["by_input"] = {name: _terciles(next(i for i in inputs if i.name == name), columns[name], holds)
+                             for name in claim["deciding_inputs"][:2]}
+        claims.append(claim)
+    return {"cases": cases, "claims": claims, "complete": complete}
+
+
+# -- verification: the Ishigami function -----------------------------------------------
+def ishigami_exact(a: float = 7.0, b: float = 0.1) -> dict:
+    """The Ishigami function's first-order and total indices (Ishigami & Homma 1990)."""
+    v1 = 0.5 * (1 + b * math.pi ** 4 / 5) ** 2
+    v2 = a * a / 8
+    v13 = 8 * b * b * math.pi ** 8 / 225
+    v = v1 + v2 + v13
+    return {"S1": [v1 / v, v2 / v, 0.0], "ST": [(v1 + v13) / v, v2 / v, v13 / v]}
+
+
+def ishigami_check(samples: int, seed: int) -> dict:
+    """SALib's estimates on the Ishigami function at ``samples``, beside the exact indices:
+    each estimate with its 95 % confidence half-width and whether the exact value lies within."""
+    from SALib.analyze import sobol as analyze
+    from SALib.sample import sobol as sample
+    from SALib.test_functions import Ishigami
+    problem = {"num_vars": 3, "names": ["x1", "x2", "x3"], "bounds": [[-math.pi, math.pi]] * 3}
+    x = sample.sample(problem, samples, calc_second_order=False, scramble=True, seed=seed)
+    r = analyze.analyze(problem, Ishigami.evaluate(x), calc_second_order=False, num_resamples=200, seed=seed)
+    exact = ishigami_exact()
+    out = {"samples": samples, "evaluations": len(x)}
+    for key in ("S1", "ST"):
+        out[key] = [{"estimate": round(float(e), 4), "half_width_95": round(float(c), 4), "exact": round(t, 4),
+                     "within": bool(abs(e - t) <= c)} for e, c, t in zip(r[key], r[f"{key}_conf"], exact[key])]
+    return out
+
+
+# -- running -----------------------------------------------------------------------------
+def check_samples(samples) -> int:
+    if isinstance(samples, bool) or not isinstance(samples, int) or not 2 <= samples <= 65536 \
+            or samples & (samples - 1):
+        raise UserError(f"--samples {samples!r} is not allowed: must be a power of 2 in [2, 65536] "
+                        f"(the Sobol' sequence is balanced only at powers of 2)")
+    return samples
+
+
+def check_speed(speed_rpm) -> float:
+    if isinstance(speed_rpm, bool) or not isinstance(speed_rpm, (int, float)) or not math.isfinite(speed_rpm) \
+            or not 500.0 <= speed_rpm <= 30000.0:
+        raise UserError(f"--speed-rpm {speed_rpm!r} is not allowed: must be a number in [500, 30000] rpm")
+    return float(speed_rpm)
+
+
+def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper.SPEED_RPM,
+                   workers: int | None = None, scheduler: str | None = None, inputs: list[Input] | None = None,
+                   seed: int = DEFAULT_SEED, settings: RobustnessSettings | None = None,
+                   progress: bool = True, figure: bool = True) -> dict:
+    """Compute the missing points, then write robustness.json, robustness.md and robustness.png
+    into ``out`` (the points in ``out/samples/``); return the document."""
+    samples, speed_rpm = check_samples(samples), check_speed(speed_rpm)
+    if workers is not None and not (isinstance(workers, int) and not isinstance(workers, bool)
+                                    and 1 <= workers <= 256):
+        raise UserError(f"--workers {workers!r} is not allowed: must be an integer in [1, 256]")
+    settings = settings or RobustnessSettings()
+    inputs = inputs if inputs is not None else default_inputs(speed_rpm)
+    if not (0.0 <= settings.transient < settings.stop_time):
+        raise UserError(f"transient = {settings.transient!r} is not allowed: must be in [0, stop_time = "
+                        f"{settings.stop_time!r}) [s]")
+    rows = design(inputs, samples, seed)
+    names = ["sample", "n_balls"] + [i.name for i in inputs] + ["contact_stiffness"]
+    nominal_values = [i.nominal for i in inputs]
+    points = [_point(-1, n, inputs, nominal_values) for n in CASES]
+    points += [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
+    for p in points[:len(CASES)]:
+        point_parameters(model_point(p))       # a bad value fails here, before any cluster starts
+    definition = {"study": "robustness", "samples": samples, "seed": seed, "speed_rpm": speed_rpm,
+                  "inputs": [dataclasses.asdict(i) for i in inputs], "settings": dataclasses.asdict(settings)}
+    out = Path(out)
+    meta = out / "samples" / "sweep.json"
+    if meta.is_file():
+        try:
+            previous = json.loads(meta.read_text())
+        except ValueError:
+            previous = None
+        if previous != definition:
+            raise UserError(f"{out} holds a robustness study of other settings (samples/sweep.json); give "
+                            f"another --out or remove it")
+    store = SweepStore(out / "samples", names, definition, metrics=FIGURES)
+    todo = store.missing(points)
+    started = clock.perf_counter()
+    computed = failed = 0
+    if todo:
+        computed, failed = compute_points(store, todo, evaluate_case, workers, scheduler, progress, "robustness",
+                                          settings=settings)
+    wall = clock.perf_counter() - started
+    table = {}
+    header = store.header
+    for row in store.done.values():
+        values = {h: _parse(v) for h, v in zip(header, row)}
+        table[(values["sample"], values["n_balls"])] = values
+    missing_nominal = [n for n in CASES if (-1, n) not in table]
+    if missing_nominal:
+        raise UserError(f"the run at the paper's inputs failed for {missing_nominal} balls: see "
+                        f"{out / 'samples' / 'sweep_errors.csv'}")
+    nominal = {n: table[(-1, n)] for n in CASES}
+    figures = {n: [table.get((k, n)) for k in range(len(rows))] for n in CASES}
+    result = analyse(inputs, rows, figures, nominal, samples, seed)
+    varied = [i for i in inputs if i.distribution != "fixed"]
+    document = {
+        "study": {"speed_rpm": speed_rpm, "samples": samples, "seed": seed, "inputs_varied": len(varied),
+                  "input_sets": len(rows), "evaluations": len(points), "computed_now": computed,
+                  "failed": sum(e["failed"] for e in result["cases"].values()),
+                  "wall_time_s": round(wall, 2), "settings": dataclasses.asdict(settings),
+                  "method": "SALib: Sobol' sequence in Saltelli's scheme, N (D + 2) input sets; first-order "
+                            "indices by Saltelli (2010), total by Jansen (1999), 95 % intervals by bootstrap "
+                            "(200 resamples); quantiles and probabilities over all input sets",
+                  "library": _salib_version(), "complete": result["complete"],
+                  "inputs": [dataclasses.asdict(i) for i in inputs]},
+        "cases": result["cases"], "claims": result["claims"],
+        "verification": {"ishigami": ishigami_check(samples, seed)} if varied else {},
+    }
+    out.mkdir(parents=True, exist_ok=True)
+    _atomic(out / "robustness.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
+    _atomic(out / "robustness.md", lambda f: f.write(markdown_report(document).encode()))
+    if figure:
+        from .figures import close, robustness_figure, save_figure
+        fig = robustness_figure(document, inputs)
+        save_figure(fig, out / "robustness.png")
+        close(fig)
+    if progress and failed:
+        print(f"{failed} points failed: see {out / 'samples' / 'sweep_errors.csv'}", file=sys.stderr)
+    return document
+
+
+def _salib_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return f"SALib {version('SALib')}"
+    except PackageNotFoundError:
+        return "SALib"
+
+
+# -- the note ------------------------------------------------------------------------------
+def markdown_report(doc: dict) -> str:
+    return ""
