@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import math
 import sys
 from pathlib import Path
 
@@ -105,6 +106,25 @@ def _bifurcation(args) -> int:
     return 0
 
 
+def _robustness(args) -> int:
+    from .robustness import CASES, RobustnessSettings, fixed_inputs, run_robustness
+    inputs = fixed_inputs([n for text in args.fix for n in text.split(",") if n], args.speed_rpm) \
+        if args.fix else None
+    doc = run_robustness(args.out, samples=args.samples, speed_rpm=args.speed_rpm, workers=args.workers,
+                         scheduler=args.scheduler, inputs=inputs, seed=args.seed,
+                         settings=RobustnessSettings(stop_time=args.stop_time, transient=args.transient),
+                         progress=not args.quiet)
+    study = doc["study"]
+    for claim in doc["claims"]:
+        lo, hi = claim["interval_95"]
+        decided = ", ".join(claim["deciding_inputs"][:3]) or "no single input"
+        print(f"P = {claim['probability']:.2f} ({lo:.2f}-{hi:.2f}): {claim['claim']}; decided by {decided}")
+    print(f"{study['evaluations']} runs ({len(CASES)} cases x {study['input_sets']} input sets + the paper's), "
+          f"{study['computed_now']} computed now, {study['failed']} failed ({study['wall_time_s']:.1f} s): wrote "
+          f"{args.out}/robustness.json, robustness.md, robustness.png")
+    return 1 if study["failed"] else 0
+
+
 def _runup(args) -> int:
     from .runup import run_runup
     info = run_runup(args.out, start_rpm=args.start_rpm, end_rpm=args.end_rpm, duration=args.duration,
@@ -139,6 +159,34 @@ def _bench(args) -> int:
     return 0
 
 
+def _integer(text: str) -> int:
+    """An argparse type: a whole number (argparse puts the option's name before the message)."""
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: must be a whole number") from None
+
+
+def _number(text: str) -> float:
+    """An argparse type: a finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: must be a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: must be a finite number")
+    return value
+
+
+def _one_line_error(command: str):
+    """A sub-command parser's error: one line and exit status 2, no usage text."""
+    def error(message):
+        print(f"harness {command}: error: {message.removeprefix('argument ').replace(': ', ' ', 1)}",
+              file=sys.stderr)
+        raise SystemExit(2)
+    return error
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .master import ALGORITHMS
     from .system import DEFAULT_STEP
@@ -166,7 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="show a progress bar (default: when stderr is a terminal)")
     sim.set_defaults(run=_simulate)
 
-    from .paper import STOP_TIME, TRANSIENT
+    from .paper import SPEED_RPM, STOP_TIME, TRANSIENT
     paper = commands.add_parser("paper", help="the paper's study: 9, 10, 11 balls at 5500 rpm, report and figures")
     paper.add_argument("--out", dest="out", type=Path, default=Path("out/paper"), help="output folder (default out/paper)")
     paper.add_argument("--unbalance", dest="unbalance", type=float, default=0.0,
@@ -226,6 +274,30 @@ def build_parser() -> argparse.ArgumentParser:
     bif.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS", help="an existing scheduler")
     bif.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     bif.set_defaults(run=_bifurcation)
+
+    from .robustness import DEFAULT_SAMPLES, DEFAULT_SEED
+    rob = commands.add_parser("robustness", help="sensitivity and uncertainty of the paper's study (Sobol indices, "
+                                                 "claim probabilities) on Dask")
+    rob.add_argument("--samples", dest="samples", type=_integer, default=DEFAULT_SAMPLES,
+                     help=f"Saltelli's base sample N, a power of 2 (default {DEFAULT_SAMPLES}); N (D + 2) input sets")
+    rob.add_argument("--speed-rpm", dest="speed_rpm", type=_number, default=SPEED_RPM,
+                     help=f"the set speed the study is centred on [rpm] (default {SPEED_RPM:g}, ±1 %% drawn)")
+    rob.add_argument("--fix", dest="fix", action="append", default=[], metavar="NAME[,NAME]|all",
+                     help="hold inputs at the paper's values (all: the paper's study itself)")
+    rob.add_argument("--seed", dest="seed", type=_integer, default=DEFAULT_SEED,
+                     help=f"seed of the scrambled Sobol' sequence (default {DEFAULT_SEED})")
+    rob.add_argument("--stop-time", dest="stop_time", type=_number, default=STOP_TIME,
+                     help=f"length of each run [s] (default {STOP_TIME:g}, as the paper study)")
+    rob.add_argument("--transient", dest="transient", type=_number, default=TRANSIENT,
+                     help=f"start transient left out [s] (default {TRANSIENT:g})")
+    rob.add_argument("--out", dest="out", type=Path, default=Path("out/robustness"), help="output folder")
+    rob.add_argument("--workers", dest="workers", type=_integer, default=None,
+                     help="processes of the local cluster (default: the machine's cores)")
+    rob.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS",
+                     help="run on an existing Dask scheduler, e.g. tcp://host:8786")
+    rob.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    rob.set_defaults(run=_robustness)
+    rob.error = _one_line_error("robustness")
 
     runup = commands.add_parser("runup", help="a motor run-up through the coupled system, with its spectrogram")
     runup.add_argument("--start-rpm", dest="start_rpm", type=float, default=0.0, help="start speed (default 0)")

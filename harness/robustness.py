@@ -44,7 +44,7 @@ LABELS = {"mean_x_um": "mean x [µm]", "p2p_x_um": "peak-to-peak x [µm]", "p2p_
           "amp_fvc_x_um": "amplitude at f_vc, x [µm]", "amp_fvc_y_um": "amplitude at f_vc, y [µm]",
           "lyapunov_per_s": "largest Lyapunov exponent [1/s]"}
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
-DEFAULT_SAMPLES = 64
+DEFAULT_SAMPLES = 128
 DEFAULT_SEED = 2024
 #: an input whose total index reaches this is named as deciding a figure or a claim
 DECIDES = 0.1
@@ -308,6 +308,20 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
     return {"cases": cases, "claims": claims, "complete": complete}
 
 
+#: short names of the inputs, for the figure
+SHORT = {"conformity": "stiffness", "radial_clearance": "clearance", "damping": "damping",
+         "rotor_mass": "mass", "radial_load": "load", "speed_rpm": "speed"}
+
+
+def figure_values(figures: dict, nominal: dict, varied: bool) -> dict:
+    """``{n: {figure: array}}`` of the evaluated points (the paper's inputs when nothing varies)."""
+    out = {}
+    for n in CASES:
+        got = [f for f in figures[n] if f is not None] if varied else [nominal[n]]
+        out[n] = {k: np.array([f[k] for f in got], float) for k in NUMERIC + ("lyapunov_per_s",)}
+    return out
+
+
 # -- verification: the Ishigami function -----------------------------------------------
 def ishigami_exact(a: float = 7.0, b: float = 0.1) -> dict:
     """The Ishigami function's first-order and total indices (Ishigami & Homma 1990)."""
@@ -363,8 +377,12 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
         raise UserError(f"--workers {workers!r} is not allowed: must be an integer in [1, 256]")
     settings = settings or RobustnessSettings()
     inputs = inputs if inputs is not None else default_inputs(speed_rpm)
+    if not (0.0 < settings.stop_time <= 60.0) or not math.isclose(
+            round(settings.stop_time / settings.step) * settings.step, settings.stop_time, rel_tol=1e-9):
+        raise UserError(f"--stop-time {settings.stop_time!r} is not allowed: must be in (0, 60] s and a whole "
+                        f"multiple of the step, {settings.step:g} s")
     if not (0.0 <= settings.transient < settings.stop_time):
-        raise UserError(f"transient = {settings.transient!r} is not allowed: must be in [0, stop_time = "
+        raise UserError(f"--transient {settings.transient!r} is not allowed: must be in [0, stop_time = "
                         f"{settings.stop_time!r}) [s]")
     rows = design(inputs, samples, seed)
     names = ["sample", "n_balls"] + [i.name for i in inputs] + ["contact_stiffness"]
@@ -411,7 +429,7 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
                   "input_sets": len(rows), "evaluations": len(points), "computed_now": computed,
                   "failed": sum(e["failed"] for e in result["cases"].values()),
                   "wall_time_s": round(wall, 2), "settings": dataclasses.asdict(settings),
-                  "method": "SALib: Sobol' sequence in Saltelli's scheme, N (D + 2) input sets; first-order "
+                  "method": "Sobol' sequence in Saltelli's scheme, N (D + 2) input sets; first-order "
                             "indices by Saltelli (2010), total by Jansen (1999), 95 % intervals by bootstrap "
                             "(200 resamples); quantiles and probabilities over all input sets",
                   "library": _salib_version(), "complete": result["complete"],
@@ -424,7 +442,7 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
     _atomic(out / "robustness.md", lambda f: f.write(markdown_report(document).encode()))
     if figure:
         from .figures import close, robustness_figure, save_figure
-        fig = robustness_figure(document, inputs)
+        fig = robustness_figure(document, figure_values(figures, nominal, bool(varied)), SHORT)
         save_figure(fig, out / "robustness.png")
         close(fig)
     if progress and failed:
@@ -441,5 +459,126 @@ def _salib_version() -> str:
 
 
 # -- the note ------------------------------------------------------------------------------
+def _shown(spec: dict, value: float) -> str:
+    """An input's value in the unit the note uses."""
+    if spec["unit"] == "µm":
+        return f"{value * 1e6:.3g} µm"
+    if spec["unit"] == "–":
+        return f"{value:.4f}"
+    return f"{value:.4g} {spec['unit']}"
+
+
+def _index_words(indices: dict | None, names: list[str], specs: dict) -> str:
+    if not names:
+        return "no input alone (every total index below 0.1)"
+    parts = []
+    for name in names[:3]:
+        st, st_c = indices["ST"][name]
+        s1, s1_c = indices["S1"][name]
+        parts.append(f"{SHORT[name]} (total index {st:.2f} ± {st_c:.2f}, first-order {s1:.2f} ± {s1_c:.2f})")
+    return ", ".join(parts)
+
+
+def _claim_words(claim: dict, specs: dict, varied: bool) -> list[str]:
+    p, (lo, hi) = claim["probability"], claim["interval_95"]
+    at_paper = "holds" if claim["holds_at_paper_inputs"] else "does not hold"
+    if not varied:
+        return [f"- **{claim['claim']}.** No input varies: at the paper's inputs it {at_paper}."]
+    lines = [f"- **{claim['claim']}.** Probability **{p:.2f}** (95 % interval {lo:.2f}–{hi:.2f}); at the paper's "
+             f"inputs it {at_paper}."]
+    if claim["sobol"] is None:
+        lines.append(f"  It {'holds' if p == 1 else 'fails'} in every sample: no input decides it.")
+        return lines
+    lines.append(f"  Decided by: {_index_words(claim['sobol'], claim['deciding_inputs'], specs)}.")
+    for name, bins in claim["by_input"].items():
+        spec = specs[name]
+        text = "; ".join(f"{_shown(spec, b['from'])} to {_shown(spec, b['to'])}: {b['probability']:.2f}"
+                         for b in bins)
+        lines.append(f"  Its probability by thirds of the {SHORT[name]} range: {text}.")
+    return lines
+
+
 def markdown_report(doc: dict) -> str:
-    return ""
+    study = doc["study"]
+    specs = {i["name"]: i for i in study["inputs"]}
+    varied = study["inputs_varied"] > 0
+    n_sets = study["input_sets"]
+    lines = [
+        "# How robust are the paper's conclusions?",
+        "",
+        f"The paper's study (9, 10 and 11 balls at {study['speed_rpm']:g} rpm) rests on one set of inputs, and some of "
+        "them are uncertain: its damping is an equivalent value, its contact stiffness follows from a groove "
+        "conformity it does not give, and a real 6002's clearance lies anywhere in a tolerance band. Here those "
+        f"inputs are drawn from the distributions below ({study['inputs_varied']} of them vary), "
+        f"{n_sets} sets of them, each set running all three cases exactly as the paper study does "
+        f"({study['settings']['stop_time']:g} s, the first {study['settings']['transient']:g} s left out, the same "
+        f"analysis): {study['evaluations']} runs with the paper's own three, {study['computed_now']} of them "
+        f"computed by this invocation in {study['wall_time_s']:g} s." if varied else
+        "Every input is held at the paper's value: the study reduces to the paper's three runs.",
+        "",
+        "## The paper's claims",
+        "",
+    ]
+    for claim in doc["claims"]:
+        lines += _claim_words(claim, specs, varied)
+    lines += [""]
+    if varied:
+        lines += [
+            "A claim holds for a sample when the figure falls strictly from 9 to 10 to 11 balls for the same "
+            "inputs. The total index of an input is the share of the claim's variance (p(1 − p)) that goes when "
+            "the input is known; the first-order index the share it explains alone, the rest comes from its "
+            "interplay with others. ± is SALib's 95 % bootstrap half-width (an estimate below zero is zero "
+            "within it). The stiffness is the contact stiffness, drawn through the groove conformity.",
+            "",
+        ]
+    lines += ["## The figures of each case", "",
+              "At the paper's inputs, and the 5 %, 50 % and 95 % quantiles over the input distributions; the "
+              "inputs named decide the figure (total Sobol index ≥ 0.1, largest first).", "",
+              "| balls | figure | paper's inputs | 5 % | median | 95 % | decided by (total index) |",
+              "|---|---|---|---|---|---|---|"]
+    for n in CASES:
+        case = doc["cases"][str(n)]
+        for k in NUMERIC + ("lyapunov_per_s",):
+            f = case["figures"][k]
+            q = f["quantiles"]
+            who = ", ".join(f"{SHORT[m]} {f['sobol']['ST'][m][0]:.2f}" for m in f["deciding_inputs"][:3]) \
+                if f["sobol"] else "–"
+            fmt = "{:.2f}" if k == "lyapunov_per_s" else "{:.4f}"
+            lines.append(f"| {n} | {LABELS[k]} | {fmt.format(case['nominal'][k])} | {fmt.format(q['q05'])} | "
+                         f"{fmt.format(q['q50'])} | {fmt.format(q['q95'])} | {who} |")
+    lines += ["", "**Motion class** (once per revolution; categorical, so its distribution, and for the indices "
+              "its numeric proxy, the largest Lyapunov exponent, in the table):", ""]
+    for n in CASES:
+        fr = doc["cases"][str(n)]["figures"]["motion_class"]["fractions"]
+        lines.append(f"- {n} balls: " + ", ".join(f"{c} {v:.0%}" for c, v in fr.items()) +
+                     f" (at the paper's inputs: {doc['cases'][str(n)]['nominal']['motion_class']}).")
+    lines += ["", "## The inputs and why", "",
+              "| input | distribution | range | paper's value |", "|---|---|---|---|"]
+    for spec in study["inputs"]:
+        rng = "–" if spec["distribution"] == "fixed" else f"{_shown(spec, spec['low'])} – {_shown(spec, spec['high'])}"
+        lines.append(f"| {spec['label']} | {spec['distribution']} | {rng} | {_shown(spec, spec['nominal'])} |")
+    lines += [""] + [f"- **{spec['label']}**: {spec['why']}" for spec in study["inputs"]]
+    lines += ["", "Everything else is the paper's (Table 1): 6002 geometry, the balanced rotor.", "",
+              "## Method and accuracy", "",
+              f"{study['library']}, {study['method']}. The contact stiffness is the paper's 7.055e9 N/m^1.5 scaled "
+              "by the ratio Hertz theory gives between the drawn conformity and the paper's (0.5213), so that the "
+              "paper's inputs give exactly the paper's runs. Each run is the core kernel at constant speed, which "
+              "is the coupled FMU system bit for bit for a balanced rotor at constant speed; at the paper's inputs "
+              "the figures equal `paper_report.json`'s."]
+    ish = doc["verification"].get("ishigami")
+    if ish:
+        show = lambda key: ", ".join(f"{e['estimate']:.3f} ± {e['half_width_95']:.3f} (exact {e['exact']:.3f})"
+                                     for e in ish[key])
+        inside = sum(e["within"] for key in ("S1", "ST") for e in ish[key])
+        lines += ["", f"Check of the estimator at this sample size (N = {ish['samples']}, {ish['evaluations']} "
+                  f"evaluations) on the Ishigami function, whose indices are known: first-order {show('S1')}; "
+                  f"total {show('ST')}; {inside} of 6 exact values inside SALib's 95 % intervals. The intervals above "
+                  "are as wide as these: an index is known to about that accuracy, enough to rank the inputs, not "
+                  "to tell 0.3 from 0.4."]
+    if study["failed"]:
+        lines += ["", f"**{study['failed']} runs failed** (see `samples/sweep_errors.csv`): their input sets are "
+                  "left out of the quantiles, and the Sobol indices, which need every run, are not given."]
+    lines += ["", "Figure: `robustness.png` (distributions per case; total and first-order indices as bars). "
+              "How near each case sits to a jump of its response curve: `python -m harness paper` "
+              "(`paper_report.md`).", ""]
+    return "\n".join(lines)
