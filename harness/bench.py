@@ -186,6 +186,7 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
              ("fmu", lambda: bench_fmu(fmu, quick)), ("coupled", lambda: bench_coupled(quick)),
              ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
              ("start", lambda: bench_start(fmu))]
+    steps.append(("robustness", lambda: bench_robustness(quick)))
     for name, step in steps:
         if progress:
             print(f"bench: {name} ...", file=sys.stderr, flush=True)
@@ -194,3 +195,29 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
         from .results import _atomic
         _atomic(Path(json_path), lambda f: f.write(json.dumps(figures, indent=2).encode()))
     return figures
+
+
+# -- the robustness study's throughput ------------------------------------------------------
+def bench_robustness(quick: bool) -> dict:
+    """Runs per second of the robustness study (one case at one input set: the paper's 3 s run,
+    its analysis and Lyapunov exponent) on 1 and 2 workers, the points of its default design."""
+    from dask.distributed import wait
+
+    from .robustness import CASES, DEFAULT_SEED, RobustnessSettings, _point, default_inputs, design, evaluate_case
+    from .sweep import _Cluster
+    inputs = default_inputs()
+    rows = design(inputs, 2 if quick else 8, DEFAULT_SEED)
+    points = [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
+    settings = RobustnessSettings()
+    rates = {}
+    for workers in (1, 2):
+        with _Cluster(workers, None) as client:
+            wait(client.map(evaluate_case, points[:workers], settings=settings, pure=False))   # warm the workers
+            start = time.perf_counter()
+            results = client.gather(client.map(evaluate_case, points, settings=settings, pure=False))
+            rates[workers] = len(points) / (time.perf_counter() - start)
+            failed = [r for r in results if r[2] is not None]
+            if failed:
+                raise ArithmeticError(f"robustness points failed: {failed[:2]}")
+    return {"robustness_points_per_s_1": rates[1], "robustness_points_per_s_2": rates[2],
+            "robustness_scaling_efficiency": rates[2] / (2 * rates[1]), "robustness_points": len(points)}

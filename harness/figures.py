@@ -218,7 +218,8 @@ def _index_bars(ax, names, short, groups, width=0.8):
         ax.errorbar(pos, st, yerr=st_c, fmt="none", ecolor=colour, elinewidth=0.8, capsize=1.5)
         ax.bar(pos, np.clip(s1, 0, None), w * 0.5, color=colour, label=f"{label}: first-order")
     ax.set_xticks(x, [short[n] for n in names], fontsize=7.5, rotation=30)
-    ax.set_ylim(0, 1.05)
+    tops = [indices["ST"][n][0] + indices["ST"][n][1] for _, _, indices in groups if indices for n in names]
+    ax.set_ylim(0, min(1.6, max([1.0] + tops) * 1.05))     # estimates above 1 are the estimator's noise
     ax.axhline(0.1, color="0.6", lw=0.6, ls=":")
     ax.set_ylabel("Sobol index")
 
@@ -240,7 +241,7 @@ def robustness_figure(doc, values, short, filename=None):
     grid = fig.add_gridspec(3, len(NUMERIC) + 1)
     study = doc["study"]
     fig.suptitle(f"How robust are the paper's figures? {study['input_sets']} input sets (SALib, N = {study['samples']}) "
-                 f"at {study['speed_rpm']:g} rpm ± 1 %; black: the paper's inputs", fontsize=12)
+                 f"around {study['speed_rpm']:g} rpm; black bar: the paper's inputs", fontsize=12)
     for col, key in enumerate(NUMERIC + ("lyapunov_per_s",)):
         ax = fig.add_subplot(grid[0, col])
         data = [np.asarray(values[n][key], float) for n in CASES]
@@ -262,9 +263,9 @@ def robustness_figure(doc, values, short, filename=None):
         ax = fig.add_subplot(grid[1, col])
         groups = [(f"{n} balls", CASE_COLOURS[n], doc["cases"][str(n)]["figures"][key]["sobol"]) for n in CASES]
         _index_bars(ax, names, short, groups)
-        ax.set_title(f"which inputs decide the {SHORT_FIGURE[key]}", fontsize=9)
+        ax.set_title(f"inputs deciding the {SHORT_FIGURE[key]}", fontsize=9)
         if col == 0:
-            ax.legend(fontsize=6.5, ncol=2, loc="upper left")
+            ax.legend(fontsize=6.5, ncol=1, loc="upper right")
     for j, claim in enumerate(doc["claims"]):
         ax = fig.add_subplot(grid[2, 3 * j:3 * j + 2])
         _index_bars(ax, names, short, [("claim holds", "tab:purple", claim["sobol"])], width=0.5)
@@ -275,13 +276,17 @@ def robustness_figure(doc, values, short, filename=None):
         ax.legend(fontsize=7, loc="upper right")
         ax = fig.add_subplot(grid[2, 3 * j + 2])
         key = claim["figure"]
-        for (a, b), colour in zip(zip(CASES, CASES[1:]), ("tab:red", "tab:brown")):
-            d = np.asarray(values[a][key], float) - np.asarray(values[b][key], float)
-            ax.hist(d, bins=30, color=colour, alpha=0.5, label=f"{a} − {b} balls")
+        diffs = [np.asarray(values[a][key], float) - np.asarray(values[b][key], float)
+                 for a, b in zip(CASES, CASES[1:])]
+        lo, hi = np.quantile(np.concatenate(diffs), [0.01, 0.99]) if len(diffs[0]) > 1 else (-1.0, 1.0)
+        pad = 0.1 * (hi - lo) if hi > lo else 1e-3
+        bins = np.linspace(min(lo, 0.0) - pad, max(hi, 0.0) + pad, 41)
+        for (a, b), d, colour in zip(zip(CASES, CASES[1:]), diffs, ("tab:red", "tab:brown")):
+            ax.hist(np.clip(d, bins[0], bins[-1]), bins=bins, color=colour, alpha=0.5, label=f"{a} − {b} balls")
         ax.axvline(0.0, color="k", lw=0.8)
         ax.set_xlabel(f"difference of {SHORT_FIGURE[key]} [µm]")
         ax.set_ylabel("input sets")
-        ax.set_title("the claim needs both differences > 0", fontsize=9)
+        ax.set_title("the claim needs both differences > 0\n(the outer 1 % piled at the edges)", fontsize=9)
         ax.legend(fontsize=7)
     if filename:
         save_figure(fig, filename)

@@ -44,7 +44,7 @@ LABELS = {"mean_x_um": "mean x [µm]", "p2p_x_um": "peak-to-peak x [µm]", "p2p_
           "amp_fvc_x_um": "amplitude at f_vc, x [µm]", "amp_fvc_y_um": "amplitude at f_vc, y [µm]",
           "lyapunov_per_s": "largest Lyapunov exponent [1/s]"}
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
-DEFAULT_SAMPLES = 128
+DEFAULT_SAMPLES = 64
 DEFAULT_SEED = 2024
 #: an input whose total index reaches this is named as deciding a figure or a claim
 DECIDES = 0.1
@@ -288,10 +288,13 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
         cases[str(n)] = entry
     claims = []
     for key, text in CLAIMS:
-        if varied and complete:
-            v = np.array([[figures[n][r][key] for n in CASES] for r in range(len(rows))])
+        # over the input sets whose three runs all succeeded (all of them when complete)
+        kept = [r for r in range(len(rows)) if all(figures[n][r] is not None for n in CASES)]
+        if varied and kept:
+            v = np.array([[figures[n][r][key] for n in CASES] for r in kept])
         else:
             v = np.array([[nominal[n][key] for n in CASES]])
+            kept = []
         holds = np.all(v[:, :-1] > v[:, 1:], axis=1)
         margin = np.min(v[:, :-1] - v[:, 1:], axis=1)
         indices = sobol_indices(varied, holds.astype(float), seed) if varied and complete else None
@@ -302,7 +305,8 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
                  "interval_95": _wilson(float(holds.mean()), 2 * samples) if varied else [float(holds.mean())] * 2,
                  "margin_um": _quantiles(margin), "sobol": indices, "deciding_inputs": deciding(indices),
                  "margin_sobol": sobol_indices(varied, margin, seed) if varied and complete else None}
-        claim["by_input"] = {name: _terciles(next(i for i in inputs if i.name == name), columns[name], holds)
+        claim["input_sets"] = len(kept)
+        claim["by_input"] = {name: _terciles(next(i for i in inputs if i.name == name), columns[name][kept], holds)
                              for name in claim["deciding_inputs"][:2]}
         claims.append(claim)
     return {"cases": cases, "claims": claims, "complete": complete}
@@ -528,7 +532,8 @@ def markdown_report(doc: dict) -> str:
             "inputs. The total index of an input is the share of the claim's variance (p(1 − p)) that goes when "
             "the input is known; the first-order index the share it explains alone, the rest comes from its "
             "interplay with others. ± is SALib's 95 % bootstrap half-width (an estimate below zero is zero "
-            "within it). The stiffness is the contact stiffness, drawn through the groove conformity.",
+            "within it; one above 1 is the estimator's noise on a figure with a long tail, such as the "
+            "peak-to-peak near a jump). The stiffness is the contact stiffness, drawn through the groove conformity.",
             "",
         ]
     lines += ["## The figures of each case", "",

@@ -19,3 +19,5 @@ def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
     assert KEYS <= set(figures), KEYS - set(figures)
     assert figures["scipy_agreement_rel_p2p"] < 1e-3        # both integrators gave the same trajectory
     assert all(figures[k] > 0 for k in KEYS - {"machine"})
+    robustness = {"robustness_points_per_s_1", "robustness_points_per_s_2", "robustness_scaling_efficiency"}
+    assert all(figures[k] > 0 for k in robustness), robustness - set(figures)
