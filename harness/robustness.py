@@ -45,7 +45,12 @@ LABELS = {"mean_x_um": "mean x [µm]", "p2p_x_um": "peak-to-peak x [µm]", "p2p_
           "lyapunov_per_s": "largest Lyapunov exponent [1/s]"}
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 DEFAULT_SAMPLES = 64
-DEFAULT_SEED = 2024
+#: the scrambled Sobol' sequence's seed: at N = 64 its design has Saltelli's A and B halves
+#: uncorrelated input by input (|r| <= 0.01; seed 2024's had r = 0.35 in one input, which biased
+#: the first-order indices of a linear function by up to 0.23); see ``design_balance``
+DEFAULT_SEED = 2
+#: a design whose A and B halves correlate more than this in an input is flagged as unbalanced
+MAX_AB_CORRELATION = 0.1
 #: an input whose total index reaches this is named as deciding a figure or a claim
 DECIDES = 0.1
 
@@ -164,6 +169,26 @@ def design(inputs: list[Input], samples: int, seed: int) -> np.ndarray:
     for j, spec in enumerate(inputs):
         rows[:, j] = spec.nominal if spec.distribution == "fixed" else spec.values(next(columns))
     return rows
+
+
+def design_balance(samples: int, seed: int, dimensions: int) -> dict:
+    """How well Saltelli's design of SALib serves the estimators at (samples, seed), before any run.
+
+    The estimators compare f(A), f(B) and f(A with column i from B): they assume A and B
+    independent. A short Sobol' sequence in 2D dimensions can leave a column of A correlated
+    with the same column of B; this returns the largest such correlation, and the largest
+    error of the first-order indices on a linear function with known indices (S_i = c_i^2 / sum c^2)."""
+    from SALib.analyze import sobol as analyze
+    from SALib.sample import sobol as sample
+    problem = {"num_vars": dimensions, "names": [f"x{j}" for j in range(dimensions)],
+               "bounds": [[0.0, 1.0]] * dimensions}
+    x = sample.sample(problem, samples, calc_second_order=False, scramble=True, seed=seed)
+    a, b = x[0::dimensions + 2], x[dimensions + 1::dimensions + 2]
+    correlation = max(abs(float(np.corrcoef(a[:, j], b[:, j])[0, 1])) for j in range(dimensions))
+    c = 1.0 + np.arange(dimensions) % 3          # weights 1, 2, 3, 1, 2, 3, ...
+    r = analyze.analyze(problem, x @ c, calc_second_order=False, num_resamples=100, seed=seed)
+    return {"max_ab_correlation": round(correlation, 4),
+            "linear_s1_max_error": round(float(np.max(np.abs(r["S1"] - c ** 2 / np.sum(c ** 2)))), 4)}
 
 
 def _point(sample: int, n_balls: int, inputs: list[Input], values) -> dict:
@@ -389,6 +414,13 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
         raise UserError(f"--transient {settings.transient!r} is not allowed: must be in [0, stop_time = "
                         f"{settings.stop_time!r}) [s]")
     rows = design(inputs, samples, seed)
+    varied = [i for i in inputs if i.distribution != "fixed"]
+    balance = design_balance(samples, seed, len(varied)) if varied else None
+    unbalanced = bool(balance) and balance["max_ab_correlation"] > MAX_AB_CORRELATION
+    if unbalanced and progress:
+        print(f"warning: the design at --samples {samples} --seed {seed} is unbalanced (Saltelli's A and B halves "
+              f"correlate by {balance['max_ab_correlation']:.2f} in an input): its indices are biased; give more "
+              f"--samples or another --seed", file=sys.stderr)
     names = ["sample", "n_balls"] + [i.name for i in inputs] + ["contact_stiffness"]
     nominal_values = [i.nominal for i in inputs]
     points = [_point(-1, n, inputs, nominal_values) for n in CASES]
@@ -427,7 +459,6 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
     nominal = {n: table[(-1, n)] for n in CASES}
     figures = {n: [table.get((k, n)) for k in range(len(rows))] for n in CASES}
     result = analyse(inputs, rows, figures, nominal, samples, seed)
-    varied = [i for i in inputs if i.distribution != "fixed"]
     document = {
         "study": {"speed_rpm": speed_rpm, "samples": samples, "seed": seed, "inputs_varied": len(varied),
                   "input_sets": len(rows), "evaluations": len(points), "computed_now": computed,
@@ -439,7 +470,7 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
                   "library": _salib_version(), "complete": result["complete"],
                   "inputs": [dataclasses.asdict(i) for i in inputs]},
         "cases": result["cases"], "claims": result["claims"],
-        "verification": {"ishigami": ishigami_check(samples, seed)} if varied else {},
+        "verification": {"ishigami": ishigami_check(samples, seed), "design": balance} if varied else {},
     }
     out.mkdir(parents=True, exist_ok=True)
     _atomic(out / "robustness.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
@@ -464,12 +495,19 @@ def _salib_version() -> str:
 
 # -- the note ------------------------------------------------------------------------------
 def _shown(spec: dict, value: float) -> str:
-    """An input's value in the unit the note uses."""
+    """An input's value in the unit the note uses (a conformity with its stiffness)."""
     if spec["unit"] == "µm":
         return f"{value * 1e6:.3g} µm"
-    if spec["unit"] == "–":
-        return f"{value:.4f}"
+    if spec["name"] == "conformity":
+        return f"r/D {value:.4f} (K {contact_stiffness(value) / 1e9:.3f}e9 N/m^1.5)"
     return f"{value:.4g} {spec['unit']}"
+
+
+def _span(spec: dict, lo: float, hi: float) -> str:
+    if spec["name"] == "conformity":
+        return (f"K {contact_stiffness(lo) / 1e9:.2f}e9–{contact_stiffness(hi) / 1e9:.2f}e9 N/m^1.5 "
+                f"(r/D {lo:.4f}–{hi:.4f})")
+    return f"{_shown(spec, lo)} to {_shown(spec, hi)}"
 
 
 def _index_words(indices: dict | None, names: list[str], specs: dict) -> str:
@@ -496,7 +534,7 @@ def _claim_words(claim: dict, specs: dict, varied: bool) -> list[str]:
     lines.append(f"  Decided by: {_index_words(claim['sobol'], claim['deciding_inputs'], specs)}.")
     for name, bins in claim["by_input"].items():
         spec = specs[name]
-        text = "; ".join(f"{_shown(spec, b['from'])} to {_shown(spec, b['to'])}: {b['probability']:.2f}"
+        text = "; ".join(f"{_span(spec, b['from'], b['to'])}: {b['probability']:.2f}"
                          for b in bins)
         lines.append(f"  Its probability by thirds of the {SHORT[name]} range: {text}.")
     return lines
@@ -555,12 +593,12 @@ def markdown_report(doc: dict) -> str:
               "its numeric proxy, the largest Lyapunov exponent, in the table):", ""]
     for n in CASES:
         fr = doc["cases"][str(n)]["figures"]["motion_class"]["fractions"]
-        lines.append(f"- {n} balls: " + ", ".join(f"{c} {v:.0%}" for c, v in fr.items()) +
+        lines.append(f"- {n} balls: " + ", ".join(f"{c} {100 * v:.1f} %" for c, v in fr.items()) +
                      f" (at the paper's inputs: {doc['cases'][str(n)]['nominal']['motion_class']}).")
     lines += ["", "## The inputs and why", "",
               "| input | distribution | range | paper's value |", "|---|---|---|---|"]
     for spec in study["inputs"]:
-        rng = "–" if spec["distribution"] == "fixed" else f"{_shown(spec, spec['low'])} – {_shown(spec, spec['high'])}"
+        rng = "–" if spec["distribution"] == "fixed" else _span(spec, spec["low"], spec["high"])
         lines.append(f"| {spec['label']} | {spec['distribution']} | {rng} | {_shown(spec, spec['nominal'])} |")
     lines += [""] + [f"- **{spec['label']}**: {spec['why']}" for spec in study["inputs"]]
     lines += ["", "Everything else is the paper's (Table 1): 6002 geometry, the balanced rotor.", "",
@@ -580,6 +618,15 @@ def markdown_report(doc: dict) -> str:
                   f"total {show('ST')}; {inside} of 6 exact values inside SALib's 95 % intervals. The intervals above "
                   "are as wide as these: an index is known to about that accuracy, enough to rank the inputs, not "
                   "to tell 0.3 from 0.4."]
+        balance = doc["verification"]["design"]
+        lines += ["", f"The design itself (seed {study['seed']}): Saltelli's two independent halves A and B "
+                  f"correlate by at most {balance['max_ab_correlation']:.3f} in any input (a design above "
+                  f"{MAX_AB_CORRELATION:g} is flagged: short Sobol' sequences can leave a column of A tied to B's, "
+                  f"which biases the indices), and on a linear function of as many inputs it gives the exact "
+                  f"first-order indices to {balance['linear_s1_max_error']:.3f}."]
+        if balance["max_ab_correlation"] > MAX_AB_CORRELATION:
+            lines += ["", "**This design is unbalanced: the indices above are biased.** Run with more --samples "
+                      "(or another --seed) before reading them."]
     if study["failed"]:
         lines += ["", f"**{study['failed']} runs failed** (see `samples/sweep_errors.csv`): their input sets are "
                   "left out of the quantiles, and the Sobol indices, which need every run, are not given."]
