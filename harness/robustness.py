@@ -540,6 +540,29 @@ def _claim_words(claim: dict, specs: dict, varied: bool) -> list[str]:
     return lines
 
 
+def _verdict(p: float) -> str:
+    if p >= 0.95:
+        return "survives the uncertain inputs"
+    if p >= 0.5:
+        return "holds more often than not, but not reliably"
+    return "fails more often than it holds"
+
+
+def _in_short(claims: list, specs: dict) -> str:
+    parts = []
+    for claim in claims:
+        spread = {name: max(b["probability"] for b in bins) - min(b["probability"] for b in bins)
+                  for name, bins in claim["by_input"].items() if bins}
+        who = max(spread, key=spread.get) if spread else None      # of the deciding inputs, the one it moves with
+        text = f"*{claim['claim'].split(':')[0]}* {_verdict(claim['probability'])} (probability {claim['probability']:.2f})"
+        if who:
+            bins = claim["by_input"][who]
+            text += (f"; its probability moves most with the {SHORT[who]}: " + ", ".join(
+                f"{b['probability']:.2f} for {_span(specs[who], b['from'], b['to'])}" for b in bins))
+        parts.append(text)
+    return "**In short.** " + ". ".join(parts) + "."
+
+
 def markdown_report(doc: dict) -> str:
     study = doc["study"]
     specs = {i["name"]: i for i in study["inputs"]}
@@ -561,6 +584,8 @@ def markdown_report(doc: dict) -> str:
         "## The paper's claims",
         "",
     ]
+    if varied:
+        lines += [_in_short(doc["claims"], specs), ""]
     for claim in doc["claims"]:
         lines += _claim_words(claim, specs, varied)
     lines += [""]
