@@ -264,7 +264,7 @@ def robustness_figure(doc, values, short, filename=None):
         groups = [(f"{n} balls", CASE_COLOURS[n], doc["cases"][str(n)]["figures"][key]["sobol"]) for n in CASES]
         _index_bars(ax, names, short, groups)
         ax.set_title(f"inputs deciding the {SHORT_FIGURE[key]}", fontsize=9)
-        if col == 0:
+        if col == 0 and ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6.5, ncol=1, loc="upper right")
     for j, claim in enumerate(doc["claims"]):
         ax = fig.add_subplot(grid[2, 3 * j:3 * j + 2])
@@ -273,7 +273,8 @@ def robustness_figure(doc, values, short, filename=None):
         ax.set_title(f"{claim['claim']}\nprobability {claim['probability']:.2f} (95 %: {lo:.2f}–{hi:.2f}); "
                      f"at the paper's inputs it {'holds' if claim['holds_at_paper_inputs'] else 'fails'}",
                      fontsize=9.5)
-        ax.legend(fontsize=7, loc="upper right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="upper right")
         ax = fig.add_subplot(grid[2, 3 * j + 2])
         key = claim["figure"]
         diffs = [np.asarray(values[a][key], float) - np.asarray(values[b][key], float)

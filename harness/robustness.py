@@ -300,7 +300,7 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
                  "failed": len(got) - len(ok), "figures": {}}
         for k in NUMERIC + ("lyapunov_per_s",):
             values = np.array([f[k] for f in sample], float)
-            stats = {"quantiles": _quantiles(values)}
+            stats = {"quantiles": _quantiles(values) if len(values) else None}
             stats["sobol"] = sobol_indices(varied, values, seed) if complete else None
             stats["deciding_inputs"] = deciding(stats["sobol"])
             if k == "lyapunov_per_s":
@@ -308,7 +308,7 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
             entry["figures"][k] = stats
         classes = [f["motion_class"] for f in sample]
         entry["figures"]["motion_class"] = {
-            "fractions": {c: round(classes.count(c) / len(classes), 4) for c in sorted(set(classes))},
+            "fractions": {c: round(classes.count(c) / len(classes), 4) for c in sorted(set(classes))} if classes else {},
             "note": "categorical: its distribution, not Sobol indices; see lyapunov_per_s for a numeric proxy"}
         cases[str(n)] = entry
     claims = []
@@ -475,7 +475,8 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
     out.mkdir(parents=True, exist_ok=True)
     _atomic(out / "robustness.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
     _atomic(out / "robustness.md", lambda f: f.write(markdown_report(document).encode()))
-    if figure:
+    drawable = all(any(f is not None for f in figures[n]) for n in CASES) or not varied
+    if figure and drawable:
         from .figures import close, robustness_figure, save_figure
         fig = robustness_figure(document, figure_values(figures, nominal, bool(varied)), SHORT)
         save_figure(fig, out / "robustness.png")
@@ -609,6 +610,9 @@ def markdown_report(doc: dict) -> str:
         for k in NUMERIC + ("lyapunov_per_s",):
             f = case["figures"][k]
             q = f["quantiles"]
+            if q is None:
+                lines.append(f"| {n} | {LABELS[k]} | {case['nominal'][k]:.4f} | – | – | – | every run failed |")
+                continue
             who = ", ".join(f"{SHORT[m]} {f['sobol']['ST'][m][0]:.2f}" for m in f["deciding_inputs"][:3]) \
                 if f["sobol"] else "–"
             fmt = "{:.2f}" if k == "lyapunov_per_s" else "{:.4f}"

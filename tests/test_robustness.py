@@ -125,12 +125,12 @@ def test_small_study_is_resumable_and_refuses_other_settings(small_study):
 
 
 def test_failed_runs_are_reported_and_the_others_kept(tmp_path):
-    # a radial load up to 1e6 N drives some runs beyond the displacement limit
+    # a radial load up to 1e6 N drives some runs beyond the displacement limit (above about 5e4 N)
     inputs = rob.fixed_inputs("all")
-    inputs[4] = rob.Input("radial_load", "radial load W", "N", 6.0, "uniform", 6.0, 1e6, "a test")
+    inputs[4] = rob.Input("radial_load", "radial load W", "N", 6.0, "log-uniform", 6.0, 1e6, "a test")
     doc = rob.run_robustness(tmp_path, samples=2, workers=1, inputs=inputs, progress=False,
                              settings=rob.RobustnessSettings(stop_time=1.0, transient=0.5), figure=False)
-    assert doc["study"]["failed"] > 0 and not doc["study"]["complete"]
+    assert 0 < doc["study"]["failed"] < 3 * doc["study"]["input_sets"] and not doc["study"]["complete"]
     errors = (tmp_path / "samples" / "sweep_errors.csv").read_text()
     assert "DivergenceError" in errors
     assert doc["cases"]["11"]["figures"]["mean_x_um"]["sobol"] is None     # indices need every run
