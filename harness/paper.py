@@ -300,6 +300,12 @@ def markdown_report(doc: dict) -> str:
     row("0–1 test K (revolution section)", ["–"] * 3, [("–" if k(n) is None else f"{k(n):.3f}") for n in CASES])
     lam = lambda n: c[n]["indicators"]["revolution"]["lyapunov_per_s"]
     row("largest Lyapunov exponent [1/s]", ["–"] * 3, [("–" if lam(n) is None else f"{lam(n):.2f}") for n in CASES])
+    if all("nearest_jump" in c[n] for n in CASES):
+        def distance(j):
+            if j["distance_rpm"] is None:
+                return f"none within ±{(j['searched_rpm'][1] - j['searched_rpm'][0]) / 2:g}"
+            return f"{j['distance_rpm']:g}" + (" (two responses here)" if j["coexisting_responses"] else "")
+        row("nearest jump of the response curve [rpm away]", ["–"] * 3, [distance(c[n]["nearest_jump"]) for n in CASES])
 
     unbalanced = meta["unbalance_kg_m"] > 0
     ratios = ", ".join(f"{c[n]['f_vc_hz'] / c[n]['f_rot_hz']:.2f}" for n in CASES)

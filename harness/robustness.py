@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from . import paper
-from .errors import UserError
+from .errors import HarnessError, UserError
 from .results import _atomic
 from .sweep import SweepStore, _parse, compute_points, point_parameters
 
@@ -294,14 +294,15 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
     for n in CASES:
         got = figures.get(n, [])
         ok = [f for f in got if f is not None]
-        complete &= bool(varied) and len(ok) == len(rows)
+        case_complete = bool(varied) and len(ok) == len(rows)      # the indices need every run
+        complete &= case_complete
         sample = ok if varied else [nominal[n]]
         entry = {"nominal": {k: nominal[n][k] for k in FIGURES}, "evaluated": len(ok) if varied else 1,
                  "failed": len(got) - len(ok), "figures": {}}
         for k in NUMERIC + ("lyapunov_per_s",):
             values = np.array([f[k] for f in sample], float)
             stats = {"quantiles": _quantiles(values) if len(values) else None}
-            stats["sobol"] = sobol_indices(varied, values, seed) if complete else None
+            stats["sobol"] = sobol_indices(varied, values, seed) if case_complete else None
             stats["deciding_inputs"] = deciding(stats["sobol"])
             if k == "lyapunov_per_s":
                 stats["note"] = "the motion class's numeric proxy: chaos above +1 /s"
@@ -326,8 +327,9 @@ def analyse(inputs: list[Input], rows: np.ndarray, figures: dict, nominal: dict,
         claim = {"claim": text, "figure": key, "holds_at_paper_inputs": bool(
                  all(nominal[a][key] > nominal[b][key] for a, b in zip(CASES, CASES[1:]))),
                  "probability": round(float(holds.mean()), 4),
-                 # the 2N rows of Saltelli's matrices A and B are the independent draws
-                 "interval_95": _wilson(float(holds.mean()), 2 * samples) if varied else [float(holds.mean())] * 2,
+                 # the 2N rows of Saltelli's matrices A and B are the independent draws (those kept)
+                 "interval_95": _wilson(float(holds.mean()), max(1, round(2 * samples * len(kept) / len(rows))))
+                 if kept else [float(holds.mean())] * 2,
                  "margin_um": _quantiles(margin), "sobol": indices, "deciding_inputs": deciding(indices),
                  "margin_sobol": sobol_indices(varied, margin, seed) if varied and complete else None}
         claim["input_sets"] = len(kept)
@@ -454,7 +456,7 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
         table[(values["sample"], values["n_balls"])] = values
     missing_nominal = [n for n in CASES if (-1, n) not in table]
     if missing_nominal:
-        raise UserError(f"the run at the paper's inputs failed for {missing_nominal} balls: see "
+        raise HarnessError(f"the run at the paper's inputs failed for {missing_nominal} balls: see "
                         f"{out / 'samples' / 'sweep_errors.csv'}")
     nominal = {n: table[(-1, n)] for n in CASES}
     figures = {n: [table.get((k, n)) for k in range(len(rows))] for n in CASES}
