@@ -313,6 +313,30 @@ class _Cluster:
             self.cluster.close()
 
 
+def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
+              settings: SweepSettings | None = None, progress: bool = True) -> dict:
+    """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
+    settings = settings or SweepSettings()
+    if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
+        raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
+    points = grid(varies, sets)
+    names = [n for n, _ in varies] + sorted(sets)
+    definition = {"vary": {n: v for n, v in varies}, "set": sets,
+                  "settings": dataclasses.asdict(settings)}
+    point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
+    store = SweepStore(out, names, definition)
+    todo = store.missing(points)
+    counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
+    if not todo:
+        _figure(store, [n for n, _ in varies])
+        return counts
+    computed, failed = compute_points(store, todo, evaluate_point, workers, scheduler, progress, "sweep",
+                                      settings=settings)
+    counts["computed"], counts["failed"] = computed, failed
+    _figure(store, [n for n, _ in varies])
+    return counts
+
+
 def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int | None, scheduler: str | None,
                    progress: bool = True, label: str = "sweep", **kwargs) -> tuple[int, int]:
     """Run ``evaluate(point, **kwargs)`` -> (point, metrics, error) for every point of ``todo`` on
@@ -345,30 +369,6 @@ def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int |
                 client.cancel(pending)
             bar.close()
     return computed, failed
-
-
-def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
-              settings: SweepSettings | None = None, progress: bool = True) -> dict:
-    """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
-    settings = settings or SweepSettings()
-    if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
-        raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
-    points = grid(varies, sets)
-    names = [n for n, _ in varies] + sorted(sets)
-    definition = {"vary": {n: v for n, v in varies}, "set": sets,
-                  "settings": dataclasses.asdict(settings)}
-    point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
-    store = SweepStore(out, names, definition)
-    todo = store.missing(points)
-    counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
-    if not todo:
-        _figure(store, [n for n, _ in varies])
-        return counts
-    computed, failed = compute_points(store, todo, evaluate_point, workers, scheduler, progress, "sweep",
-                                      settings=settings)
-    counts["computed"], counts["failed"] = computed, failed
-    _figure(store, [n for n, _ in varies])
-    return counts
 
 
 def _figure(store: SweepStore, varied):
