@@ -117,7 +117,8 @@ def _robustness(args) -> int:
     study = doc["study"]
     for claim in doc["claims"]:
         lo, hi = claim["interval_95"]
-        decided = ", ".join(claim["deciding_inputs"][:3]) or "no single input"
+        decided = ", ".join(claim["deciding_inputs"][:3]) or (
+            "no single input" if study["inputs_varied"] else "nothing (no input varies)")
         print(f"P = {claim['probability']:.2f} ({lo:.2f}-{hi:.2f}): {claim['claim']}; decided by {decided}")
     print(f"{study['evaluations']} runs ({len(CASES)} cases x {study['input_sets']} input sets + the paper's), "
           f"{study['computed_now']} computed now, {study['failed']} failed ({study['wall_time_s']:.1f} s): wrote "
