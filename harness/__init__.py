@@ -6,6 +6,7 @@ import tempfile
 from .errors import FMUCallError, HarnessError, UserError
 from .master import ALGORITHMS, co_simulate
 from .ssp import read_system
+from .builtin_system import FRICTION_INPUT
 from .system import DEFAULT_STEP, DEFAULT_STOP_TIME, default_ssp
 
 __all__ = ["ALGORITHMS", "FMUCallError", "HarnessError", "UserError", "read_system", "simulate"]
@@ -14,14 +15,17 @@ __all__ = ["ALGORITHMS", "FMUCallError", "HarnessError", "UserError", "read_syst
 def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_STEP,
              parameters: dict | None = None, outputs: list[str] | None = None, algorithm: str = "jacobi",
              out=None, progress: bool = False, timing: dict | None = None, native: bool = False,
-             inputs: dict | None = None):
+             inputs: dict | None = None, friction_feedback: bool = True):
     """Co-simulate ``system`` (an .ssp or .ssd path; None = the built-in
     EV-compressor system) and return the structured result array.
 
     ``parameters`` maps ``"Component.variable"`` to a value; ``outputs`` lists
     the ``"Component.variable"`` columns to record (default: every output).
     ``native`` runs the built-in system on the native (C) FMUs; ``inputs``
-    drives unconnected inputs by functions of time (see ``co_simulate``).
+    drives unconnected inputs by functions of time (see ``co_simulate``);
+    ``friction_feedback=False`` leaves out the connection of the bearing's
+    friction to the drive (``RotorBearing.friction_torque -> MotorLoad.bearing_torque``),
+    so the drive holds its speed as in a model without friction.
     With ``out`` the result is also written to ``out/result.csv`` and
     ``out/result.npz``.
     """
@@ -31,6 +35,8 @@ def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_
     path = default_ssp(native=native) if system is None else system
     with tempfile.TemporaryDirectory(prefix="harness-") as work:
         sys_ = read_system(path, workdir=work)
+        if not friction_feedback:
+            sys_.connections = [c for c in sys_.connections if (c.end_element, c.end_connector) != FRICTION_INPUT]
         stop = stop_time if stop_time is not None else (sys_.stop_time or DEFAULT_STOP_TIME)
         result = co_simulate(sys_, stop, step, parameters, outputs, algorithm, progress=progress, timing=timing,
                              inputs=inputs)

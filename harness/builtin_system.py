@@ -33,6 +33,8 @@ CONNECTIONS = [
     # two-way: the bearing's friction loads the drive
     Connection("RotorBearing", "friction_torque", "MotorLoad", "bearing_torque"),
 ]
+#: the input the friction feedback ends at (a run may leave it out)
+FRICTION_INPUT = ("MotorLoad", "bearing_torque")
 #: values the system sets (beyond each FMU's own defaults)
 PARAMETERS = {
     "RotorBearing": {"unbalance": 0.0},     # the unbalance is the Unbalance FMU's

@@ -232,10 +232,12 @@ class SweepStore:
     every figure in it reads back; a point is stored once.  While a store is
     open it holds an exclusive lock on sweep.json: two sweeps cannot write
     into one folder at the same time.
+
+    ``metrics`` names the figures stored after the point's ``names`` (default: a sweep's).
     """
 
-    def __init__(self, out: Path, names: list[str], definition: dict):
-        self.out, self.names = Path(out), names
+    def __init__(self, out: Path, names: list[str], definition: dict, metrics=METRICS):
+        self.out, self.names, self.metrics = Path(out), names, tuple(metrics)
         self.out.mkdir(parents=True, exist_ok=True)
         meta = self.out / "sweep.json"
         if meta.is_file():
@@ -252,7 +254,7 @@ class SweepStore:
         self._lock = _lock(meta)
         self.path = self.out / "sweep.csv"
         self.errors = self.out / "sweep_errors.csv"
-        self.header = names + list(METRICS)
+        self.header = names + list(self.metrics)
         self.done = {}
         try:
             self._load()
@@ -275,14 +277,14 @@ class SweepStore:
     def _valid(self, row) -> bool:
         if len(row) != len(self.header):
             return False
-        figures = dict(zip(METRICS, row[len(self.names):]))
+        figures = dict(zip(self.metrics, row[len(self.names):]))
         try:
-            for name in METRICS:
+            for name, value in figures.items():
                 if name != "motion_class":
-                    float(figures[name])
+                    float(value)
         except ValueError:
             return False
-        return bool(figures["motion_class"]) and all(row[:len(self.names)])
+        return bool(figures.get("motion_class", "x")) and all(row[:len(self.names)])
 
     def _load(self):
         rows = _repair(self.path, self.header, self._valid, unique=len(self.names))
@@ -309,7 +311,7 @@ class SweepStore:
         key = _key(point, self.names)
         if key in self.done:
             return                          # stored once
-        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in METRICS]
+        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in self.metrics]
         self._append(self.path, self.header, row)
         self.done[key] = row
 
@@ -421,7 +423,6 @@ class _Cluster:
 def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
               settings: SweepSettings | None = None, progress: bool = True) -> dict:
     """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
-    from .progress import Progress
     settings = settings or SweepSettings()
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
         raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
@@ -438,31 +439,44 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
         if not todo:
             _figure(store, [n for n, _ in varies])
             return counts
-        from dask.distributed import as_completed
-        bar = Progress(len(todo), enabled=progress, label="sweep")
-        with _Cluster(workers, scheduler) as client:
-            futures = client.map(evaluate_point, todo, settings=settings, pure=False)
-            try:
-                for done, future in enumerate(as_completed(futures), start=1):
-                    try:
-                        point, metrics, error = future.result()
-                    except Exception as crash:          # e.g. a worker killed while computing it
-                        point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
-                    if error is None:
-                        store.add(point, metrics)
-                        counts["computed"] += 1
-                    else:
-                        store.add_error(point, error)
-                        counts["failed"] += 1
-                        print(f"\npoint {point} failed: {error}", file=sys.stderr)
-                    bar.update(done)
-            finally:
-                pending = [f for f in futures if not f.done()]
-                if pending:                  # interrupted: what finished is already stored
-                    client.cancel(pending)
-                bar.close()
+        counts["computed"], counts["failed"] = compute_points(store, todo, evaluate_point, workers, scheduler,
+                                                              progress, "sweep", settings=settings)
         _figure(store, [n for n, _ in varies])
         return counts
+
+
+def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int | None, scheduler: str | None,
+                   progress: bool = True, label: str = "sweep", **kwargs) -> tuple[int, int]:
+    """Run ``evaluate(point, **kwargs)`` -> (point, metrics, error) for every point of ``todo`` on
+    Dask, storing each as it finishes (a failure in the errors file, reported on stderr);
+    return (computed, failed).  An interruption cancels what is pending and keeps what is stored."""
+    from dask.distributed import as_completed
+
+    from .progress import Progress
+    computed = failed = 0
+    bar = Progress(len(todo), enabled=progress, label=label)
+    with _Cluster(workers, scheduler) as client:
+        futures = client.map(evaluate, todo, pure=False, **kwargs)
+        try:
+            for done, future in enumerate(as_completed(futures), start=1):
+                try:
+                    point, metrics, error = future.result()
+                except Exception as crash:          # e.g. a worker killed while computing it
+                    point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
+                if error is None:
+                    store.add(point, metrics)
+                    computed += 1
+                else:
+                    store.add_error(point, error)
+                    failed += 1
+                    print(f"\npoint {point} failed: {error}", file=sys.stderr)
+                bar.update(done)
+        finally:
+            pending = [f for f in futures if not f.done()]
+            if pending:                  # interrupted: what finished is already stored
+                client.cancel(pending)
+            bar.close()
+    return computed, failed
 
 
 def _figure(store: SweepStore, varied):

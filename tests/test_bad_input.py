@@ -97,7 +97,12 @@ def test_every_variable_has_all_its_cases(cases):
 
 
 def test_every_case_is_refused_clearly_or_runs_finite(cases):
-    name, md, rows = cases
+    check_every_case(*cases)
+
+
+def check_every_case(name, md, rows):
+    """Each case refused with a message naming the variable and value, or valid and run finite
+    (also run on the native FMUs' battery)."""
     ranges = declared_ranges(name, md)
     refused = accepted = 0
     for r in rows:

@@ -21,3 +21,5 @@ def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
     figures = json.loads(out.read_text())
     assert KEYS <= set(figures), KEYS - set(figures)
     assert figures["scipy_agreement_rel_p2p"] < 1e-3        # both integrators gave the same trajectory
+    robustness = {"robustness_points_per_s_1", "robustness_points_per_s_2", "robustness_scaling_efficiency"}
+    assert robustness <= set(figures), robustness - set(figures)

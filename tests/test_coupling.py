@@ -98,17 +98,12 @@ def test_jacobi_is_the_more_accurate_for_this_system(reference):
     assert coupling_error(reference, 1e-4, "jacobi") < 0.01 * coupling_error(reference, 1e-4, "gauss-seidel")
 
 
-def test_same_physics_two_ways_internal_unbalance_and_unbalance_fmu(fmu_dir, tmp_path):
+def test_same_physics_two_ways_internal_unbalance_and_unbalance_fmu(fmu_dir):
     # at constant speed: the system without the friction fed back to the drive, whose speed then holds
-    from harness.builtin_system import builtin_system
-    from harness.ssp import write_ssp
-    system = builtin_system(fmu_dir)
-    system.connections = [c for c in system.connections if c.end_connector != "bearing_torque"]
-    ssp = write_ssp(system, tmp_path / "no_feedback.ssp")
     alone = rb.simulate(rb.RotorBearingParameters(unbalance=UNBALANCE, n_balls=10), stop_time=0.2,
                         output_interval=1e-4)
-    coupled = harness.simulate(ssp, stop_time=0.2, parameters={"Unbalance.unbalance": UNBALANCE,
-                                                               "RotorBearing.n_balls": 10},
+    coupled = harness.simulate(fmu_dir / "EVCompressor.ssp", stop_time=0.2, friction_feedback=False,
+                               parameters={"Unbalance.unbalance": UNBALANCE, "RotorBearing.n_balls": 10},
                                outputs=["RotorBearing.x", "RotorBearing.y"])
     for axis in ("x", "y"):
         error = np.sqrt(np.mean((coupled[f"RotorBearing.{axis}"] - alone[axis]) ** 2)) / np.ptp(alone[axis])

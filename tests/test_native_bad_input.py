@@ -46,21 +46,8 @@ def test_native_fmus_refuse_what_the_pythonfmu_fmus_refuse(both):
     print(f"{name}: {len(native)} cases, {sum(r['refused_at'] is not None for r in native)} refused, as pythonfmu's")
 
 
-def test_every_native_refusal_names_the_variable_and_value_and_outputs_stay_finite(both):
-    _, _, rows = both
-    for r in rows:
-        assert r["finite"], r
-        if r["refused_at"] is None:
-            continue
-        said = " ".join(r["messages"])
-        if r["case"] in ("value", "input while stepping"):
-            value = r["value"].rstrip("0").rstrip(".") if r["value"].endswith(".0") else r["value"]
-            assert f"{r['variable']} = " in said and value in said, r
-        elif r["case"] == "parameter after initialization":
-            assert f"{r['variable']} is a fixed parameter" in said, r
-        elif r["case"] == "wrong type":
-            assert f"({r['variable']}, a " in said, r
-        elif r["case"] == "unknown variable":
-            assert "value reference 987654 is not a variable" in said, r
-        else:
-            assert "doStep refused" in said, r
+def test_every_native_refusal_names_the_variable_and_value_and_outputs_stay_finite(both, fmu_dir):
+    import fmpy
+    from test_bad_input import check_every_case
+    name, _, rows = both
+    check_every_case(name, fmpy.read_model_description(str(fmu_dir / "native" / "fmi2" / f"{name}.fmu")), rows)
