@@ -128,6 +128,10 @@ def build_native_fmus(names, dest: Path) -> int:
     """dest/fmi2/*.fmu, dest/fmi3/*.fmu and dest/EVCompressor.ssp (on the FMI 2.0 ones)."""
     import native_build
     toolchains = native_build.compilers()
+    if not toolchains["linux"] and not toolchains["windows"]:
+        print(f"build_fmu: no C compiler ({native_build.LINUX_CC!r} or {native_build.WINDOWS_CC!r}): the native "
+              f"FMUs are not built (the pythonfmu FMUs are)", file=sys.stderr)
+        return 0
     if not toolchains["windows"]:
         print(f"build_fmu: {native_build.WINDOWS_CC} not found (Debian package gcc-mingw-w64-x86-64): the native "
               f"FMUs get no Windows binary", file=sys.stderr)

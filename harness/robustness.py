@@ -441,17 +441,17 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
         if previous != definition:
             raise UserError(f"{out} holds a robustness study of other settings (samples/sweep.json); give "
                             f"another --out or remove it")
-    store = SweepStore(out / "samples", names, definition, metrics=FIGURES)
-    todo = store.missing(points)
-    started = clock.perf_counter()
-    computed = failed = 0
-    if todo:
-        computed, failed = compute_points(store, todo, evaluate_case, workers, scheduler, progress, "robustness",
-                                          settings=settings)
-    wall = clock.perf_counter() - started
+    with SweepStore(out / "samples", names, definition, metrics=FIGURES) as store:    # locked while it runs
+        todo = store.missing(points)
+        started = clock.perf_counter()
+        computed = failed = 0
+        if todo:
+            computed, failed = compute_points(store, todo, evaluate_case, workers, scheduler, progress,
+                                              "robustness", settings=settings)
+        wall = clock.perf_counter() - started
+        header, stored = store.header, list(store.done.values())
     table = {}
-    header = store.header
-    for row in store.done.values():
+    for row in stored:
         values = {h: _parse(v) for h, v in zip(header, row)}
         table[(values["sample"], values["n_balls"])] = values
     missing_nominal = [n for n in CASES if (-1, n) not in table]

@@ -47,8 +47,9 @@ def test_the_core_run_is_the_coupled_fmu_system_bit_for_bit_away_from_the_papers
     core = core_case_result(point_parameters(point), stop_time=0.2)
     parameters = {f"RotorBearing.{k}": v for k, v in point.items() if k != "speed_rpm"}
     parameters["MotorLoad.speed_rpm"] = point["speed_rpm"]
+    # the paper's system, as the paper study runs it: no bearing friction fed back to the drive
     coupled = harness.simulate(fmu_dir / "EVCompressor.ssp", stop_time=0.2, step=1e-4, parameters=parameters,
-                               outputs=list(CASE_COLUMNS))
+                               outputs=list(CASE_COLUMNS), friction_feedback=False)
     np.testing.assert_array_equal(coupled["time"], core["time"])
     for column in CASE_COLUMNS:
         np.testing.assert_array_equal(coupled[column], core[column], err_msg=column)
