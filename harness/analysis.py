@@ -263,3 +263,150 @@ def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_p
     if k is None:
         return MotionClass("undetermined (too few points for the 0-1 test)", len(points), n_distinct, tol)
     return MotionClass("chaotic" if k > 0.5 else "quasi-periodic", len(points), n_distinct, tol, k, None, "0-1 test")
+
+
+# -- envelope analysis (bearing diagnostics) -------------------------------------------
+@dataclass
+class Band:
+    low: float                 # Hz
+    high: float                # Hz
+    kurtosis: float | None     # spectral kurtosis at the band's centre (None when given)
+    window: int | None = None  # STFT window length [samples] that found it
+
+
+def spectral_kurtosis_band(signal, fs: float, min_frequency: float = 1000.0, max_frequency: float = 20000.0,
+                           windows=(32, 64, 128, 256)) -> Band:
+    """The frequency band where the signal is most impulsive: a kurtogram-lite.
+
+    For each STFT window length Nw (Hann, 75 % overlap) the spectral kurtosis
+    SK(f) = <|X|^4>/<|X|^2>^2 - 2 of every frequency bin (Antoni 2006, "The
+    spectral kurtosis: a useful tool for characterising non-stationary signals",
+    Mech. Syst. Signal Process. 20, 282-307); the bin of largest SK over all
+    window lengths, with the band between ``min_frequency`` and ``max_frequency``
+    (an accelerometer's useful range) and below 0.9 of Nyquist, gives the band:
+    its centre +- one bin spacing fs/Nw."""
+    from scipy.signal import stft
+    signal = np.asarray(signal, float)
+    best = None
+    for nw in windows:
+        if signal.size < 4 * nw:
+            continue
+        f, _, z = stft(signal - signal.mean(), fs=fs, window="hann", nperseg=nw, noverlap=3 * nw // 4,
+                       boundary=None, padded=False)
+        power = np.abs(z) ** 2
+        mean_power = power.mean(axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            sk = (power ** 2).mean(axis=1) / mean_power ** 2 - 2.0
+        df = fs / nw
+        ok = (f - df >= min_frequency) & (f + df <= min(max_frequency, 0.45 * fs)) & np.isfinite(sk)
+        if not np.any(ok):
+            continue
+        i = np.flatnonzero(ok)[np.argmax(sk[ok])]
+        if best is None or sk[i] > best.kurtosis:
+            best = Band(float(f[i] - df), float(f[i] + df), float(sk[i]), nw)
+    if best is None:
+        raise UserError(f"no band in [{min_frequency:g}, {max_frequency:g}] Hz fits the signal "
+                        f"({signal.size} samples at {fs:g} Hz)")
+    return best
+
+
+@dataclass
+class EnvelopeSpectrum:
+    frequency: np.ndarray      # Hz
+    amplitude: np.ndarray      # the signal's unit (amplitude spectrum of the envelope)
+    resolution: float          # Hz
+    band: Band
+
+
+def envelope_spectrum(time, signal, band: tuple[float, float] | None = None, transient: float = 0.0,
+                      min_frequency: float = 1000.0, max_frequency: float | None = 2000.0) -> EnvelopeSpectrum:
+    """Envelope spectrum: band-pass ``signal`` (4th-order Butterworth, forward and
+    backward), its Hilbert envelope, the amplitude spectrum of that envelope (mean
+    removed, Hann window, see amplitude_spectrum).  ``band`` (low, high) [Hz], or
+    None: the band of largest spectral kurtosis above ``min_frequency``.  The
+    spectrum is returned up to ``max_frequency`` (None: all of it)."""
+    from scipy.signal import butter, hilbert, sosfiltfilt
+    time, signal = np.asarray(time, float), np.asarray(signal, float)
+    mask = settled_mask(time, transient)
+    t, s = time[mask], signal[mask]
+    dt = np.diff(t)
+    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
+        raise UserError("the envelope spectrum needs equally spaced samples")
+    fs = 1.0 / dt[0]
+    if band is None:
+        chosen = spectral_kurtosis_band(s, fs, min_frequency)
+    else:
+        low, high = float(band[0]), float(band[1])
+        if not (0.0 < low < high < 0.5 * fs):
+            raise UserError(f"band = ({low:g}, {high:g}) Hz is not allowed: must satisfy 0 < low < high < "
+                            f"{0.5 * fs:g} Hz (half the sample rate)")
+        chosen = Band(low, high, None)
+    sos = butter(4, [chosen.low, chosen.high], btype="bandpass", fs=fs, output="sos")
+    envelope = np.abs(hilbert(sosfiltfilt(sos, s - s.mean())))
+    spectrum = amplitude_spectrum(t, envelope)
+    keep = slice(None) if max_frequency is None else spectrum.frequency <= max_frequency
+    return EnvelopeSpectrum(spectrum.frequency[keep], spectrum.amplitude[keep], spectrum.resolution, chosen)
+
+
+def noise_floor(spectrum, frequency: float, width: float = 30.0) -> float:
+    """The spectrum's median amplitude within ``width`` Hz either side of ``frequency``."""
+    near = np.abs(spectrum.frequency - frequency) <= width
+    return float(np.median(spectrum.amplitude[near]))
+
+
+@dataclass
+class FaultLine:
+    name: str                  # e.g. "BPFO", "2 BPFO", "BPFI + f_rot"
+    expected_hz: float
+    found_hz: float
+    amplitude: float
+    ratio: float               # found / expected
+    snr: float                 # amplitude over the noise floor about it
+
+    def as_dict(self):
+        return asdict(self)
+
+
+def _line_near(spectrum, frequency: float, tolerance: float):
+    """(frequency, amplitude) of the largest sample within ``tolerance`` Hz of ``frequency``,
+    refined by parabolic interpolation."""
+    f, a = spectrum.frequency, spectrum.amplitude
+    near = np.flatnonzero(np.abs(f - frequency) <= tolerance)
+    if near.size == 0:
+        return float("nan"), 0.0
+    i = near[np.argmax(a[near])]
+    if 0 < i < a.size - 1 and a[i] >= a[i - 1] and a[i] >= a[i + 1]:
+        y0, y1, y2 = a[i - 1], a[i], a[i + 1]
+        d = y0 - 2 * y1 + y2
+        shift = 0.5 * (y0 - y2) / d if d < 0 else 0.0
+        return float(f[i] + shift * (f[1] - f[0])), float(y1 - 0.25 * (y0 - y2) * shift)
+    return float(f[i]), float(a[i])
+
+
+def fault_lines(spectrum, frequencies: dict[str, float], f_rot: float, harmonics: int = 3,
+                tolerance: float = 0.01, sidebands: dict[str, float] | None = None) -> dict[str, list[dict]]:
+    """For each named kinematic frequency (e.g. FTF, BPFO, BPFI, BSF [Hz]), the line
+    found nearest to it and to its first ``harmonics`` harmonics in ``spectrum``: the
+    largest within ``tolerance`` (relative) of k*f, with its ratio to k*f and its
+    height over the noise floor there.  ``sidebands`` (name -> spacing) adds the
+    lines at k*f +- spacing: the modulation a diagnostician looks for (f_rot for
+    the inner race, FTF for a ball).  Also returns 2 BSF's (a ball defect strikes
+    both races: its line is at 2 BSF) under BSF's harmonics."""
+    sidebands = sidebands or {}
+    out = {}
+    for name, base in frequencies.items():
+        lines = []
+        for k in range(1, harmonics + 1):
+            centre = k * base
+            wanted = [(("" if k == 1 else f"{k} ") + name, centre)]
+            if name in sidebands:
+                spacing = sidebands[name]
+                label = "f_rot" if spacing == f_rot else "FTF"
+                wanted += [(f"{wanted[0][0]} - {label}", centre - spacing), (f"{wanted[0][0]} + {label}", centre + spacing)]
+            for label, expected in wanted:
+                found, amp = _line_near(spectrum, expected, max(tolerance * expected, spectrum.resolution))
+                floor = noise_floor(spectrum, expected)
+                lines.append(FaultLine(label, float(expected), found, amp, found / expected,
+                                       amp / floor if floor > 0 else float("inf")).as_dict())
+        out[name] = lines
+    return out

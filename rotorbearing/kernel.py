@@ -31,7 +31,13 @@ BEYOND_LIMIT = 2
 STATE_SIZE = 6
 #: columns of a record row written by ``integrate``
 RECORD_COLUMNS = ("x", "y", "vx", "vy", "rotor_angle", "cage_angle",
-                  "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load")
+                  "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load", "ax", "ay")
+
+#: the fault array's layout (built by rotorbearing.faults.fault_array; empty: no fault)
+(F_KIND, F_DEPTH, F_HALF_WIDTH, F_COS_HALF, F_ANGLE, F_SPIN, F_OUTER_AMP, F_OUTER_ORDER, F_INNER_AMP,
+ F_INNER_ORDER) = range(10)
+F_TABLES = 10
+HALF_PI = 0.5 * math.pi
 
 
 def ball_tables(n_balls: int):
@@ -73,6 +79,89 @@ def ball_loads(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, loads
     for j in range(ball_cos.size):
         deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
         loads[j] = stiffness * deflection * math.sqrt(deflection) if deflection > 0.0 else 0.0
+
+
+@njit
+def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, loads):
+    """bearing_force with the surface faults of ``fault`` (see rotorbearing/faults.py).
+
+    (cd, sd): cos and sin of the defect channel's angle: for a race defect, ball 1's
+    angle from the defect (outer race: theta_1 - defect; inner race: theta_1 - phi -
+    defect), for a ball defect the defect's angle on ball 1 from its outer contact;
+    (co, so), (ci, si): of N_o*psi and N_i*(psi - phi), the waviness phases.  Ball j's
+    angles follow from ball 1's by the ball tables.  The race surface rises towards
+    the balls by A*cos(N*theta) (waviness) and a ball over the defect loses the
+    half-sine depth*cos(pi/2 * angle/half width).  Fills ``loads`` when it has a size.
+    """
+    u = x * cpsi + y * spsi
+    v = y * cpsi - x * spsi
+    n = ball_cos.size
+    kind = fault[F_KIND]
+    race_defect = kind == 1.0 or kind == 2.0
+    depth = fault[F_DEPTH]
+    half = fault[F_HALF_WIDTH]
+    cos_half = fault[F_COS_HALF]
+    a_o = fault[F_OUTER_AMP]
+    a_i = fault[F_INNER_AMP]
+    fill = loads.size > 0
+    fu = 0.0
+    fv = 0.0
+    n_loaded = 0
+    max_load = 0.0
+    for j in range(n):
+        deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
+        if a_o != 0.0:
+            deflection += a_o * (fault[F_TABLES + j] * co - fault[F_TABLES + n + j] * so)
+        if a_i != 0.0:
+            deflection += a_i * (fault[F_TABLES + 2 * n + j] * ci - fault[F_TABLES + 3 * n + j] * si)
+        if race_defect:
+            c = ball_cos[j] * cd - ball_sin[j] * sd
+            if c > cos_half:
+                sn = ball_sin[j] * cd + ball_cos[j] * sd
+                deflection -= depth * math.cos(HALF_PI * math.atan2(sn, c) / half)
+        elif kind == 3.0 and j == 0:
+            if cd > cos_half:          # at the outer race's contact
+                deflection -= depth * math.cos(HALF_PI * math.atan2(sd, cd) / half)
+            elif -cd > cos_half:       # at the inner race's
+                deflection -= depth * math.cos(HALF_PI * math.atan2(-sd, -cd) / half)
+        load = 0.0
+        if deflection > 0.0:
+            load = stiffness * deflection * math.sqrt(deflection)
+            fu += load * ball_cos[j]
+            fv += load * ball_sin[j]
+            n_loaded += 1
+            if load > max_load:
+                max_load = load
+        if fill:
+            loads[j] = load
+    return fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, n_loaded, max_load
+
+
+@njit
+def fault_angles(phi, psi, cage_ratio, fault):
+    """(cd, sd, co, so, ci, si) of fault_force at rotor angle phi and cage angle psi."""
+    kind = fault[F_KIND]
+    if kind == 3.0:
+        d = fault[F_ANGLE] + fault[F_SPIN] * phi
+    elif kind == 2.0:
+        d = psi - phi - fault[F_ANGLE]
+    else:
+        d = psi - fault[F_ANGLE]
+    o = fault[F_OUTER_ORDER] * psi
+    i = fault[F_INNER_ORDER] * (psi - phi)
+    return math.cos(d), math.sin(d), math.cos(o), math.sin(o), math.cos(i), math.sin(i)
+
+
+@njit
+def _acceleration_and_force_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
+                                   fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si,
+                                   no_loads):
+    """_acceleration_and_force with the faults (see fault_force)."""
+    fbx, fby, _, max_load = fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault,
+                                        cd, sd, co, so, ci, si, no_loads)
+    fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
+    fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
+    return fx * inv_mass, fy * inv_mass, fbx, fby, max_load
 
 
 @njit
@@ -161,8 +250,24 @@ def unbalance_force(unbalance, omega, alpha):
 
 
 @njit
+def _channel(on, off, m, accelerating, a0, am, ae, ch, sh):
+    """cos and sin of a fault channel's angle off + m*a at a step's three stage times
+    (a: the rotor angle turned since the call's start); at constant speed by the
+    half-step rotation (ch, sh) of angle m*omega*h/2.  (1, 0) when it is off."""
+    if not on:
+        return 1.0, 0.0, 1.0, 0.0, 1.0, 0.0
+    c, s = math.cos(off + m * a0), math.sin(off + m * a0)
+    if accelerating:
+        return (c, s, math.cos(off + m * am), math.sin(off + m * am), math.cos(off + m * ae),
+                math.sin(off + m * ae))
+    c_m = c * ch - s * sh
+    s_m = s * ch + c * sh
+    return c, s, c_m, s_m, c_m * ch - s_m * sh, s_m * ch + c_m * sh
+
+
+@njit
 def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clearance, stiffness,
-            fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, stats):
+            fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, stats, fault):
     """Advance ``s`` in place by n_steps RK4 steps of h, then one of h_last (if > 0).
 
     Over the call the speed is omega + alpha*tau (tau from the call's start),
@@ -170,7 +275,9 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     and the unbalance adds its own force at the current speed.  A ``stats``
     array of STATS_SIZE accumulates the interval statistics of the samples at
     the start of every step (x, y about stats' reference, s at the call's
-    start: see ``_accumulate``); an empty one collects nothing.
+    start: see ``_accumulate``); an empty one collects nothing.  ``fault`` (see
+    rotorbearing/faults.py) adds a defect or waviness; an empty one runs the
+    defect-free arithmetic, untouched.
 
     Returns (status, steps done).  On a fault (non-finite state, or |x| or |y|
     beyond ``limit``) ``s`` holds the last good state and the count says
@@ -193,12 +300,37 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     cphi = cphi_m = cphi_e = 1.0
     sphi = sphi_m = sphi_e = 0.0
     ra_m = ra_e = ra
+    # the faults' angle channels: off + m*turned (defect, outer and inner waviness)
+    faulty = fault.size > 0
+    d_on = o_on = i_on = False
+    off_d = m_d = off_o = m_o = off_i = m_i = 0.0
+    no_loads = np.empty(0)
+    if faulty:
+        kind = fault[F_KIND]
+        d_on = kind != 0.0
+        if kind == 3.0:
+            off_d, m_d = fault[F_ANGLE] + fault[F_SPIN] * phi0, fault[F_SPIN]
+        elif kind == 2.0:
+            off_d, m_d = psi0 - phi0 - fault[F_ANGLE], cage_ratio - 1.0
+        else:
+            off_d, m_d = psi0 - fault[F_ANGLE], cage_ratio
+        o_on = fault[F_OUTER_AMP] != 0.0
+        off_o, m_o = fault[F_OUTER_ORDER] * psi0, fault[F_OUTER_ORDER] * cage_ratio
+        i_on = fault[F_INNER_AMP] != 0.0
+        off_i, m_i = fault[F_INNER_ORDER] * (psi0 - phi0), fault[F_INNER_ORDER] * (cage_ratio - 1.0)
+    ch_d, sh_d = math.cos(0.5 * step * omega * m_d), math.sin(0.5 * step * omega * m_d)
+    ch_o, sh_o = math.cos(0.5 * step * omega * m_o), math.sin(0.5 * step * omega * m_o)
+    ch_i, sh_i = math.cos(0.5 * step * omega * m_i), math.sin(0.5 * step * omega * m_i)
     for k in range(n_total):
         if k == n_steps:
             step = h_last
             c_half_psi, s_half_psi = (math.cos(0.5 * step * omega * cage_ratio),
                                       math.sin(0.5 * step * omega * cage_ratio))
             c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
+            if faulty:
+                ch_d, sh_d = math.cos(0.5 * step * omega * m_d), math.sin(0.5 * step * omega * m_d)
+                ch_o, sh_o = math.cos(0.5 * step * omega * m_o), math.sin(0.5 * step * omega * m_o)
+                ch_i, sh_i = math.cos(0.5 * step * omega * m_i), math.sin(0.5 * step * omega * m_i)
         hh = 0.5 * step
         tau = k * h
         if accelerating:
@@ -230,26 +362,60 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 sphi_m = sphi * c_half_phi + cphi * s_half_phi
                 cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
                 sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
-        ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass,
-                                                              damping, clearance, stiffness, fix_x, fix_y, ra, rb,
-                                                              ball_cos, ball_sin)
-        if collect:
-            _accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
-        vx2 = vx + hh * ax1
-        vy2 = vy + hh * ay1
-        ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,
-                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_m, rb,
-                                 ball_cos, ball_sin)
-        vx3 = vx + hh * ax2
-        vy3 = vy + hh * ay2
-        ax3, ay3 = _acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m,
-                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_m, rb,
-                                 ball_cos, ball_sin)
-        vx4 = vx + step * ax3
-        vy4 = vy + step * ay3
-        ax4, ay4 = _acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e,
-                                 inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_e, rb,
-                                 ball_cos, ball_sin)
+        if faulty:
+            if accelerating:
+                a0 = omega * tau + 0.5 * alpha * tau * tau
+                am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
+                ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
+            else:
+                a0 = am = ae = omega * tau
+            cd, sd, cd_m, sd_m, cd_e, sd_e = _channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d)
+            co, so, co_m, so_m, co_e, so_e = _channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o)
+            ci, si, ci_m, si_m, ci_e, si_e = _channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i)
+            ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force_faulty(
+                x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra, rb,
+                ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
+            if collect:
+                _accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+            vx2 = vx + hh * ax1
+            vy2 = vy + hh * ay1
+            ax2, ay2, _, _, _ = _acceleration_and_force_faulty(
+                x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, damping, clearance,
+                stiffness, fix_x, fix_y, ra_m, rb, ball_cos, ball_sin, fault, cd_m, sd_m, co_m, so_m, ci_m, si_m,
+                no_loads)
+            vx3 = vx + hh * ax2
+            vy3 = vy + hh * ay2
+            ax3, ay3, _, _, _ = _acceleration_and_force_faulty(
+                x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, damping, clearance,
+                stiffness, fix_x, fix_y, ra_m, rb, ball_cos, ball_sin, fault, cd_m, sd_m, co_m, so_m, ci_m, si_m,
+                no_loads)
+            vx4 = vx + step * ax3
+            vy4 = vy + step * ay3
+            ax4, ay4, _, _, _ = _acceleration_and_force_faulty(
+                x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, damping,
+                clearance, stiffness, fix_x, fix_y, ra_e, rb, ball_cos, ball_sin, fault, cd_e, sd_e, co_e, so_e,
+                ci_e, si_e, no_loads)
+        else:
+            ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass,
+                                                                  damping, clearance, stiffness, fix_x, fix_y, ra, rb,
+                                                                  ball_cos, ball_sin)
+            if collect:
+                _accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+            vx2 = vx + hh * ax1
+            vy2 = vy + hh * ay1
+            ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,
+                                     inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_m, rb,
+                                     ball_cos, ball_sin)
+            vx3 = vx + hh * ax2
+            vy3 = vy + hh * ay2
+            ax3, ay3 = _acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m,
+                                     inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_m, rb,
+                                     ball_cos, ball_sin)
+            vx4 = vx + step * ax3
+            vy4 = vy + step * ay3
+            ax4, ay4 = _acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e,
+                                     inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra_e, rb,
+                                     ball_cos, ball_sin)
         sixth = step / 6.0
         x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
         y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4)
@@ -274,13 +440,14 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     return OK, n_total
 
 
-#: ``advance``'s stats argument to collect nothing
+#: ``advance``'s stats argument to collect nothing, and its fault argument for no fault
 NO_STATS = np.zeros(0)
+NO_FAULT = np.zeros(0)
 
 
 @njit
 def integrate(s, n_records, steps_per_record, h, omega, cage_ratio, mass, damping, clearance,
-              stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, record):
+              stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit, fault, record):
     """Run ``n_records`` output intervals at constant speed and forces,
     writing the state and bearing outputs after each into ``record``
     (shape (n_records, len(RECORD_COLUMNS))).  Returns (status, rows written)."""
@@ -288,21 +455,51 @@ def integrate(s, n_records, steps_per_record, h, omega, cage_ratio, mass, dampin
     for i in range(n_records):
         status, _ = advance(s, steps_per_record, h, 0.0, omega, 0.0, cage_ratio, mass, damping,
                             clearance, stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos,
-                            ball_sin, limit, no_stats)
+                            ball_sin, limit, no_stats, fault)
         if status != OK:
             return status, i
-        write_record(s, clearance, stiffness, ball_cos, ball_sin, record[i])
+        write_record(s, omega, 0.0, cage_ratio, mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                     unbalance, ball_cos, ball_sin, fault, record[i])
     return OK, n_records
 
 
 @njit
-def write_record(s, clearance, stiffness, ball_cos, ball_sin, row):
+def state_outputs(s, omega, alpha, cage_ratio, mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                  unbalance, ball_cos, ball_sin, fault):
+    """The bearing's outputs at state ``s`` and the rotor's acceleration there (eqs. 11 with
+    the forces at speed omega and acceleration alpha): (Fx, Fy, loaded balls, largest
+    ball load, ax, ay)."""
+    cpsi, spsi = math.cos(s[5]), math.sin(s[5])
+    cphi, sphi = math.cos(s[4]), math.sin(s[4])
+    ua, ub = unbalance_force(unbalance, omega, alpha)
+    inv_mass = 1.0 / mass
+    if fault.size == 0:
+        fbx, fby, n_loaded, max_load = bearing_force(s[0], s[1], cpsi, spsi, clearance, stiffness, ball_cos, ball_sin)
+        ax, ay = _acceleration(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
+                               stiffness, fix_x, fix_y, rot_a + ua, rot_b + ub, ball_cos, ball_sin)
+    else:
+        cd, sd, co, so, ci, si = fault_angles(s[4], s[5], cage_ratio, fault)
+        no_loads = np.empty(0)
+        fbx, fby, n_loaded, max_load = fault_force(s[0], s[1], cpsi, spsi, clearance, stiffness, ball_cos, ball_sin,
+                                                   fault, cd, sd, co, so, ci, si, no_loads)
+        ax, ay, _, _, _ = _acceleration_and_force_faulty(
+            s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y,
+            rot_a + ua, rot_b + ub, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
+    return fbx, fby, n_loaded, max_load, ax, ay
+
+
+@njit
+def write_record(s, omega, alpha, cage_ratio, mass, damping, clearance, stiffness, fix_x, fix_y, rot_a, rot_b,
+                 unbalance, ball_cos, ball_sin, fault, row):
     """One row of RECORD_COLUMNS for state ``s``."""
-    fbx, fby, n_loaded, max_load = bearing_force(s[0], s[1], math.cos(s[5]), math.sin(s[5]),
-                                                 clearance, stiffness, ball_cos, ball_sin)
+    fbx, fby, n_loaded, max_load, ax, ay = state_outputs(s, omega, alpha, cage_ratio, mass, damping, clearance,
+                                                         stiffness, fix_x, fix_y, rot_a, rot_b, unbalance,
+                                                         ball_cos, ball_sin, fault)
     for j in range(STATE_SIZE):
         row[j] = s[j]
     row[6] = fbx
     row[7] = fby
     row[8] = n_loaded
     row[9] = max_load
+    row[10] = ax
+    row[11] = ay

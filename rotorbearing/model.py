@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernel
+from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
 from .parameters import ParameterError, RotorBearingParameters
 from .split import split_duration
@@ -47,6 +48,7 @@ class RotorBearingModel:
         # the kernel's constant arguments, packed once (this is on every doStep's path)
         self._bearing = (p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness)
         self._tables = (p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
+        self._fault = fault_array(p)   # empty without a defect or waviness: the defect-free kernel path
         self.solver_steps = 0       # whole RK4 steps done
         self.extra_time = 0.0       # s, sum of shortened last steps (usually 0)
         self.stats = kernel.new_stats()   # the last advance's interval statistics (when collected)
@@ -76,7 +78,7 @@ class RotorBearingModel:
             kernel.reset_stats(self.stats)
         status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
                                       self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,
-                                      self.stats if collect else kernel.NO_STATS)
+                                      self.stats if collect else kernel.NO_STATS, self._fault)
         if status != kernel.OK:
             t_fail = self.time_since_start + min(done, n_steps) * p.solver_step
             self.solver_steps += min(done, n_steps)
@@ -96,9 +98,20 @@ class RotorBearingModel:
 
     def bearing_outputs(self):
         """(Fx, Fy, loaded balls, largest ball load) at the current state."""
-        x, y, cage = self.state[0], self.state[1], self.state[5]
-        return kernel.bearing_force(x, y, math.cos(cage), math.sin(cage), self._bearing[2], self._bearing[3],
-                                    self._ball_cos, self._ball_sin)
+        if self._fault.size == 0:
+            x, y, cage = self.state[0], self.state[1], self.state[5]
+            return kernel.bearing_force(x, y, math.cos(cage), math.sin(cage), self._bearing[2], self._bearing[3],
+                                        self._ball_cos, self._ball_sin)
+        return self.state_outputs(Inputs())[:4]
+
+    def state_outputs(self, inputs: Inputs, speed: float | None = None):
+        """(Fx, Fy, loaded balls, largest ball load, ax, ay) at the current state: the
+        bearing and the rotor's acceleration (what an accelerometer on it reads), with
+        the forces of ``inputs`` at ``speed`` (default inputs.omega)."""
+        speed = inputs.omega if speed is None else speed
+        return kernel.state_outputs(self.state, speed, inputs.alpha, self._cage_ratio, *self._bearing,
+                                    *self._forces(inputs), self.params.unbalance, self._ball_cos, self._ball_sin,
+                                    self._fault)
 
     def f_vc(self, omega: float) -> float:
         p = self.params
@@ -132,18 +145,19 @@ def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.
         raise ParameterError(
             f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
             f"output_interval = {output_interval!r} [s]")
-    record = np.empty((n_records + 1, len(kernel.RECORD_COLUMNS)))
-    kernel.write_record(model.state, params.radial_clearance, params.contact_stiffness,
-                        model._ball_cos, model._ball_sin, record[0])
-    fix_x, fix_y, rot_a, rot_b = model._forces(inputs)
     if inputs.alpha != 0.0:
         raise ParameterError("simulate runs at constant speed: inputs.alpha must be 0 "
                              "(step a RotorBearingModel for a varying speed)")
+    record = np.empty((n_records + 1, len(kernel.RECORD_COLUMNS)))
+    fix_x, fix_y, rot_a, rot_b = model._forces(inputs)
+    kernel.write_record(model.state, inputs.omega, 0.0, model._cage_ratio, params.rotor_mass, params.damping,
+                        params.radial_clearance, params.contact_stiffness, fix_x, fix_y, rot_a, rot_b,
+                        params.unbalance, model._ball_cos, model._ball_sin, model._fault, record[0])
     status, rows = kernel.integrate(
         model.state, n_records, steps_per_record, params.solver_step, inputs.omega, model._cage_ratio,
         params.rotor_mass, params.damping, params.radial_clearance, params.contact_stiffness,
         fix_x, fix_y, rot_a, rot_b, params.unbalance, model._ball_cos, model._ball_sin,
-        params.displacement_limit, record[1:])
+        params.displacement_limit, model._fault, record[1:])
     if status != kernel.OK:
         raise DivergenceError(model._divergence_message(status, rows * output_interval))
     dtype = [("time", "f8")] + [(name, "f8") for name in kernel.RECORD_COLUMNS]

@@ -17,6 +17,8 @@ RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
 
 #: Largest ball count accepted; a deep-groove bearing has far fewer.
 MAX_BALLS = 100
+#: Largest waviness order accepted (waves round a race)
+MAX_WAVINESS_ORDER = 1000
 
 
 class ParameterError(ValueError):
@@ -64,6 +66,25 @@ class RotorBearingParameters:
         default=2830.0, metadata=_meta("N", "basic static radial load rating C0 (NSK 6002: 2830 N)"))
     groove_conformity: float = field(
         default=0.52, metadata=_meta("", "groove radius over ball diameter of both races (Hertz contact stress)"))
+    # -- surface faults (rotorbearing/faults.py): none by default
+    defect_location: int = field(
+        default=0, metadata=_meta("", "localized defect: 0 none, 1 outer race, 2 inner race, 3 ball (ball 1)"))
+    defect_width: float = field(
+        default=0.0, metadata=_meta("m", "width of the defect along the race (or round the ball)"))
+    defect_depth: float = field(
+        default=0.0, metadata=_meta("m", "depth of the defect (the ball drops at most by the chord depth of the "
+                                         "width, D/2 - sqrt(D^2/4 - w^2/4))"))
+    defect_angle: float = field(
+        default=0.0, metadata=_meta("rad", "position of the defect: on the outer race from +x (the load); on the "
+                                           "inner race and the ball, at t = 0"))
+    outer_waviness_order: int = field(
+        default=0, metadata=_meta("", "number of waves round the outer race (sinusoidal waviness)"))
+    outer_waviness_amplitude: float = field(
+        default=0.0, metadata=_meta("m", "amplitude of the outer race's waviness (radius change A cos(N theta))"))
+    inner_waviness_order: int = field(
+        default=0, metadata=_meta("", "number of waves round the inner race (sinusoidal waviness)"))
+    inner_waviness_amplitude: float = field(
+        default=0.0, metadata=_meta("m", "amplitude of the inner race's waviness (radius change A cos(N theta))"))
 
     def __post_init__(self):
         validate(self)
@@ -118,6 +139,19 @@ RANGES = {
     "dynamic_load_rating": (0.0, False, 1e9, True),
     "static_load_rating": (0.0, False, 1e9, True),
     "groove_conformity": (0.5, False, 1.0, False),
+    "defect_width": (0.0, True, 1e-2, True),
+    "defect_depth": (0.0, True, 1e-3, True),
+    "defect_angle": (-1e3, True, 1e3, True),
+    "outer_waviness_amplitude": (0.0, True, 1e-4, True),
+    "inner_waviness_amplitude": (0.0, True, 1e-4, True),
+}
+
+#: the Integer parameters: name -> (lowest, highest), both allowed
+INTEGER_RANGES = {
+    "n_balls": (1, MAX_BALLS),
+    "defect_location": (0, 3),
+    "outer_waviness_order": (0, MAX_WAVINESS_ORDER),
+    "inner_waviness_order": (0, MAX_WAVINESS_ORDER),
 }
 
 
@@ -150,8 +184,8 @@ def check_int(name: str, value, lo: int, hi: int) -> int:
 
 def check_field(name: str, value):
     """Check one field against its own range (not the relations between fields)."""
-    if name == "n_balls":
-        return check_int(name, value, 1, MAX_BALLS)
+    if name in INTEGER_RANGES:
+        return check_int(name, value, *INTEGER_RANGES[name])
     lo, lo_inc, hi, hi_inc = RANGES[name]
     return check_real(name, value, lo, lo_inc, hi, hi_inc, unit_of(name))
 
@@ -160,7 +194,8 @@ def validate(p: RotorBearingParameters) -> None:
     """Check every field and the geometry; raise ParameterError on the first fault."""
     for name in RANGES:
         object.__setattr__(p, name, check_field(name, getattr(p, name)))
-    object.__setattr__(p, "n_balls", check_field("n_balls", p.n_balls))
+    for name in INTEGER_RANGES:
+        object.__setattr__(p, name, check_field(name, getattr(p, name)))
 
     if p.outer_race_radius <= p.inner_race_radius:
         raise ParameterError(
@@ -180,6 +215,10 @@ def validate(p: RotorBearingParameters) -> None:
             raise ParameterError(
                 f"{name} = {getattr(p, name)!r} is not allowed: must be smaller in magnitude than "
                 f"displacement_limit = {p.displacement_limit!r} [m]")
+    if p.defect_location != 0 and p.defect_width >= p.ball_diameter:
+        raise ParameterError(
+            f"defect_width = {p.defect_width!r} is not allowed: must be smaller than "
+            f"ball_diameter = {p.ball_diameter!r} [m] (a wider defect is no longer a localized one)")
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}
