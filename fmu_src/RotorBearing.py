@@ -17,7 +17,12 @@ _parameters = core.parameters
 #: the model parameters, as the core's dataclass defines them (the speed is an input)
 _PARAMETERS = core.fmi_variables.parameters_of(core.RotorBearingParameters, exclude=("omega",))
 _PARAMETER_NAMES = [v.name for v in _PARAMETERS]
-_FORCE_DEPS = ("x_start", "y_start", "radial_clearance", "contact_stiffness", "n_balls")
+_FORCE_DEPS = ("x_start", "y_start", "radial_clearance", "contact_stiffness", "n_balls", "defect_location",
+               "defect_width", "defect_depth", "defect_angle", "outer_waviness_order", "outer_waviness_amplitude",
+               "inner_waviness_order", "inner_waviness_amplitude", "ball_diameter", "inner_race_radius",
+               "outer_race_radius")
+_ACCEL_DEPS = _FORCE_DEPS + ("vx_start", "vy_start", "rotor_mass", "damping", "radial_load", "unbalance", "omega",
+                             "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase")
 
 VARIABLES = _PARAMETERS + (
     Variable("omega", INPUT, "rad/s", "rotor speed at the start of the step (the cage follows at "
@@ -41,6 +46,10 @@ VARIABLES = _PARAMETERS + (
     Variable("n_loaded_balls", OUTPUT, "", "number of balls in the load zone", integer=True,
              initial_dependencies=_FORCE_DEPS),
     Variable("max_ball_load", OUTPUT, "N", "largest single-ball contact load", initial_dependencies=_FORCE_DEPS),
+    Variable("ax", OUTPUT, "m/s2", "rotor acceleration along the radial load (what an accelerometer on the "
+             "rotor reads), eqs. 11 at the communication point", initial_dependencies=_ACCEL_DEPS),
+    Variable("ay", OUTPUT, "m/s2", "rotor acceleration across the radial load, eqs. 11 at the communication point",
+             initial_dependencies=_ACCEL_DEPS),
     Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
     Variable("cage_angle", OUTPUT, "rad", "cage angle, the integral of the cage speed (unwrapped)"),
     Variable("f_vc", OUTPUT, "Hz", "varying-compliance (ball-passage) frequency at the current speed",
@@ -58,8 +67,7 @@ VARIABLES = _PARAMETERS + (
              initial_dependencies=_FORCE_DEPS),
     Variable("max_contact_pressure", OUTPUT, "Pa",
              "largest Hertzian contact pressure in the last interval (most loaded ball, more stressed race)",
-             initial_dependencies=_FORCE_DEPS + ("ball_diameter", "groove_conformity", "inner_race_radius",
-                                                 "outer_race_radius")),
+             initial_dependencies=_FORCE_DEPS + ("groove_conformity",)),
     Variable("friction_torque", OUTPUT, "N.m",
              "bearing friction torque (Palmgren: viscous + load terms), mean over the last interval"),
     Variable("power_loss", OUTPUT, "W", "friction power, mean of torque x speed over the last interval"),
@@ -121,7 +129,8 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         model, values = self._model, self._values
         (values["x"], values["y"], values["vx"], values["vy"], values["rotor_angle"],
          values["cage_angle"]) = model.state.tolist()
-        fx, fy, n_loaded, max_load = model.bearing_outputs()
+        fx, fy, n_loaded, max_load, ax, ay = model.state_outputs(self._inputs, self._speed)
+        values["ax"], values["ay"] = ax, ay
         values["bearing_force_x"], values["bearing_force_y"] = fx, fy
         values["n_loaded_balls"], values["max_ball_load"] = n_loaded, max_load
         values["f_vc"] = model.f_vc(self._speed)

@@ -35,7 +35,7 @@ def declared_ranges(name: str, variables) -> dict[str, tuple[float, bool, float,
     from rotorbearing.motor import MOTOR_RANGES
     from rotorbearing.unbalance import UNBALANCE_RANGES
     ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES}[name]
-    integer_ranges = {"n_balls": (1, parameters.MAX_BALLS), "use_speed_command": (0, 1)}
+    integer_ranges = {**parameters.INTEGER_RANGES, "use_speed_command": (0, 1)}
     declared = {}
     for v in variables:
         if v.bounds is not None:

@@ -17,6 +17,9 @@ from rotorbearing import kernel
 FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
 TOLERANCE = 1e-12     # of each output's peak-to-peak over the run (the issue's bound)
 
+OUTER_DEFECT = {"defect_location": 1, "defect_width": 5e-4, "defect_depth": 2e-5, "defect_angle": 0.3}
+INNER_DEFECT = {"defect_location": 2, "defect_width": 4e-4, "defect_depth": 5e-6, "defect_angle": 1.1}
+BALL_DEFECT = {"defect_location": 3, "defect_width": 3e-4, "defect_depth": 2e-5, "defect_angle": 2.0}
 ROTOR_CASES = {
     "9 balls": ({"n_balls": 9}, None, 1e-4),
     "10 balls": ({"n_balls": 10}, None, 1e-4),
@@ -26,6 +29,20 @@ ROTOR_CASES = {
     "F_ext and F_rot": ({}, lambda k, t: {"F_ext_x": 2.0 * math.sin(300.0 * t), "F_ext_y": 1.5, "F_rot": 3.0,
                                           "F_rot_phase": 0.4 + t}, 1e-4),
     "step not a whole number of solver steps": ({"n_balls": 9}, None, 1.23e-4),
+    # the surface faults: every defect location and each race's waviness, at constant speed, in a
+    # ramp with forces (the channels' accelerating path) and with a shortened last solver step
+    "outer-race defect": ({"n_balls": 9, **OUTER_DEFECT}, None, 1e-4),
+    "inner-race defect": ({"n_balls": 9, **INNER_DEFECT}, None, 1e-4),
+    "ball defect": ({"n_balls": 9, **BALL_DEFECT}, None, 1e-4),
+    "outer-race waviness": ({"n_balls": 9, "outer_waviness_order": 10, "outer_waviness_amplitude": 5e-8}, None, 1e-4),
+    "inner-race waviness": ({"n_balls": 11, "inner_waviness_order": 12, "inner_waviness_amplitude": 5e-8}, None,
+                            1e-4),
+    "defect and both wavinesses, ramp with forces": (
+        {"n_balls": 10, **INNER_DEFECT, "outer_waviness_order": 7, "outer_waviness_amplitude": 3e-8,
+         "inner_waviness_order": 9, "inner_waviness_amplitude": 3e-8, "unbalance": 2e-6},
+        lambda k, t: {"omega": 300.0 + 4000.0 * t, "alpha": 4000.0, "F_ext_y": 1.5, "F_rot": 2.0,
+                      "F_rot_phase": 0.4 + t}, 1e-4),
+    "ball defect, step not a whole number of solver steps": ({"n_balls": 9, **BALL_DEFECT}, None, 1.23e-4),
 }
 MOTOR_CASES = {
     "ramped profile": ({"ramp_start": 0.02, "ramp_time": 0.1, "speed_start_rpm": 1000.0, "speed_end_rpm": 6000.0},
@@ -82,7 +99,8 @@ def test_unbalance_native_equals_pythonfmu(case, fmu_dir, native):
 
 
 @pytest.mark.parametrize("case", ["9 balls", "ramp (alpha != 0)", "F_ext and F_rot",
-                                  "step not a whole number of solver steps"])
+                                  "step not a whole number of solver steps", "ball defect",
+                                  "defect and both wavinesses, ramp with forces"])
 def test_fmi3_rotor_bearing_equals_fmi2(case, native):
     starts, inputs, step = ROTOR_CASES[case]
     a, b, diff = _equal_runs(native / "fmi2" / "RotorBearing.fmu", native / "fmi3" / "RotorBearing.fmu", starts,

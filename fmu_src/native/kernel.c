@@ -6,6 +6,7 @@
 #include "kernel.h"
 
 #include <math.h>
+#include <stddef.h>
 
 void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin) {
     for (int j = 0; j < n_balls; j++) {
@@ -72,6 +73,164 @@ ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double
     *ay = fy * inv_mass;
 }
 
+/* -- surface faults (rotorbearing/kernel.py fault_force, faults.py) ------------------ */
+#define RB_HALF_PI (0.5 * RB_PI)
+
+ALWAYS_INLINE void fault_force(double x, double y, double cpsi, double spsi, const RbBearing *b, double cd, double sd,
+                               double co, double so, double ci, double si, double *fx, double *fy, int *n_loaded,
+                               double *max_load, double *loads) {
+    const RbFault *f = &b->fault;
+    double u = x * cpsi + y * spsi;
+    double v = y * cpsi - x * spsi;
+    double kind = f->kind;
+    int race_defect = kind == 1.0 || kind == 2.0;
+    double depth = f->depth, half = f->half_width, cos_half = f->cos_half, a_o = f->outer_amp, a_i = f->inner_amp;
+    double fu = 0.0, fv = 0.0, largest = 0.0;
+    int loaded = 0;
+    for (int j = 0; j < b->n_balls; j++) {
+        double deflection = u * b->ball_cos[j] + v * b->ball_sin[j] - b->clearance;
+        if (a_o != 0.0) deflection += a_o * (f->outer_cos[j] * co - f->outer_sin[j] * so);
+        if (a_i != 0.0) deflection += a_i * (f->inner_cos[j] * ci - f->inner_sin[j] * si);
+        if (race_defect) {
+            double c = b->ball_cos[j] * cd - b->ball_sin[j] * sd;
+            if (c > cos_half) {
+                double sn = b->ball_sin[j] * cd + b->ball_cos[j] * sd;
+                deflection -= depth * cos(RB_HALF_PI * atan2(sn, c) / half);
+            }
+        } else if (kind == 3.0 && j == 0) {
+            if (cd > cos_half) deflection -= depth * cos(RB_HALF_PI * atan2(sd, cd) / half);
+            else if (-cd > cos_half) deflection -= depth * cos(RB_HALF_PI * atan2(-sd, -cd) / half);
+        }
+        double load = 0.0;
+        if (deflection > 0.0) {
+            load = b->stiffness * deflection * sqrt(deflection);
+            fu += load * b->ball_cos[j];
+            fv += load * b->ball_sin[j];
+            loaded += 1;
+            if (load > largest) largest = load;
+        }
+        if (loads) loads[j] = load;
+    }
+    *fx = fu * cpsi - fv * spsi;
+    *fy = fu * spsi + fv * cpsi;
+    *n_loaded = loaded;
+    *max_load = largest;
+}
+
+static void fault_angles(double phi, double psi, const RbBearing *b, double *cd, double *sd, double *co, double *so,
+                         double *ci, double *si) {
+    const RbFault *f = &b->fault;
+    double d;
+    if (f->kind == 3.0) d = f->angle + f->spin * phi;
+    else if (f->kind == 2.0) d = psi - phi - f->angle;
+    else d = psi - f->angle;
+    double o = f->outer_order * psi;
+    double i = f->inner_order * (psi - phi);
+    *cd = cos(d); *sd = sin(d); *co = cos(o); *so = sin(o); *ci = cos(i); *si = sin(i);
+}
+
+ALWAYS_INLINE void acceleration_faulty(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
+                                       double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
+                                       double rot_a, double rot_b, double cd, double sd, double co, double so,
+                                       double ci, double si, double *ax, double *ay, double *fbx, double *fby,
+                                       double *largest) {
+    int loaded;
+    fault_force(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fbx, fby, &loaded, largest, NULL);
+    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
+    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
+    *ax = fx * inv_mass;
+    *ay = fy * inv_mass;
+}
+
+/* kernel._channel: cos, sin of off + m*a at a step's three stage times */
+ALWAYS_INLINE void channel(int on, double off, double m, int accelerating, double a0, double am, double ae, double ch,
+                           double sh, double *out) {
+    if (!on) {
+        out[0] = 1.0; out[1] = 0.0; out[2] = 1.0; out[3] = 0.0; out[4] = 1.0; out[5] = 0.0;
+        return;
+    }
+    double c = cos(off + m * a0), s = sin(off + m * a0);
+    out[0] = c; out[1] = s;
+    if (accelerating) {
+        out[2] = cos(off + m * am); out[3] = sin(off + m * am);
+        out[4] = cos(off + m * ae); out[5] = sin(off + m * ae);
+        return;
+    }
+    double c_m = c * ch - s * sh;
+    double s_m = s * ch + c * sh;
+    out[2] = c_m; out[3] = s_m;
+    out[4] = c_m * ch - s_m * sh;
+    out[5] = s_m * ch + c_m * sh;
+}
+
+void rb_set_up_fault(RbBearing *b, int location, double width, double depth, double angle, int outer_order,
+                     double outer_amplitude, int inner_order, double inner_amplitude, double inner_race_radius,
+                     double outer_race_radius, double ball_diameter) {
+    RbFault *f = &b->fault;
+    int defect = location != 0 && width > 0.0 && depth > 0.0;
+    int outer = outer_order > 0 && outer_amplitude > 0.0;
+    int inner = inner_order > 0 && inner_amplitude > 0.0;
+    double *scalars[] = {&f->kind, &f->depth, &f->half_width, &f->cos_half, &f->angle, &f->spin, &f->outer_amp,
+                         &f->outer_order, &f->inner_amp, &f->inner_order};
+    for (int i = 0; i < 10; i++) *scalars[i] = 0.0;
+    f->on = defect || outer || inner;
+    if (!f->on) return;
+    if (defect) {
+        double radius = location == 1 ? outer_race_radius : (location == 2 ? inner_race_radius : 0.5 * ball_diameter);
+        double half = 0.5 * width / radius;
+        /* faults.effective_depth: at most the chord depth of the width */
+        double r = 0.5 * ball_diameter, hw = 0.5 * width;
+        double chord = r - sqrt(r * r - hw * hw);
+        f->kind = (double)location;
+        f->depth = hw < r ? (chord < depth ? chord : depth) : depth;
+        f->half_width = half;
+        f->cos_half = cos(half);
+        f->angle = angle;
+        /* faults.spin_ratio: cage_ratio * R_out / (D/2) */
+        f->spin = rb_cage_ratio(inner_race_radius, outer_race_radius) * outer_race_radius / (0.5 * ball_diameter);
+    }
+    if (outer) { f->outer_amp = outer_amplitude; f->outer_order = (double)outer_order; }
+    if (inner) { f->inner_amp = inner_amplitude; f->inner_order = (double)inner_order; }
+    for (int j = 0; j < b->n_balls; j++) {
+        double beta = 2.0 * RB_PI * (double)j / (double)b->n_balls;
+        f->outer_cos[j] = outer ? cos((double)outer_order * beta) : 0.0;
+        f->outer_sin[j] = outer ? sin((double)outer_order * beta) : 0.0;
+        f->inner_cos[j] = inner ? cos((double)inner_order * beta) : 0.0;
+        f->inner_sin[j] = inner ? sin((double)inner_order * beta) : 0.0;
+    }
+}
+
+void rb_state_outputs(const double *s, double omega, double alpha, const RbBearing *b, double fix_x, double fix_y,
+                      double rot_a, double rot_b, double *fx, double *fy, int *n_loaded, double *max_load,
+                      double *ax, double *ay) {
+    double cpsi = cos(s[5]), spsi = sin(s[5]), cphi = cos(s[4]), sphi = sin(s[4]);
+    double ra = rot_a + b->unbalance * omega * omega, rb = rot_b + -b->unbalance * alpha;
+    double inv_mass = 1.0 / b->mass, fbx, fby, largest;
+    if (!b->fault.on) {
+        bearing_force(s[0], s[1], cpsi, spsi, b, fx, fy, n_loaded, max_load);
+        acceleration(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, ax, ay,
+                     &fbx, &fby, &largest);
+        return;
+    }
+    double cd, sd, co, so, ci, si;
+    fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
+    fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
+    acceleration_faulty(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, cd, sd,
+                        co, so, ci, si, ax, ay, &fbx, &fby, &largest);
+}
+
+void rb_state_ball_loads(const double *s, const RbBearing *b, double *loads) {
+    double cpsi = cos(s[5]), spsi = sin(s[5]);
+    if (!b->fault.on) {
+        rb_ball_loads(s[0], s[1], cpsi, spsi, b, loads);
+        return;
+    }
+    double cd, sd, co, so, ci, si, fx, fy, largest;
+    int loaded;
+    fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
+    fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, &fx, &fy, &loaded, &largest, loads);
+}
+
 void rb_reset_stats(double *stats) {
     for (int i = 0; i < RB_STATS_SIZE; i++) stats[i] = 0.0;
     stats[RB_ST_X_MIN] = stats[RB_ST_Y_MIN] = INFINITY;
@@ -124,6 +283,23 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     double cphi = 1.0, cphi_m = 1.0, cphi_e = 1.0, sphi = 0.0, sphi_m = 0.0, sphi_e = 0.0;
     double cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e;
     double ra_m = ra, ra_e = ra;
+    /* the faults' angle channels: off + m*turned (defect, outer and inner waviness) */
+    const RbFault *f = &b->fault;
+    int faulty = f->on, d_on = 0, o_on = 0, i_on = 0;
+    double off_d = 0.0, m_d = 0.0, off_o = 0.0, m_o = 0.0, off_i = 0.0, m_i = 0.0;
+    if (faulty) {
+        d_on = f->kind != 0.0;
+        if (f->kind == 3.0) { off_d = f->angle + f->spin * phi0; m_d = f->spin; }
+        else if (f->kind == 2.0) { off_d = psi0 - phi0 - f->angle; m_d = cage_ratio - 1.0; }
+        else { off_d = psi0 - f->angle; m_d = cage_ratio; }
+        o_on = f->outer_amp != 0.0;
+        off_o = f->outer_order * psi0; m_o = f->outer_order * cage_ratio;
+        i_on = f->inner_amp != 0.0;
+        off_i = f->inner_order * (psi0 - phi0); m_i = f->inner_order * (cage_ratio - 1.0);
+    }
+    double ch_d = cos(0.5 * step * omega * m_d), sh_d = sin(0.5 * step * omega * m_d);
+    double ch_o = cos(0.5 * step * omega * m_o), sh_o = sin(0.5 * step * omega * m_o);
+    double ch_i = cos(0.5 * step * omega * m_i), sh_i = sin(0.5 * step * omega * m_i);
     for (int64_t k = 0; k < n_total; k++) {
         if (k == n_steps) {
             step = h_last;
@@ -131,6 +307,11 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
             s_half_psi = sin(0.5 * step * omega * cage_ratio);
             c_half_phi = cos(0.5 * step * omega);
             s_half_phi = sin(0.5 * step * omega);
+            if (faulty) {
+                ch_d = cos(0.5 * step * omega * m_d); sh_d = sin(0.5 * step * omega * m_d);
+                ch_o = cos(0.5 * step * omega * m_o); sh_o = sin(0.5 * step * omega * m_o);
+                ch_i = cos(0.5 * step * omega * m_i); sh_i = sin(0.5 * step * omega * m_i);
+            }
         }
         double hh = 0.5 * step;
         double tau = (double)k * h;
@@ -167,18 +348,47 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
             }
         }
         double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4, fbx, fby, largest;
-        acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1, &fbx, &fby,
-                     &largest);
-        if (stats) accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau);
-        double vx2 = vx + hh * ax1, vy2 = vy + hh * ay1;
-        acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                     fix_y, ra_m, rb, &ax2, &ay2, &fbx, &fby, &largest);
-        double vx3 = vx + hh * ax2, vy3 = vy + hh * ay2;
-        acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                     fix_y, ra_m, rb, &ax3, &ay3, &fbx, &fby, &largest);
-        double vx4 = vx + step * ax3, vy4 = vy + step * ay3;
-        acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
-                     fix_x, fix_y, ra_e, rb, &ax4, &ay4, &fbx, &fby, &largest);
+        double vx2, vy2, vx3, vy3, vx4, vy4;
+        if (faulty) {
+            double a0, am, ae, d[6], o[6], w[6];
+            if (accelerating) {
+                a0 = omega * tau + 0.5 * alpha * tau * tau;
+                am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh);
+                ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step);
+            } else {
+                a0 = am = ae = omega * tau;
+            }
+            channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, d);
+            channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, o);
+            channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, w);
+            acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0], d[1],
+                                o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest);
+            if (stats) accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau);
+            vx2 = vx + hh * ax1; vy2 = vy + hh * ay1;
+            acceleration_faulty(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
+                                fix_y, ra_m, rb, d[2], d[3], o[2], o[3], w[2], w[3], &ax2, &ay2, &fbx, &fby, &largest);
+            vx3 = vx + hh * ax2; vy3 = vy + hh * ay2;
+            acceleration_faulty(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b,
+                                fix_x, fix_y, ra_m, rb, d[2], d[3], o[2], o[3], w[2], w[3], &ax3, &ay3, &fbx, &fby,
+                                &largest);
+            vx4 = vx + step * ax3; vy4 = vy + step * ay3;
+            acceleration_faulty(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
+                                fix_x, fix_y, ra_e, rb, d[4], d[5], o[4], o[5], w[4], w[5], &ax4, &ay4, &fbx, &fby,
+                                &largest);
+        } else {
+            acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1, &fbx,
+                         &fby, &largest);
+            if (stats) accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau);
+            vx2 = vx + hh * ax1; vy2 = vy + hh * ay1;
+            acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
+                         fix_y, ra_m, rb, &ax2, &ay2, &fbx, &fby, &largest);
+            vx3 = vx + hh * ax2; vy3 = vy + hh * ay2;
+            acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
+                         fix_y, ra_m, rb, &ax3, &ay3, &fbx, &fby, &largest);
+            vx4 = vx + step * ax3; vy4 = vy + step * ay3;
+            acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
+                         fix_x, fix_y, ra_e, rb, &ax4, &ay4, &fbx, &fby, &largest);
+        }
         double sixth = step / 6.0;
         double x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4);
         double y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4);

@@ -13,11 +13,31 @@
 /* rb_advance status codes, as kernel.OK, NOT_FINITE, BEYOND_LIMIT */
 enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2 };
 
+/* surface faults, as rotorbearing/faults.py's fault array: a localized defect
+ * (kind 0 none, 1 outer race, 2 inner race, 3 ball) and race waviness */
+typedef struct {
+    int on;                      /* any fault acts: else the defect-free arithmetic */
+    double kind, depth, half_width, cos_half, angle, spin, outer_amp, outer_order, inner_amp, inner_order;
+    double outer_cos[RB_MAX_BALLS], outer_sin[RB_MAX_BALLS], inner_cos[RB_MAX_BALLS], inner_sin[RB_MAX_BALLS];
+} RbFault;
+
 typedef struct {
     double mass, damping, clearance, stiffness, unbalance, limit, cage_ratio;
     int n_balls;
     double ball_cos[RB_MAX_BALLS], ball_sin[RB_MAX_BALLS];
+    RbFault fault;
 } RbBearing;
+
+/* faults.fault_array: the fault from the parameters (b->n_balls and b->cage_ratio set) */
+void rb_set_up_fault(RbBearing *b, int location, double width, double depth, double angle, int outer_order,
+                     double outer_amplitude, int inner_order, double inner_amplitude, double inner_race_radius,
+                     double outer_race_radius, double ball_diameter);
+
+/* kernel.state_outputs: bearing force, loaded balls, largest load and the rotor's
+ * acceleration at state s, with the forces at speed omega and acceleration alpha */
+void rb_state_outputs(const double *s, double omega, double alpha, const RbBearing *b, double fix_x, double fix_y,
+                      double rot_a, double rot_b, double *fx, double *fy, int *n_loaded, double *max_load,
+                      double *ax, double *ay);
 
 void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin);
 
@@ -27,6 +47,8 @@ void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBear
 
 /* The contact load of each ball [N] (0 where it is out of contact). */
 void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads);
+/* The same at state s, with the faults */
+void rb_state_ball_loads(const double *s, const RbBearing *b, double *loads);
 
 /* interval statistics, as kernel.ST_*: sums weighted by the solver step of the
  * samples at the start of every step, x and y about the call's first sample */

@@ -34,6 +34,13 @@ static int check_geometry(Instance *inst, char *msg, size_t size) {
                  "balls would overlap (at most %d fit)", n, a, b, max_n);
         return 1;
     }
+    if ((int)V(defect_location) != 0 && V(defect_width) >= ball) {
+        format_value(a, sizeof a, V(defect_width));
+        format_value(b, sizeof b, ball);
+        snprintf(msg, size, "defect_width = %s is not allowed: must be smaller than ball_diameter = %s [m] (a wider "
+                 "defect is no longer a localized one)", a, b);
+        return 1;
+    }
     const char *names[2] = {"x_start", "y_start"};
     double starts[2] = {V(x_start), V(y_start)};
     for (int i = 0; i < 2; i++) {
@@ -59,6 +66,9 @@ static void set_up_bearing(Instance *inst) {
     b->cage_ratio = rb_cage_ratio(V(inner_race_radius), V(outer_race_radius));
     b->n_balls = (int)V(n_balls);
     rb_ball_tables(b->n_balls, b->ball_cos, b->ball_sin);
+    rb_set_up_fault(b, (int)V(defect_location), V(defect_width), V(defect_depth), V(defect_angle),
+                    (int)V(outer_waviness_order), V(outer_waviness_amplitude), (int)V(inner_waviness_order),
+                    V(inner_waviness_amplitude), V(inner_race_radius), V(outer_race_radius), V(ball_diameter));
     ModelData *m = &inst->d.model;
     m->pitch_diameter = V(inner_race_radius) + V(outer_race_radius);
     m->pressure = rb_pressure_coefficient(V(ball_diameter), m->pitch_diameter, V(groove_conformity),
@@ -105,7 +115,7 @@ static void interval_outputs(Instance *inst, double x_ref, double y_ref, double 
 
 static void update_outputs(Instance *inst) {
     ModelData *m = &inst->d.model;
-    double fx, fy, max_load;
+    double fx, fy, max_load, ax, ay;
     int n_loaded;
     V(x) = m->state[0];
     V(y) = m->state[1];
@@ -113,8 +123,11 @@ static void update_outputs(Instance *inst) {
     V(vy) = m->state[3];
     V(rotor_angle) = m->state[4];
     V(cage_angle) = m->state[5];
-    rb_bearing_force(m->state[0], m->state[1], cos(m->state[5]), sin(m->state[5]), &m->bearing, &fx, &fy,
-                     &n_loaded, &max_load);
+    rb_state_outputs(m->state, m->speed, V(alpha), &m->bearing, V(radial_load) + V(F_ext_x), V(F_ext_y),
+                     V(F_rot) * cos(V(F_rot_phase)), V(F_rot) * sin(V(F_rot_phase)), &fx, &fy, &n_loaded, &max_load,
+                     &ax, &ay);
+    V(ax) = ax;
+    V(ay) = ay;
     V(bearing_force_x) = fx;
     V(bearing_force_y) = fy;
     V(n_loaded_balls) = n_loaded;
@@ -210,7 +223,7 @@ long model_array(Instance *inst, unsigned int vr, double *values) {
         long n = (long)V(n_balls);
         if (values) {
             if (m->initialized)
-                rb_ball_loads(m->state[0], m->state[1], cos(m->state[5]), sin(m->state[5]), &m->bearing, values);
+                rb_state_ball_loads(m->state, &m->bearing, values);
             else
                 for (long j = 0; j < n; j++) values[j] = 0.0;
         }
