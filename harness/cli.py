@@ -133,6 +133,40 @@ def _stiffness(args) -> int:
     return 0
 
 
+def _faults(args) -> int:
+    from .faults import run_faults_study
+    doc = run_faults_study(args.out, speed_rpm=args.speed_rpm, n_balls=args.n_balls, noise=args.noise,
+                           progress=not args.quiet)
+    print(f"{'case':16s} {'band [kHz]':>12s}  signature")
+    for name, case in doc["cases"].items():
+        sig = case["signature"]
+        said = ("none above the noise floor" if sig["ok"] else "lines: " + ", ".join(sig["shown"])) \
+            if name == "none" else (", ".join(sig["shown"]) or "-") + (" (all expected)" if sig["ok"] else "")
+        print(f"{name:16s} {case['band_hz'][0] / 1e3:5.1f}-{case['band_hz'][1] / 1e3:5.1f}  {said}")
+    print(f"wrote {args.out}/faults_report.json, faults_report.md, faults.png ({doc['study']['wall_time_s']:.1f} s)")
+    return 0
+
+
+def _dataset(args) -> int:
+    import time
+
+    from .dataset import DatasetSettings, run_dataset
+    from .sweep import parse_set, parse_vary
+    varies = [parse_vary(v) for v in args.vary]
+    sets = dict(parse_set(s) for s in args.set)
+    faults = [f.strip() for f in args.faults.split(",") if f.strip()]
+    settings = DatasetSettings(samples_per_point=args.samples_per_point, sample_rate=args.sample_rate,
+                               duration=args.duration, transient=args.transient, noise=args.noise, seed=args.seed)
+    started = time.perf_counter()
+    counts = run_dataset(varies, sets, faults, args.out, workers=args.workers, scheduler=args.scheduler,
+                         settings=settings, progress=not args.quiet)
+    wall = time.perf_counter() - started
+    print(f"{counts['samples']} samples: {counts['computed']} computed, {counts['skipped']} already in "
+          f"{args.out}, {counts['failed']} failed ({wall:.1f} s); wrote {args.out}/dataset.json, index.parquet, "
+          f"samples/, dataset.png")
+    return 1 if counts["failed"] else 0
+
+
 def _bench(args) -> int:
     from .bench import run_bench
     figures = run_bench(args.json, quick=args.quick, progress=not args.quiet)
@@ -274,6 +308,37 @@ def build_parser() -> argparse.ArgumentParser:
     stiff.add_argument("--poisson", dest="poisson", type=float, default=0.3, help="Poisson's ratio")
     stiff.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="for the Stribeck ratio")
     stiff.set_defaults(run=_stiffness)
+
+    faults = commands.add_parser("faults", help="one case of each bearing fault, diagnosed by envelope analysis")
+    faults.add_argument("--out", dest="out", type=Path, default=Path("out/faults"), help="output folder")
+    faults.add_argument("--speed-rpm", dest="speed_rpm", type=float, default=5500.0, help="speed (default 5500 rpm)")
+    faults.add_argument("--n-balls", dest="n_balls", type=int, default=9, help="number of balls (default 9)")
+    faults.add_argument("--noise", dest="noise", type=float, default=0.02,
+                        help="accelerometer noise [m/s2 rms] added to the signal (default 0.02)")
+    faults.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    faults.set_defaults(run=_faults)
+
+    data = commands.add_parser("dataset", help="labelled vibration data of faulty and healthy bearings, on Dask")
+    data.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
+                      help="a parameter to vary (repeat for a grid); speed as speed_rpm, defect size as "
+                           "defect_depth / defect_width")
+    data.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE",
+                      help="a parameter held fixed")
+    data.add_argument("--faults", dest="faults", default="none,outer,inner,ball",
+                      help="fault classes, comma separated (default none,outer,inner,ball)")
+    data.add_argument("--samples-per-point", dest="samples_per_point", type=int, default=1,
+                      help="samples per grid point and class (each with its own seed: defect position and noise)")
+    data.add_argument("--sample-rate", dest="sample_rate", type=float, default=1e5, help="[Hz] (default 100000)")
+    data.add_argument("--duration", dest="duration", type=float, default=0.5, help="signal kept per sample [s]")
+    data.add_argument("--transient", dest="transient", type=float, default=0.3,
+                      help="run before the kept signal [s] (default 0.3)")
+    data.add_argument("--noise", dest="noise", type=float, default=0.02, help="sensor noise [m/s2 rms]")
+    data.add_argument("--seed", dest="seed", type=int, default=0, help="the dataset's base seed")
+    data.add_argument("--out", dest="out", type=Path, default=Path("out/dataset"), help="output folder")
+    data.add_argument("--workers", dest="workers", type=int, default=None, help="local cluster processes")
+    data.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS", help="an existing scheduler")
+    data.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    data.set_defaults(run=_dataset)
 
     bench = commands.add_parser("bench", help="benchmarks: medians, each against a baseline of the same run")
     bench.add_argument("--json", dest="json", type=Path, default=None, help="write the figures to this file")

@@ -232,3 +232,56 @@ def drive_cycle_figure(table, profile, filename=None):
     if filename is not None:
         save_figure(fig, filename)
     return fig
+
+
+_LINE_COLOURS = {"FTF": "tab:green", "BPFO": "tab:red", "BPFI": "tab:blue", "BSF": "tab:purple"}
+
+
+def _mark_kinematic_lines(ax, frequencies, f_rot, f_max, harmonics=3):
+    """Dashed lines at the kinematic frequencies and harmonics (2 BSF for a ball), labelled once."""
+    for name, base in frequencies.items():
+        first = 2 if name == "BSF" else 1
+        for k in range(first, harmonics + first):
+            f = k * base
+            if f <= f_max:
+                ax.axvline(f, color=_LINE_COLOURS.get(name, "grey"), ls="--", lw=0.7, alpha=0.7,
+                           label=f"{name} x{first}..{harmonics + first - 1}" if k == first else None)
+
+
+def faults_figure(signals, filename=None, f_max: float = 1200.0, show: float = 0.03):
+    """One row per case: the acceleration signal (a close-up of the settled run), its
+    spectrum and its envelope spectrum, the kinematic fault lines marked.
+
+    ``signals``: name -> (time, signal, harness.faults.Diagnosis)."""
+    fig, axes = plt.subplots(len(signals), 3, figsize=(16, 2.3 * len(signals)), constrained_layout=True,
+                             squeeze=False)
+    for row, (name, (t, signal, d)) in enumerate(signals.items()):
+        a_time, a_spec, a_env = axes[row]
+        start = t[0] + 0.5 * (t[-1] - t[0])
+        keep = (t >= start) & (t <= start + show)
+        a_time.plot((t[keep] - start) * MM, signal[keep], lw=0.6, color="black")
+        a_time.set_ylabel(f"{name}\nax [m/s²]")
+        keep = d.spectrum.frequency <= 3 * f_max
+        a_spec.semilogy(d.spectrum.frequency[keep], d.spectrum.amplitude[keep], lw=0.6, color="tab:gray")
+        a_spec.set_xlim(0, 3 * f_max)
+        keep = d.envelope.frequency <= f_max
+        a_env.plot(d.envelope.frequency[keep], d.envelope.amplitude[keep], lw=0.7, color="black")
+        a_env.set_xlim(0, f_max)
+        top = d.envelope.amplitude[keep & (d.envelope.frequency > 10)].max()
+        a_env.set_ylim(0, 1.25 * top)
+        _mark_kinematic_lines(a_env, d.frequencies, d.f_rot, f_max)
+        for ax_ in (a_spec,):
+            _mark_kinematic_lines(ax_, d.frequencies, d.f_rot, 3 * f_max, harmonics=1)
+        a_env.text(0.99, 0.95, f"band {d.envelope.band.low / 1e3:.1f}-{d.envelope.band.high / 1e3:.1f} kHz",
+                   transform=a_env.transAxes, ha="right", va="top", fontsize=7)
+        if row == 0:
+            a_time.set_title("signal (close-up of the settled run)")
+            a_spec.set_title("spectrum [m/s²]")
+            a_env.set_title("envelope spectrum [m/s²]")
+            a_env.legend(fontsize=6.5, loc="upper left", ncol=2)
+    axes[-1][0].set_xlabel("time [ms]")
+    axes[-1][1].set_xlabel("frequency [Hz]")
+    axes[-1][2].set_xlabel("frequency [Hz]")
+    if filename is not None:
+        save_figure(fig, filename)
+    return fig

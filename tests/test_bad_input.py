@@ -22,8 +22,8 @@ FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
 #: cases per FMU (bad_input_runner.py): per Real parameter 6 values + wrong type + set
 #: after initialization, per Integer parameter 3 + 2, per input 6 values before and 6
 #: while stepping + wrong type, and 5 bad calls; a variable added without its cases,
-#: or cases lost, changes these (the README gives the total, 411)
-EXPECTED_CASES = {"RotorBearing": 248, "MotorLoad": 132, "Unbalance": 84}
+#: or cases lost, changes these (the README gives the total, 519)
+EXPECTED_CASES = {"RotorBearing": 303, "MotorLoad": 132, "Unbalance": 84}
 REAL_VALUES, INTEGER_VALUES = 6, 3
 
 
@@ -44,9 +44,9 @@ def declared_ranges(component, md):
     declares as min/max (checked here; FMI's min/max cannot say that an end is
     open, as 0 is for a mass); inputs: the declared min/max, both inclusive."""
     from rotorbearing.motor import MOTOR_RANGES
-    from rotorbearing.parameters import MAX_BALLS, RANGES
+    from rotorbearing.parameters import INTEGER_RANGES, RANGES
     from rotorbearing.unbalance import UNBALANCE_RANGES
-    tables = {"RotorBearing": {**RANGES, "n_balls": (1, True, MAX_BALLS, True)},
+    tables = {"RotorBearing": {**RANGES, **{n: (lo, True, hi, True) for n, (lo, hi) in INTEGER_RANGES.items()}},
               "MotorLoad": {**MOTOR_RANGES, "use_speed_command": (0, True, 1, True)},
               "Unbalance": dict(UNBALANCE_RANGES)}
     ranges = {}
@@ -158,4 +158,4 @@ def test_the_harness_refuses_bad_values_for_every_parameter(fmu_dir):
                                      outputs=["RotorBearing.x"])
                 assert names_the_refused_value(str(info.value), v.name, value), (component, v.name, value,
                                                                                  str(info.value))
-    assert tried == 166, tried      # 3 non-finite or absurd values per parameter, plus 0 and -1 where excluded
+    assert tried == 197, tried      # 3 non-finite or absurd values per parameter, plus 0 and -1 where excluded
