@@ -30,7 +30,7 @@ CASES = {
     "inner": {"defect_location": 2, **DEFECT},
     "ball": {"defect_location": 3, **DEFECT},
     "outer waviness": {"outer_waviness_order": 10, "outer_waviness_amplitude": 5e-8},
-    "inner waviness": {"inner_waviness_order": 10, "inner_waviness_amplitude": 2e-8},
+    "inner waviness": {"inner_waviness_order": 10, "inner_waviness_amplitude": 1e-8},
 }
 #: the line each fault is known by (what the envelope spectrum must show) and its sidebands
 SIGNATURE = {"outer": ["BPFO", "2 BPFO", "3 BPFO"],
@@ -116,6 +116,8 @@ def label_fault_frequency(f: float, f_rot: float, frequencies: dict[str, float],
     for name, base in bases.items():
         for k in range(1, 7):
             for side_name, side in (("", 0.0), ("f_rot", f_rot), ("FTF", frequencies["FTF"])):
+                if side_name in (name, "FTF" if name == "f_rot" else None):
+                    continue
                 for m in ((0,) if not side_name else (-2, -1, 1, 2)):
                     value = k * base + m * side
                     if abs(f - value) <= tolerance:

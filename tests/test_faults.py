@@ -1,0 +1,199 @@
+"""Fault signatures: a localized defect on the outer race, the inner race or a
+ball, and race waviness, seen in the rotor's acceleration as diagnostics sees
+them (envelope spectrum; the plain spectrum for waviness), against the
+frequencies that bearing kinematics and waviness theory give, written here
+independently of the code."""
+import math
+
+import numpy as np
+import pytest
+
+import rotorbearing as rb
+from harness import analysis as an
+from harness import faults as hf
+from rotorbearing import kernel
+from rotorbearing.faults import effective_depth, fault_array
+
+SPEED = 5500.0
+Z = 9
+DEFECT = {"defect_width": 5e-4, "defect_depth": 2e-5}
+DURATION, TRANSIENT = 0.8, 0.3     # 0.5 s analysed: 2 Hz resolution, the FTF sidebands (36 Hz) stand clear
+TOLERANCE = 0.005                  # the issue's 0.5 % on the line's frequency
+SNR = 6.0                          # a line stands this far above the median of the envelope spectrum about it
+
+# the kinematics, from the geometry (no slip, contact angle 0, the model's cage ratio R_in/(R_in + R_out)):
+R_IN, R_OUT, D = 9.37e-3, 14.43e-3, 4.762e-3
+F_ROT = SPEED / 60.0
+F_CAGE = F_ROT * R_IN / (R_IN + R_OUT)
+BPFO = Z * F_CAGE
+BPFI = Z * (F_ROT - F_CAGE)
+BSF = F_CAGE * R_OUT / (D / 2)        # the ball rolls on the outer race: omega_b * D/2 = omega_cage * R_out
+
+
+def params(**changes):
+    return rb.RotorBearingParameters(n_balls=Z, omega=SPEED * rb.RPM, **changes)
+
+
+def envelope(p, seed=1, noise=hf.NOISE):
+    t, ax, _ = hf.acceleration_signal(p, DURATION, noise=noise, seed=seed)
+    return an.envelope_spectrum(t, ax, transient=TRANSIENT)
+
+
+def line(spectrum, f):
+    """(found frequency, its height over the noise floor) of the largest line within 1 % of f."""
+    found, amp = an._line_near(spectrum, f, max(0.01 * f, spectrum.resolution))
+    return found, amp / an.noise_floor(spectrum, f)
+
+
+def assert_lines(spectrum, expected: dict):
+    for name, f in expected.items():
+        found, snr = line(spectrum, f)
+        assert abs(found / f - 1) <= TOLERANCE and snr >= SNR, (name, f, found, snr)
+
+
+def test_the_kinematic_frequencies_are_the_models():
+    f = hf.kinematic_frequencies(params())
+    assert f["BPFO"] == pytest.approx(BPFO, rel=1e-12) and f["BPFI"] == pytest.approx(BPFI, rel=1e-12)
+    assert f["FTF"] == pytest.approx(F_CAGE, rel=1e-12) and f["BSF"] == pytest.approx(BSF, rel=1e-12)
+    # the classical BSF (Pd/2D)(1 - (D/Pd)^2) f_rot with Pd = R_in + R_out agrees to 0.6 %
+    pd = R_IN + R_OUT
+    assert BSF == pytest.approx(pd / (2 * D) * (1 - (D / pd) ** 2) * F_ROT, rel=6e-3)
+
+
+def test_outer_race_defect_shows_bpfo_and_its_harmonics():
+    e = envelope(params(defect_location=1, **DEFECT))
+    assert_lines(e, {"BPFO": BPFO, "2 BPFO": 2 * BPFO, "3 BPFO": 3 * BPFO})
+
+
+def test_inner_race_defect_shows_bpfi_with_shaft_sidebands():
+    e = envelope(params(defect_location=2, **DEFECT, defect_angle=0.7))
+    assert_lines(e, {"BPFI": BPFI, "BPFI - f_rot": BPFI - F_ROT, "BPFI + f_rot": BPFI + F_ROT,
+                     "2 BPFI": 2 * BPFI})
+
+
+def test_ball_defect_shows_twice_bsf_with_cage_sidebands():
+    e = envelope(params(defect_location=3, **DEFECT, defect_angle=0.4))
+    assert_lines(e, {"2 BSF": 2 * BSF, "2 BSF - FTF": 2 * BSF - F_CAGE, "2 BSF + FTF": 2 * BSF + F_CAGE,
+                     "FTF": F_CAGE})
+
+
+def test_no_defect_shows_no_fault_line_above_the_noise_floor():
+    e = envelope(params())
+    for name, f in {"FTF": F_CAGE, "BPFO": BPFO, "2 BPFO": 2 * BPFO, "BPFI": BPFI, "BPFI - f_rot": BPFI - F_ROT,
+                    "BPFI + f_rot": BPFI + F_ROT, "BSF": BSF, "2 BSF": 2 * BSF}.items():
+        assert line(e, f)[1] < 4.0, (name, line(e, f))
+
+
+def test_the_study_finds_each_signature(tmp_path):
+    doc = hf.run_faults_study(tmp_path, figure=False, progress=False)
+    assert [name for name, case in doc["cases"].items() if case["signature"]["ok"] is False] == []
+    assert (tmp_path / "faults_report.md").read_text().count("all shown") == 3
+
+
+# -- waviness -----------------------------------------------------------------------------
+# Linear theory (Yhland 1992, ASME J. Tribol. 114, 348-359; Wardle 1988; the tables of
+# Harsha, Sandeep & Prakash 2004, J. Sound Vib. 272, 557-580; Tandon & Choudhury 1999,
+# Tribol. Int. 32, 469-480): ball j at theta_j = beta_j + psi sees a race whose radius
+# varies as A cos(N theta) (outer race, fixed) or A cos(N (theta - phi)) (inner race,
+# turning with the rotor).  Summed over the Z balls, e^{i L theta_j} survives only for
+# L = qZ.  Outer race: the force depends on psi alone -> lines at q Z f_c (q BPFO),
+# nothing else; under a uniform load (the whole race loaded) a radial force only for
+# N = qZ +- 1.  Inner race: e^{i (q Z psi - n N phi)} -> |q Z f_c - n N f_rot|, n = 1 in
+# first order, n = 2 in second; whole race loaded: N = qZ + 1 gives q BPFI + f_rot, N =
+# qZ - 1 gives q BPFI - f_rot (the tables' qZ(f_s - f_c) +- f_s).  A radially loaded
+# bearing's load zone has every angular harmonic, so every q appears.
+
+def spectrum_lines(p, f_max=3000.0, relative=0.01):
+    """Lines (frequency, amplitude) of ax's spectrum between 20 Hz and f_max above ``relative``
+    of the largest, noise-free."""
+    t, ax, _ = hf.acceleration_signal(p, 1.3, noise=0.0)
+    s = an.amplitude_spectrum(t, ax, TRANSIENT)
+    peaks = an.find_peaks(s, count=40, f_min=20.0)
+    top = max(pk.amp for pk in peaks)
+    return s, [(pk.f_hz, pk.amp) for pk in peaks if pk.f_hz <= f_max and pk.amp >= relative * top]
+
+
+def in_set(f, expected, tol=1.0):
+    return any(abs(f - e) <= tol for e in expected)
+
+
+def test_outer_race_waviness_adds_lines_only_at_multiples_of_bpfo():
+    n_w = Z + 1                                  # N = Z + 1: a radial force at Z f_c even with the whole race loaded
+    expected = [q * BPFO for q in range(1, 12)]
+    s, lines = spectrum_lines(params(outer_waviness_order=n_w, outer_waviness_amplitude=5e-8))
+    assert lines and all(in_set(f, expected) for f, _ in lines), lines
+    # the ball-passage line itself changes (the waviness's Z f_c force adds to the varying compliance's,
+    # in a phase set by where the waves lie: it may add or cancel)
+    healthy, _ = spectrum_lines(params())
+    ratio = an.amplitude_at(s, BPFO) / an.amplitude_at(healthy, BPFO)
+    assert abs(math.log(ratio)) > math.log(1.3), ratio
+
+
+def test_inner_race_waviness_adds_the_lines_of_the_theory():
+    # 10 nm: the linear regime.  From about 20 nm on, this rotor (its natural frequency near
+    # 498 Hz) falls into a combination parametric resonance with the BPFI + f_rot excitation
+    # (lines at 498 and 94 Hz, summing to 592 Hz): nonlinear dynamics, outside the tables.
+    n_w = Z + 1
+    expected = [abs(q * Z * F_CAGE - n * n_w * F_ROT) for q in range(-12, 13) for n in (0, 1, 2)]
+    s, lines = spectrum_lines(params(inner_waviness_order=n_w, inner_waviness_amplitude=1e-8))
+    assert all(in_set(f, expected) for f, _ in lines), [(f, a) for f, a in lines if not in_set(f, expected)]
+    # the largest line not of the healthy bearing (not q BPFO) is N = Z + 1's BPFI + f_rot
+    new = [(f, a) for f, a in lines if not in_set(f, [q * BPFO for q in range(1, 12)])]
+    assert max(new, key=lambda fa: fa[1])[0] == pytest.approx(BPFI + F_ROT, abs=1.0)
+    # and the first-order lines |N f_rot - q Z f_c| for q = 0..3 are there, far above the healthy
+    # bearing's (noise-free: its numerical floor)
+    healthy, _ = spectrum_lines(params())
+    top = max(a for _, a in lines)
+    for q in range(4):
+        f = abs(n_w * F_ROT - q * BPFO)
+        assert an.amplitude_at(s, f) > max(1e-4 * top, 1000 * an.amplitude_at(healthy, f)), (q, f)
+
+
+# -- the model --------------------------------------------------------------------------------
+def test_no_fault_is_the_defect_free_arithmetic_bit_for_bit():
+    healthy = params()
+    zeroed = params(defect_location=0, defect_width=5e-4, defect_depth=2e-5, defect_angle=1.0,
+                    outer_waviness_order=10, outer_waviness_amplitude=0.0, inner_waviness_order=7,
+                    inner_waviness_amplitude=0.0)
+    assert fault_array(zeroed).size == 0
+    a, b = rb.simulate(healthy, stop_time=0.05), rb.simulate(zeroed, stop_time=0.05)
+    for name in a.dtype.names:
+        assert np.array_equal(a[name], b[name]), name
+    # ax, ay are eqs. 11 at the recorded state: the velocity's derivative
+    dv = np.gradient(a["vx"], a["time"])
+    assert np.max(np.abs(dv[5:-5] - a["ax"][5:-5])) < 0.05 * np.ptp(a["ax"][5:-5])
+
+
+def test_a_ball_over_the_defect_loses_the_chord_limited_depth():
+    p = params(defect_location=1, defect_width=5e-4, defect_depth=2e-5, defect_angle=0.0)
+    r = D / 2
+    chord = r - math.sqrt(r * r - (2.5e-4) ** 2)            # 13.1 µm: the ball cannot reach the bottom
+    assert effective_depth(2e-5, 5e-4, D) == pytest.approx(chord, rel=1e-12) and chord < 2e-5
+    assert effective_depth(2e-6, 5e-4, D) == 2e-6
+    f = fault_array(p)
+    c, s = kernel.ball_tables(Z)
+    x = 20e-6                                              # ball 1 on the load line, over the defect's centre
+    loads = np.empty(Z)
+    kernel.fault_force(x, 0.0, 1.0, 0.0, p.radial_clearance, p.contact_stiffness, c, s, f, 1.0, 0.0, 1.0, 0.0,
+                       1.0, 0.0, loads)
+    delta = x - p.radial_clearance - chord
+    assert loads[0] == pytest.approx(p.contact_stiffness * delta ** 1.5, rel=1e-12)
+    healthy = np.empty(Z)
+    kernel.ball_loads(x, 0.0, 1.0, 0.0, p.radial_clearance, p.contact_stiffness, c, s, healthy)
+    assert np.array_equal(loads[1:], healthy[1:])
+
+
+@pytest.mark.parametrize("changes, says", [
+    ({"defect_location": 4}, "defect_location = 4 is not allowed: must be an integer in [0, 3]"),
+    ({"defect_location": 1, "defect_width": 5e-3}, "defect_width = 0.005 is not allowed: must be smaller than"),
+    ({"outer_waviness_order": -1}, "outer_waviness_order = -1 is not allowed"),
+    ({"inner_waviness_amplitude": -1e-9}, "inner_waviness_amplitude = -1e-09 is not allowed"),
+])
+def test_bad_fault_parameters_are_refused_by_name(changes, says):
+    with pytest.raises(rb.ParameterError, match=re_escape(says)):
+        params(**changes)
+
+
+def re_escape(text):
+    import re
+    return re.escape(text)
