@@ -234,25 +234,29 @@ class SweepStore:
     into one folder at the same time.
     """
 
-    def __init__(self, out: Path, names: list[str], definition: dict):
+    def __init__(self, out: Path, names: list[str], definition: dict, metrics=METRICS,
+                 text_metrics=("motion_class",), stem: str = "sweep"):
+        # metrics, text_metrics, stem: the figures of each row (those that are text, not numbers) and the
+        # files' name (STEM.csv, STEM_errors.csv, STEM.json); the sweep's by default
         self.out, self.names = Path(out), names
+        self.metrics, self.text_metrics = tuple(metrics), tuple(text_metrics)
         self.out.mkdir(parents=True, exist_ok=True)
-        meta = self.out / "sweep.json"
+        meta = self.out / f"{stem}.json"
         if meta.is_file():
             try:
                 previous = json.loads(meta.read_text())
             except ValueError:
                 previous = None
             if previous != definition:
-                raise UserError(f"{self.out} holds a different sweep (sweep.json); give another --out "
+                raise UserError(f"{self.out} holds a different {stem} ({stem}.json); give another --out "
                                 f"or remove it")
         else:
             from .results import _atomic
             _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
         self._lock = _lock(meta)
-        self.path = self.out / "sweep.csv"
-        self.errors = self.out / "sweep_errors.csv"
-        self.header = names + list(METRICS)
+        self.path = self.out / f"{stem}.csv"
+        self.errors = self.out / f"{stem}_errors.csv"
+        self.header = names + list(self.metrics)
         self.done = {}
         try:
             self._load()
@@ -275,14 +279,14 @@ class SweepStore:
     def _valid(self, row) -> bool:
         if len(row) != len(self.header):
             return False
-        figures = dict(zip(METRICS, row[len(self.names):]))
+        figures = dict(zip(self.metrics, row[len(self.names):]))
         try:
-            for name in METRICS:
-                if name != "motion_class":
+            for name in self.metrics:
+                if name not in self.text_metrics:
                     float(figures[name])
         except ValueError:
             return False
-        return bool(figures["motion_class"]) and all(row[:len(self.names)])
+        return all(figures[name] for name in self.text_metrics) and all(row[:len(self.names)])
 
     def _load(self):
         rows = _repair(self.path, self.header, self._valid, unique=len(self.names))
@@ -309,7 +313,7 @@ class SweepStore:
         key = _key(point, self.names)
         if key in self.done:
             return                          # stored once
-        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in METRICS]
+        row = [_format(point[n]) for n in self.names] + [_format(metrics[m]) for m in self.metrics]
         self._append(self.path, self.header, row)
         self.done[key] = row
 
