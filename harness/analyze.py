@@ -60,6 +60,36 @@ def normalise(data, n_balls: int, speed_rpm: float | None = None):
     return out
 
 
+DEFAULT_BALL_DIAMETER = 4.762e-3      # m
+
+
+def envelope_report(raw, data, n_balls: int, transient: float) -> dict:
+    """The envelope analysis of the acceleration along the load (column ax, or the
+    derivative of vx, or the second of x): ``envelope_peaks`` and ``fault_lines`` against
+    the kinematic frequencies of the 6002 at the file's mean speed."""
+    from rotorbearing.faults import model_frequencies
+
+    from .faults import diagnose
+    t = data["time"]
+    signal = _column(raw, "ax", False)
+    source = "ax"
+    if signal is None:
+        signal, source = np.gradient(data["RotorBearing.vx"], t), "d(vx)/dt"
+    settled = t >= t[0] + transient
+    f_rot = float(np.mean(np.abs(data["MotorLoad.omega"][settled]))) / (2 * math.pi)
+    r_in, r_out = DEFAULT_RADII
+    f = model_frequencies(f_rot, n_balls, r_in, r_out, DEFAULT_BALL_DIAMETER)
+    fs = 1.0 / float(np.median(np.diff(t)))
+    if fs < 4000.0:
+        return {"envelope": {"skipped": f"sampled at {fs:.4g} Hz: an envelope analysis needs at least 4 kHz "
+                                        f"(a resonance band above 1 kHz)"}, "envelope_peaks": [], "fault_lines": {}}
+    d = diagnose(t, signal, f_rot, {"FTF": f.ftf, "BPFO": f.bpfo, "BPFI": f.bpfi, "BSF": f.bsf}, transient,
+                 band=None if fs >= 44000.0 else (1000.0, 0.4 * fs))
+    report = d.report()
+    return {"envelope": {"signal": source, "band_hz": report["band_hz"], "kinematic_hz": report["kinematic_hz"]},
+            "envelope_peaks": report["envelope_peaks"], "fault_lines": report["fault_lines"]}
+
+
 def analyze_file(path, out, n_balls: int = 11, speed_rpm: float | None = None, transient: float = 0.5,
                  figure: bool = True) -> dict:
     from .paper import analyse_case
@@ -68,6 +98,7 @@ def analyze_file(path, out, n_balls: int = 11, speed_rpm: float | None = None, t
     data = normalise(read_result(path), n_balls, speed_rpm)
     case = analyse_case(data, n_balls, transient)
     report = case.report()
+    report.update(envelope_report(read_result(path), data, n_balls, transient))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if figure:

@@ -197,3 +197,16 @@ def test_bad_fault_parameters_are_refused_by_name(changes, says):
 def re_escape(text):
     import re
     return re.escape(text)
+
+
+def test_analyze_reports_envelope_peaks_and_fault_lines(tmp_path):
+    from harness.analyze import analyze_file
+    r = rb.simulate(params(defect_location=1, **DEFECT), stop_time=0.8, output_interval=1e-5)
+    names = ["time", "x", "y", "vx", "vy", "rotor_angle", "ax"]
+    np.savetxt(tmp_path / "result.csv", np.c_[[r[n] for n in names]].T, delimiter=",", header=",".join(names),
+               comments="")
+    report = analyze_file(tmp_path / "result.csv", tmp_path / "out", n_balls=Z, transient=TRANSIENT, figure=False)
+    assert report["envelope"]["signal"] == "ax"
+    bpfo = {line["name"]: line for line in report["fault_lines"]["BPFO"]}
+    assert bpfo["BPFO"]["found"] and abs(bpfo["BPFO"]["ratio"] - 1) <= TOLERANCE
+    assert any(p["label"] == "BPFO" for p in report["envelope_peaks"])
