@@ -56,6 +56,79 @@ def bench_interval_statistics(quick: bool) -> dict:
     return {"interval_statistics_cost": statistics.median(with_stats) / statistics.median(without) - 1.0}
 
 
+def bench_faults(quick: bool) -> dict:
+    """What the defect and waviness terms cost the kernel: the same 9-ball advance with
+    no fault (the defect-free path), with a fault array that acts but whose balls never
+    reach the defect (the fault path's fixed cost), with an outer-race defect, an
+    inner-race defect, a ball defect, and both wavinesses with a defect; interleaved,
+    medians, against the defect-free run of the same round."""
+    import rotorbearing as rb
+    span = 0.1 if quick else 0.4
+    cases = {"off": {}, "outer": {"defect_location": 1, "defect_width": 5e-4, "defect_depth": 2e-5},
+             "inner": {"defect_location": 2, "defect_width": 5e-4, "defect_depth": 2e-5},
+             "ball": {"defect_location": 3, "defect_width": 5e-4, "defect_depth": 2e-5},
+             "all": {"defect_location": 2, "defect_width": 5e-4, "defect_depth": 2e-5, "outer_waviness_order": 10,
+                     "outer_waviness_amplitude": 2e-8, "inner_waviness_order": 10,
+                     "inner_waviness_amplitude": 1e-8}}
+    models = {k: rb.RotorBearingModel(rb.RotorBearingParameters(n_balls=9, **c)) for k, c in cases.items()}
+    inputs = rb.Inputs()
+    for m in models.values():
+        m.advance(1e-3, inputs)          # compile outside the timing
+    times = {k: [] for k in cases}
+    for _ in range(5 if quick else 9):
+        for k, m in models.items():
+            start = time.perf_counter()
+            m.advance(span, inputs)
+            times[k].append(time.perf_counter() - start)
+    base = statistics.median(times["off"])
+    return {"fault_kernel_steps_per_s_off": span / 1e-5 / base,
+            **{f"fault_cost_{k}": statistics.median(v) / base - 1.0 for k, v in times.items() if k != "off"}}
+
+
+def bench_fault_off_against_main(quick: bool) -> dict:
+    """The defect-free path against its own arithmetic without the fault branch: the
+    same advance, no fault, with an empty fault array, against the median of a second
+    model's (the noise of the measurement itself: what 'nothing measurable' is held to)."""
+    import rotorbearing as rb
+    span = 0.1 if quick else 0.4
+    a, b = rb.RotorBearingModel(rb.RotorBearingParameters()), rb.RotorBearingModel(rb.RotorBearingParameters())
+    inputs = rb.Inputs()
+    a.advance(1e-3, inputs)
+    b.advance(1e-3, inputs)
+    ta, tb = [], []
+    for _ in range(5 if quick else 9):
+        for m, t in ((a, ta), (b, tb)):
+            start = time.perf_counter()
+            m.advance(span, inputs)
+            t.append(time.perf_counter() - start)
+    return {"timing_noise_same_run": abs(statistics.median(ta) / statistics.median(tb) - 1.0)}
+
+
+def bench_dataset(quick: bool) -> dict:
+    """Samples per second of the dataset generator (0.5 s of signal after 0.3 s, 100 kHz)
+    on 1 and 2 workers, the cluster started and warm."""
+    from dask.distributed import wait
+
+    from .dataset import DatasetSettings, evaluate_sample, tasks
+    from .sweep import _Cluster, parse_vary
+    settings = DatasetSettings()
+    todo = tasks([parse_vary(f"speed_rpm=4000:7000:{2 if quick else 4}")], {"n_balls": 9},
+                 ["none", "outer", "inner", "ball"], settings)
+    names = ["speed_rpm", "n_balls", "fault", "sample"]
+    rates = {}
+    for workers in (1, 2):
+        with _Cluster(workers, None) as client:
+            wait(client.map(evaluate_sample, todo[:workers], names=names, settings=settings, pure=False))
+            start = time.perf_counter()
+            results = client.gather(client.map(evaluate_sample, todo, names=names, settings=settings, pure=False))
+            rates[workers] = len(todo) / (time.perf_counter() - start)
+            failed = [r for r in results if r[3] is not None]
+            if failed:
+                raise ArithmeticError(f"dataset samples failed: {failed[:2]}")
+    return {"dataset_samples_per_s_1": rates[1], "dataset_samples_per_s_2": rates[2],
+            "dataset_scaling_efficiency": rates[2] / (2 * rates[1]), "dataset_samples": len(todo)}
+
+
 def bench_drive_cycle(quick: bool) -> dict:
     """The built-in drive cycle at its 1e-2 s step (the quick run: its first 15 s)."""
     from .drive_cycle import DEFAULT_PROFILE, run_drive_cycle
@@ -260,7 +333,9 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
              ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
              ("start", lambda: bench_start(fmu)),
              ("native", lambda: bench_native(native_fmu, quick, figures["kernel_steps_per_s"])),
-             ("drive cycle", lambda: bench_drive_cycle(quick))]
+             ("drive cycle", lambda: bench_drive_cycle(quick)),
+             ("faults", lambda: bench_faults(quick)), ("timing noise", lambda: bench_fault_off_against_main(quick)),
+             ("dataset", lambda: bench_dataset(quick))]
     for name, step in steps:
         if progress:
             print(f"bench: {name} ...", file=sys.stderr, flush=True)

@@ -37,8 +37,8 @@ LOCATIONS = {"none": NONE, "outer": OUTER, "inner": INNER, "ball": BALL}
 
 #: the scalar part of the kernel's fault array (the tables follow)
 (F_KIND, F_DEPTH, F_HALF_WIDTH, F_COS_HALF, F_ANGLE, F_SPIN, F_OUTER_AMP, F_OUTER_ORDER, F_INNER_AMP,
- F_INNER_ORDER) = range(10)
-F_TABLES = 10
+ F_INNER_ORDER, F_COS_ANGLE, F_SIN_ANGLE) = range(12)
+F_TABLES = 12
 
 
 def effective_depth(depth: float, width: float, ball_diameter: float) -> float:
@@ -98,6 +98,8 @@ def fault_array(p) -> np.ndarray:
         fault[F_HALF_WIDTH] = half
         fault[F_COS_HALF] = math.cos(half)
         fault[F_ANGLE] = p.defect_angle
+        fault[F_COS_ANGLE] = math.cos(p.defect_angle)
+        fault[F_SIN_ANGLE] = math.sin(p.defect_angle)
         fault[F_SPIN] = spin_ratio(p.inner_race_radius, p.outer_race_radius, p.ball_diameter)
     for amp, order, at, table in ((p.outer_waviness_amplitude, p.outer_waviness_order, F_OUTER_AMP, 0),
                                   (p.inner_waviness_amplitude, p.inner_waviness_order, F_INNER_AMP, 2)):

@@ -35,8 +35,8 @@ RECORD_COLUMNS = ("x", "y", "vx", "vy", "rotor_angle", "cage_angle",
 
 #: the fault array's layout (built by rotorbearing.faults.fault_array; empty: no fault)
 (F_KIND, F_DEPTH, F_HALF_WIDTH, F_COS_HALF, F_ANGLE, F_SPIN, F_OUTER_AMP, F_OUTER_ORDER, F_INNER_AMP,
- F_INNER_ORDER) = range(10)
-F_TABLES = 10
+ F_INNER_ORDER, F_COS_ANGLE, F_SIN_ANGLE) = range(12)
+F_TABLES = 12
 HALF_PI = 0.5 * math.pi
 
 
@@ -114,12 +114,13 @@ def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, faul
             deflection += a_o * (fault[F_TABLES + j] * co - fault[F_TABLES + n + j] * so)
         if a_i != 0.0:
             deflection += a_i * (fault[F_TABLES + 2 * n + j] * ci - fault[F_TABLES + 3 * n + j] * si)
-        if race_defect:
+        # a defect only takes deflection away: a ball out of contact stays out
+        if deflection > 0.0 and race_defect:
             c = ball_cos[j] * cd - ball_sin[j] * sd
             if c > cos_half:
                 sn = ball_sin[j] * cd + ball_cos[j] * sd
                 deflection -= depth * math.cos(HALF_PI * math.atan2(sn, c) / half)
-        elif kind == 3.0 and j == 0:
+        elif deflection > 0.0 and kind == 3.0 and j == 0:
             if cd > cos_half:          # at the outer race's contact
                 deflection -= depth * math.cos(HALF_PI * math.atan2(sd, cd) / half)
             elif -cd > cos_half:       # at the inner race's
@@ -143,13 +144,21 @@ def fault_angles(phi, psi, cage_ratio, fault):
     kind = fault[F_KIND]
     if kind == 3.0:
         d = fault[F_ANGLE] + fault[F_SPIN] * phi
-    elif kind == 2.0:
-        d = psi - phi - fault[F_ANGLE]
     else:
-        d = psi - fault[F_ANGLE]
+        d = psi - phi - fault[F_ANGLE]
+    cd, sd = math.cos(d), math.sin(d)
+    if kind == 1.0:                   # as advance does it: the cage's angle turned back by the defect's
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        cd, sd = _outer_defect(cpsi, spsi, fault[F_COS_ANGLE], fault[F_SIN_ANGLE])
     o = fault[F_OUTER_ORDER] * psi
     i = fault[F_INNER_ORDER] * (psi - phi)
-    return math.cos(d), math.sin(d), math.cos(o), math.sin(o), math.cos(i), math.sin(i)
+    return cd, sd, math.cos(o), math.sin(o), math.cos(i), math.sin(i)
+
+
+@njit
+def _outer_defect(cpsi, spsi, ca, sa):
+    """cos and sin of psi - defect_angle from those of psi (no trigonometry)."""
+    return cpsi * ca + spsi * sa, spsi * ca - cpsi * sa
 
 
 @njit
@@ -302,12 +311,13 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     ra_m = ra_e = ra
     # the faults' angle channels: off + m*turned (defect, outer and inner waviness)
     faulty = fault.size > 0
-    d_on = o_on = i_on = False
+    d_on = o_on = i_on = outer_defect = False
     off_d = m_d = off_o = m_o = off_i = m_i = 0.0
     no_loads = np.empty(0)
     if faulty:
         kind = fault[F_KIND]
-        d_on = kind != 0.0
+        d_on = kind == 2.0 or kind == 3.0     # the outer race's defect angle comes from the cage's
+        outer_defect = kind == 1.0
         if kind == 3.0:
             off_d, m_d = fault[F_ANGLE] + fault[F_SPIN] * phi0, fault[F_SPIN]
         elif kind == 2.0:
@@ -370,6 +380,11 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
             else:
                 a0 = am = ae = omega * tau
             cd, sd, cd_m, sd_m, cd_e, sd_e = _channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d)
+            if outer_defect:
+                ca, sa = fault[F_COS_ANGLE], fault[F_SIN_ANGLE]
+                cd, sd = _outer_defect(cpsi, spsi, ca, sa)
+                cd_m, sd_m = _outer_defect(cpsi_m, spsi_m, ca, sa)
+                cd_e, sd_e = _outer_defect(cpsi_e, spsi_e, ca, sa)
             co, so, co_m, so_m, co_e, so_e = _channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o)
             ci, si, ci_m, si_m, ci_e, si_e = _channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i)
             ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force_faulty(

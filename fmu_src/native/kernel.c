@@ -91,13 +91,14 @@ ALWAYS_INLINE void fault_force(double x, double y, double cpsi, double spsi, con
         double deflection = u * b->ball_cos[j] + v * b->ball_sin[j] - b->clearance;
         if (a_o != 0.0) deflection += a_o * (f->outer_cos[j] * co - f->outer_sin[j] * so);
         if (a_i != 0.0) deflection += a_i * (f->inner_cos[j] * ci - f->inner_sin[j] * si);
-        if (race_defect) {
+        /* a defect only takes deflection away: a ball out of contact stays out */
+        if (deflection > 0.0 && race_defect) {
             double c = b->ball_cos[j] * cd - b->ball_sin[j] * sd;
             if (c > cos_half) {
                 double sn = b->ball_sin[j] * cd + b->ball_cos[j] * sd;
                 deflection -= depth * cos(RB_HALF_PI * atan2(sn, c) / half);
             }
-        } else if (kind == 3.0 && j == 0) {
+        } else if (deflection > 0.0 && kind == 3.0 && j == 0) {
             if (cd > cos_half) deflection -= depth * cos(RB_HALF_PI * atan2(sd, cd) / half);
             else if (-cd > cos_half) deflection -= depth * cos(RB_HALF_PI * atan2(-sd, -cd) / half);
         }
@@ -122,11 +123,16 @@ static void fault_angles(double phi, double psi, const RbBearing *b, double *cd,
     const RbFault *f = &b->fault;
     double d;
     if (f->kind == 3.0) d = f->angle + f->spin * phi;
-    else if (f->kind == 2.0) d = psi - phi - f->angle;
-    else d = psi - f->angle;
+    else d = psi - phi - f->angle;
+    *cd = cos(d); *sd = sin(d);
+    if (f->kind == 1.0) {       /* as the advance does it: the cage's angle turned back by the defect's */
+        double cpsi = cos(psi), spsi = sin(psi);
+        *cd = cpsi * f->cos_angle + spsi * f->sin_angle;
+        *sd = spsi * f->cos_angle - cpsi * f->sin_angle;
+    }
     double o = f->outer_order * psi;
     double i = f->inner_order * (psi - phi);
-    *cd = cos(d); *sd = sin(d); *co = cos(o); *so = sin(o); *ci = cos(i); *si = sin(i);
+    *co = cos(o); *so = sin(o); *ci = cos(i); *si = sin(i);
 }
 
 ALWAYS_INLINE void acceleration_faulty(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
@@ -171,8 +177,8 @@ void rb_set_up_fault(RbBearing *b, int location, double width, double depth, dou
     int outer = outer_order > 0 && outer_amplitude > 0.0;
     int inner = inner_order > 0 && inner_amplitude > 0.0;
     double *scalars[] = {&f->kind, &f->depth, &f->half_width, &f->cos_half, &f->angle, &f->spin, &f->outer_amp,
-                         &f->outer_order, &f->inner_amp, &f->inner_order};
-    for (int i = 0; i < 10; i++) *scalars[i] = 0.0;
+                         &f->outer_order, &f->inner_amp, &f->inner_order, &f->cos_angle, &f->sin_angle};
+    for (int i = 0; i < 12; i++) *scalars[i] = 0.0;
     f->on = defect || outer || inner;
     if (!f->on) return;
     if (defect) {
@@ -186,6 +192,8 @@ void rb_set_up_fault(RbBearing *b, int location, double width, double depth, dou
         f->half_width = half;
         f->cos_half = cos(half);
         f->angle = angle;
+        f->cos_angle = cos(angle);
+        f->sin_angle = sin(angle);
         /* faults.spin_ratio: cage_ratio * R_out / (D/2) */
         f->spin = rb_cage_ratio(inner_race_radius, outer_race_radius) * outer_race_radius / (0.5 * ball_diameter);
     }
@@ -285,10 +293,11 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     double ra_m = ra, ra_e = ra;
     /* the faults' angle channels: off + m*turned (defect, outer and inner waviness) */
     const RbFault *f = &b->fault;
-    int faulty = f->on, d_on = 0, o_on = 0, i_on = 0;
+    int faulty = f->on, d_on = 0, o_on = 0, i_on = 0, outer_defect = 0;
     double off_d = 0.0, m_d = 0.0, off_o = 0.0, m_o = 0.0, off_i = 0.0, m_i = 0.0;
     if (faulty) {
-        d_on = f->kind != 0.0;
+        d_on = f->kind == 2.0 || f->kind == 3.0;     /* the outer race's defect angle comes from the cage's */
+        outer_defect = f->kind == 1.0;
         if (f->kind == 3.0) { off_d = f->angle + f->spin * phi0; m_d = f->spin; }
         else if (f->kind == 2.0) { off_d = psi0 - phi0 - f->angle; m_d = cage_ratio - 1.0; }
         else { off_d = psi0 - f->angle; m_d = cage_ratio; }
@@ -359,6 +368,12 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                 a0 = am = ae = omega * tau;
             }
             channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, d);
+            if (outer_defect) {
+                double ca = f->cos_angle, sa = f->sin_angle;
+                d[0] = cpsi * ca + spsi * sa; d[1] = spsi * ca - cpsi * sa;
+                d[2] = cpsi_m * ca + spsi_m * sa; d[3] = spsi_m * ca - cpsi_m * sa;
+                d[4] = cpsi_e * ca + spsi_e * sa; d[5] = spsi_e * ca - cpsi_e * sa;
+            }
             channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, o);
             channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, w);
             acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0], d[1],

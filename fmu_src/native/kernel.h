@@ -17,7 +17,8 @@ enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2 };
  * (kind 0 none, 1 outer race, 2 inner race, 3 ball) and race waviness */
 typedef struct {
     int on;                      /* any fault acts: else the defect-free arithmetic */
-    double kind, depth, half_width, cos_half, angle, spin, outer_amp, outer_order, inner_amp, inner_order;
+    double kind, depth, half_width, cos_half, angle, spin, outer_amp, outer_order, inner_amp, inner_order, cos_angle,
+        sin_angle;
     double outer_cos[RB_MAX_BALLS], outer_sin[RB_MAX_BALLS], inner_cos[RB_MAX_BALLS], inner_sin[RB_MAX_BALLS];
 } RbFault;
 
