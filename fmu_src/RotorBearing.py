@@ -46,10 +46,6 @@ VARIABLES = _PARAMETERS + (
     Variable("n_loaded_balls", OUTPUT, "", "number of balls in the load zone", integer=True,
              initial_dependencies=_FORCE_DEPS),
     Variable("max_ball_load", OUTPUT, "N", "largest single-ball contact load", initial_dependencies=_FORCE_DEPS),
-    Variable("ax", OUTPUT, "m/s2", "rotor acceleration along the radial load (what an accelerometer on the "
-             "rotor reads), eqs. 11 at the communication point", initial_dependencies=_ACCEL_DEPS),
-    Variable("ay", OUTPUT, "m/s2", "rotor acceleration across the radial load, eqs. 11 at the communication point",
-             initial_dependencies=_ACCEL_DEPS),
     Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
     Variable("cage_angle", OUTPUT, "rad", "cage angle, the integral of the cage speed (unwrapped)"),
     Variable("f_vc", OUTPUT, "Hz", "varying-compliance (ball-passage) frequency at the current speed",
@@ -74,6 +70,10 @@ VARIABLES = _PARAMETERS + (
     Variable("energy_loss", OUTPUT, "J", "friction energy since the start"),
     Variable("l10_life", OUTPUT, "h",
              "ISO 281 basic rating life from the load history so far (cube mean per revolution) and the mean speed"),
+    Variable("ax", OUTPUT, "m/s2", "rotor acceleration along the radial load (what an accelerometer on the "
+             "rotor reads), eqs. 11 at the communication point", initial_dependencies=_ACCEL_DEPS),
+    Variable("ay", OUTPUT, "m/s2", "rotor acceleration across the radial load, eqs. 11 at the communication point",
+             initial_dependencies=_ACCEL_DEPS),
 )
 
 

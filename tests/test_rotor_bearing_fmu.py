@@ -16,10 +16,12 @@ from fmi_helpers import capturing_callbacks
 
 PARAMETERS = ["rotor_mass", "damping", "radial_load", "contact_stiffness", "n_balls", "inner_race_radius",
               "outer_race_radius", "ball_diameter", "radial_clearance", "unbalance", "solver_step",
-              "x_start", "y_start", "vx_start", "vy_start"]
+              "x_start", "y_start", "vx_start", "vy_start", "defect_location", "defect_width", "defect_depth",
+              "defect_angle", "outer_waviness_order", "outer_waviness_amplitude", "inner_waviness_order",
+              "inner_waviness_amplitude"]
 INPUTS = ["omega", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase"]
 OUTPUTS = ["x", "y", "vx", "vy", "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load",
-           "rotor_angle", "cage_angle", "f_vc", *rb.interval.OUTPUTS]
+           "rotor_angle", "cage_angle", "f_vc", *rb.interval.OUTPUTS, "ax", "ay"]
 
 
 def test_fmpy_validate_finds_no_problem(rotor_bearing_fmu):
