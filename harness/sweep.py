@@ -236,24 +236,28 @@ class SweepStore:
     ``metrics`` names the figures stored after the point's ``names`` (default: a sweep's).
     """
 
-    def __init__(self, out: Path, names: list[str], definition: dict, metrics=METRICS):
-        self.out, self.names, self.metrics = Path(out), names, tuple(metrics)
+    def __init__(self, out: Path, names: list[str], definition: dict, metrics=METRICS,
+                 text_metrics=("motion_class",), stem: str = "sweep"):
+        # metrics, text_metrics, stem: the figures of each row (those that are text, not numbers) and the
+        # files' name (STEM.csv, STEM_errors.csv, STEM.json); the sweep's by default
+        self.out, self.names = Path(out), names
+        self.metrics, self.text_metrics = tuple(metrics), tuple(text_metrics)
         self.out.mkdir(parents=True, exist_ok=True)
-        meta = self.out / "sweep.json"
+        meta = self.out / f"{stem}.json"
         if meta.is_file():
             try:
                 previous = json.loads(meta.read_text())
             except ValueError:
                 previous = None
             if previous != definition:
-                raise UserError(f"{self.out} holds a different sweep (sweep.json); give another --out "
+                raise UserError(f"{self.out} holds a different {stem} ({stem}.json); give another --out "
                                 f"or remove it")
         else:
             from .results import _atomic
             _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
         self._lock = _lock(meta)
-        self.path = self.out / "sweep.csv"
-        self.errors = self.out / "sweep_errors.csv"
+        self.path = self.out / f"{stem}.csv"
+        self.errors = self.out / f"{stem}_errors.csv"
         self.header = names + list(self.metrics)
         self.done = {}
         try:
@@ -279,12 +283,12 @@ class SweepStore:
             return False
         figures = dict(zip(self.metrics, row[len(self.names):]))
         try:
-            for name, value in figures.items():
-                if name != "motion_class":
-                    float(value)
+            for name in self.metrics:
+                if name not in self.text_metrics:
+                    float(figures[name])
         except ValueError:
             return False
-        return bool(figures.get("motion_class", "x")) and all(row[:len(self.names)])
+        return all(figures[name] for name in self.text_metrics) and all(row[:len(self.names)])
 
     def _load(self):
         rows = _repair(self.path, self.header, self._valid, unique=len(self.names))
