@@ -1,5 +1,9 @@
 """Numerical kernel: Hertzian ball-bearing force, equations of motion, RK4.
 
+The force and acceleration helpers that ``advance`` calls at every RK4 stage
+are inlined by numba itself (``inline="always"``): behind a chain of calls
+LLVM no longer inlines them, and the kernel ran at half its speed.
+
 Pure functions of numbers and arrays, compiled by numba (see ``_jit``).  The
 FMU, the reference runs, the sweeps and the benchmarks all call these.
 
@@ -81,7 +85,7 @@ def ball_loads(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, loads
         loads[j] = stiffness * deflection * math.sqrt(deflection) if deflection > 0.0 else 0.0
 
 
-@njit
+@njit(inline="always")
 def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, loads):
     """bearing_force with the surface faults of ``fault`` (see rotorbearing/faults.py).
 
@@ -161,7 +165,7 @@ def _outer_defect(cpsi, spsi, ca, sa):
     return cpsi * ca + spsi * sa, spsi * ca - cpsi * sa
 
 
-@njit
+@njit(inline="always")
 def _acceleration_and_force_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                                    fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si,
                                    no_loads):
@@ -173,7 +177,7 @@ def _acceleration_and_force_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mas
     return fx * inv_mass, fy * inv_mass, fbx, fby, max_load
 
 
-@njit
+@njit(inline="always")
 def _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                             fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
     """Eqs. 11a/11b divided by m, and the bearing force they contain:
