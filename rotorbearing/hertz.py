@@ -36,22 +36,41 @@ class ContactStiffness:
     ellipticity_outer: float
 
 
+def elliptic_integrals(m: float):
+    """(K(m), E(m)), the complete elliptic integrals of the first and second kind,
+    by the arithmetic-geometric mean (the native kernel's elliptic_integrals, step for step)."""
+    a, b, total, power = 1.0, math.sqrt(1.0 - m), 0.5 * m, 0.5
+    for _ in range(40):
+        if not abs(a - b) > 1e-17 * a:
+            break
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), math.sqrt(a * b)
+        power *= 2.0
+        total += power * c * c
+    k_integral = math.pi / (2.0 * a)
+    return k_integral, k_integral * (1.0 - total)
+
+
 def _ellipse(alpha_r: float, exact: bool):
-    """(k, F_e, E_e) for the radius ratio alpha_r = Ry/Rx > 1."""
+    """(k, F_e, E_e) for the radius ratio alpha_r = Ry/Rx > 1.  Exact: k solves
+    alpha_r = (k^2 E_e - F_e)/(F_e - E_e) by bisection (the residual grows with k),
+    as the native kernel does; no scipy, so the FMUs need none."""
     q = math.pi / 2 - 1
     if not exact:
         return alpha_r ** (2 / math.pi), math.pi / 2 + q * math.log(alpha_r), 1 + q / alpha_r
-    from scipy.optimize import brentq
-    from scipy.special import ellipe, ellipk
-
-    def residual(k):
-        m = 1 - 1 / (k * k)
-        fk, ek = ellipk(m), ellipe(m)
-        return (k * k * ek - fk) / (fk - ek) - alpha_r
-
-    k = brentq(residual, 1.0 + 1e-9, 1e3, xtol=1e-14, rtol=1e-14)
-    m = 1 - 1 / (k * k)
-    return k, float(ellipk(m)), float(ellipe(m))
+    lo, hi = 1.0 + 1e-9, 1e3
+    for _ in range(200):
+        if not hi - lo > 1e-15 * hi:
+            break
+        mid = 0.5 * (lo + hi)
+        fk, ek = elliptic_integrals(1.0 - 1.0 / (mid * mid))
+        if (mid * mid * ek - fk) / (fk - ek) - alpha_r < 0.0:
+            lo = mid
+        else:
+            hi = mid
+    k = 0.5 * (lo + hi)
+    fk, ek = elliptic_integrals(1.0 - 1.0 / (k * k))
+    return k, fk, ek
 
 
 def point_contact_stiffness(rx: float, ry: float, modulus: float, poisson: float, exact: bool = True):

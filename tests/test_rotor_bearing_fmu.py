@@ -418,3 +418,14 @@ def test_the_core_is_cached_where_the_variables_say(rotor_bearing_fmu, tmp_path,
     core = tmp_path / "mine" / module
     assert (core / "kernel.py").is_file()
     assert list((core / "__pycache__").glob("kernel.*.nbi")), sorted(p.name for p in core.rglob("*"))
+
+
+def test_the_fmu_needs_numpy_and_numba_only(rotor_bearing_fmu):
+    """What a host's Python must have: numpy and numba, not scipy (the Hertz contact stress
+    of the interval outputs solves its elliptic integrals itself)."""
+    script = ("import sys; sys.modules['scipy'] = None\n"
+              "import fmpy\n"
+              f"r = fmpy.simulate_fmu({rotor_bearing_fmu!r}, stop_time=0.01, output_interval=1e-3, step_size=1e-3)\n"
+              "assert r['max_contact_pressure'][-1] > 1e8, r['max_contact_pressure']\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, cwd="/")
+    assert run.returncode == 0, run.stderr[-2000:]
