@@ -104,29 +104,37 @@ def bench_fault_off_against_main(quick: bool) -> dict:
     return {"timing_noise_same_run": abs(statistics.median(ta) / statistics.median(tb) - 1.0)}
 
 
-def bench_dataset(quick: bool) -> dict:
-    """Samples per second of the dataset generator (0.5 s of signal after 0.3 s, 100 kHz)
-    on 1 and 2 workers, the cluster started and warm."""
+def _throughput(evaluate, todo, label: str, error_index: int = 2, **kwargs) -> dict:
+    """Tasks per second of ``evaluate`` over ``todo`` on 1 and 2 local Dask workers, each
+    cluster warmed with a task per worker first; a failed task is an error."""
     from dask.distributed import wait
 
-    from .dataset import DatasetSettings, evaluate_sample, tasks
-    from .sweep import _Cluster, parse_vary
-    settings = DatasetSettings()
-    todo = tasks([parse_vary(f"speed_rpm=4000:7000:{2 if quick else 4}")], {"n_balls": 9},
-                 ["none", "outer", "inner", "ball"], settings)
-    names = ["speed_rpm", "n_balls", "fault", "sample"]
+    from .sweep import _Cluster
     rates = {}
     for workers in (1, 2):
         with _Cluster(workers, None) as client:
-            wait(client.map(evaluate_sample, todo[:workers], names=names, settings=settings, pure=False))
+            wait(client.map(evaluate, todo[:workers], pure=False, **kwargs))      # warm the workers
             start = time.perf_counter()
-            results = client.gather(client.map(evaluate_sample, todo, names=names, settings=settings, pure=False))
+            results = client.gather(client.map(evaluate, todo, pure=False, **kwargs))
             rates[workers] = len(todo) / (time.perf_counter() - start)
-            failed = [r for r in results if r[3] is not None]
+            failed = [r for r in results if r[error_index] is not None]
             if failed:
-                raise ArithmeticError(f"dataset samples failed: {failed[:2]}")
+                raise ArithmeticError(f"{label} failed: {failed[:2]}")
+    return {1: rates[1], 2: rates[2], "efficiency": rates[2] / (2 * rates[1])}
+
+
+def bench_dataset(quick: bool) -> dict:
+    """Samples per second of the dataset generator (0.5 s of signal after 0.3 s, 100 kHz)
+    on 1 and 2 workers, the cluster started and warm."""
+    from .dataset import DatasetSettings, evaluate_sample, tasks
+    from .sweep import parse_vary
+    settings = DatasetSettings()
+    todo = tasks([parse_vary(f"speed_rpm=4000:7000:{2 if quick else 4}")], {"n_balls": 9},
+                 ["none", "outer", "inner", "ball"], settings)
+    rates = _throughput(evaluate_sample, todo, "dataset samples", error_index=3,
+                        names=["speed_rpm", "n_balls", "fault", "sample"], settings=settings)
     return {"dataset_samples_per_s_1": rates[1], "dataset_samples_per_s_2": rates[2],
-            "dataset_scaling_efficiency": rates[2] / (2 * rates[1]), "dataset_samples": len(todo)}
+            "dataset_scaling_efficiency": rates["efficiency"], "dataset_samples": len(todo)}
 
 
 def bench_drive_cycle(quick: bool) -> dict:
@@ -223,23 +231,12 @@ def bench_paper(quick: bool) -> dict:
 
 
 def bench_sweep(quick: bool) -> dict:
-    from dask.distributed import wait
-
-    from .sweep import SweepSettings, _Cluster, evaluate_point, grid, parse_vary
+    from .sweep import SweepSettings, evaluate_point, grid, parse_vary
     settings = SweepSettings(transient=0.5, window=0.5, revolutions=40, lyapunov=True, lyapunov_time=0.5)
     points = grid([parse_vary(f"speed_rpm=3000:12000:{8 if quick else 24}")], {"n_balls": 10})
-    rates = {}
-    for workers in (1, 2):
-        with _Cluster(workers, None) as client:
-            wait(client.map(evaluate_point, points[:workers], settings=settings, pure=False))  # warm the workers
-            start = time.perf_counter()
-            results = client.gather(client.map(evaluate_point, points, settings=settings, pure=False))
-            rates[workers] = len(points) / (time.perf_counter() - start)
-            failed = [r for r in results if r[2] is not None]
-            if failed:
-                raise ArithmeticError(f"sweep points failed: {failed[:2]}")
+    rates = _throughput(evaluate_point, points, "sweep points", settings=settings)
     return {"sweep_points_per_s_1": rates[1], "sweep_points_per_s_2": rates[2],
-            "sweep_scaling_efficiency": rates[2] / (2 * rates[1]), "sweep_points": len(points)}
+            "sweep_scaling_efficiency": rates["efficiency"], "sweep_points": len(points)}
 
 
 _START = """
@@ -351,23 +348,10 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
 def bench_robustness(quick: bool) -> dict:
     """Runs per second of the robustness study (one case at one input set: the paper's 3 s run,
     its analysis and Lyapunov exponent) on 1 and 2 workers, the points of its default design."""
-    from dask.distributed import wait
-
     from .robustness import CASES, DEFAULT_SEED, RobustnessSettings, _point, default_inputs, design, evaluate_case
-    from .sweep import _Cluster
     inputs = default_inputs()
     rows = design(inputs, 2 if quick else 8, DEFAULT_SEED)
     points = [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
-    settings = RobustnessSettings()
-    rates = {}
-    for workers in (1, 2):
-        with _Cluster(workers, None) as client:
-            wait(client.map(evaluate_case, points[:workers], settings=settings, pure=False))   # warm the workers
-            start = time.perf_counter()
-            results = client.gather(client.map(evaluate_case, points, settings=settings, pure=False))
-            rates[workers] = len(points) / (time.perf_counter() - start)
-            failed = [r for r in results if r[2] is not None]
-            if failed:
-                raise ArithmeticError(f"robustness points failed: {failed[:2]}")
+    rates = _throughput(evaluate_case, points, "robustness points", settings=RobustnessSettings())
     return {"robustness_points_per_s_1": rates[1], "robustness_points_per_s_2": rates[2],
-            "robustness_scaling_efficiency": rates[2] / (2 * rates[1]), "robustness_points": len(points)}
+            "robustness_scaling_efficiency": rates["efficiency"], "robustness_points": len(points)}
