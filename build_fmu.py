@@ -25,7 +25,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))
-from fmu_bundle import core_module_name, stage_bundle  # noqa: E402  (fmu_src/ is not a package)
+from build_inputs import inputs_digest, write_record  # noqa: E402  (fmu_src/ is not a package)
+from fmu_bundle import core_module_name, stage_bundle  # noqa: E402
+from fmu_documentation import extra_files  # noqa: E402
 from launcher_build import with_launcher  # noqa: E402
 from model_description import complete_model_description, declared_ranges  # noqa: E402
 
@@ -68,11 +70,17 @@ def build(name: str, dest: Path) -> Path:
                                    canHandleVariableCommunicationStepSize=True)
         final = dest / f"{name}.fmu"
         partial = dest / f".{name}.fmu.partial"
+        import native_build
+        extras = extra_files(native_build.interface_of(name, getattr(module, name), 2), 2,
+                             "pythonfmu (the model in Python and numba, started by the FMU's launcher)")
         with zipfile.ZipFile(raw) as source, zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as target:
             for item, data in with_launcher(source, name):   # the launcher in front of pythonfmu's binary
                 if item.filename == "modelDescription.xml":
                     data = complete_model_description(data, variables, bounds)
-                target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
+                if item.filename not in extras:
+                    target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
+            for path, data in extras.items():
+                target.writestr(path, data, compress_type=zipfile.ZIP_DEFLATED)
         os.replace(partial, final)   # atomic: never a half-written FMU in dist/
     return final
 
@@ -105,6 +113,7 @@ def main(argv=None) -> int:
         print(f"build_fmu: unknown FMU {unknown[0]!r}; known: {', '.join(FMUS)}", file=sys.stderr)
         return 2
     sys.path.insert(0, str(ROOT))
+    digest = inputs_digest()        # before building: an edit made meanwhile shows next time
     for name in names:
         try:
             path = build(name, args.dest)
@@ -120,7 +129,11 @@ def main(argv=None) -> int:
             return 1
         print(f"built {path}")
     if not args.no_native:
-        return build_native_fmus(names, args.dest / "native")
+        status = build_native_fmus(names, args.dest / "native")
+        if status != 0:
+            return status
+    if set(names) == set(FMUS):
+        write_record(args.dest, digest)   # last: the record stands for a complete dist/
     return 0
 
 

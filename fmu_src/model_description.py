@@ -133,6 +133,11 @@ class Interface:
         return names.index(name)
 
 
+def causality_of(v, interface: Interface, fmi_version: int) -> str:
+    """The causality declared for ``v``: FMI 3.0 names the arrays' sizes structural parameters."""
+    return "structuralParameter" if fmi_version == 3 and v.name in interface.structural else v.causality
+
+
 def _variability(v) -> str:
     if v.causality in (PARAMETER, CALCULATED_PARAMETER):
         return "fixed"
@@ -210,10 +215,9 @@ def fmi3_native(interface: Interface) -> bytes:
                   causality="independent", variability="continuous", unit="s",
                   description="simulation time")
     for v in tuple(interface.variables) + tuple(interface.arrays):
-        structural = v.name in interface.structural
         attributes = {"name": v.name, "valueReference": str(interface.value_reference(v.name)),
                       "description": v.description,
-                      "causality": "structuralParameter" if structural else v.causality,
+                      "causality": causality_of(v, interface, 3),
                       "variability": _variability(v)}
         if v.causality == CALCULATED_PARAMETER:
             attributes["initial"] = "calculated"

@@ -19,6 +19,7 @@ import zipfile
 from pathlib import Path
 
 import model_description as md
+from fmu_documentation import extra_files
 
 NATIVE = Path(__file__).resolve().parent / "native"
 MODEL_SOURCE = {"RotorBearing": "rotor_bearing", "MotorLoad": "motor_load", "Unbalance": "unbalance"}
@@ -115,6 +116,9 @@ def build_native(name: str, fmi_version: int, slave_class, dest: Path, toolchain
         else:
             (root / "modelDescription.xml").write_bytes(md.fmi3_native(interface))
             (sources / "buildDescription.xml").write_bytes(md.fmi3_build_description(interface, files))
+        for path, data in extra_files(interface, fmi_version, "native C (no Python needed)").items():
+            (root / path).parent.mkdir(parents=True, exist_ok=True)
+            (root / path).write_bytes(data)
         linux_dir, windows_dir = PLATFORMS[fmi_version]
         for platform, folder, suffix in (("linux", linux_dir, ".so"), ("windows", windows_dir, ".dll")):
             if toolchains.get(platform):

@@ -20,23 +20,18 @@ def dist_dir() -> Path:
     return Path(os.environ.get("ROTORBEARING_DIST", ROOT / "dist"))
 
 
-def _stale(path: Path) -> bool:
-    """Whether the FMUs in ``path`` carry another core than the sources here."""
-    import json
-    import zipfile
+def _stale(dist: Path) -> bool:
+    """Whether ``dist`` was built from other sources than these (any file that goes into an
+    FMU: the core, the C sources, the launcher, the build machinery; see fmu_src/build_inputs.py)."""
     sys.path.insert(0, str(FMU_SRC))
     try:
-        import fmu_bundle
-        expected = fmu_bundle.core_module_name()
+        import build_inputs
+        expected = build_inputs.inputs_digest()
     except Exception:
         return False            # no sources beside the package (an installed copy): nothing to compare
     finally:
         sys.path.remove(str(FMU_SRC))
-    try:
-        with zipfile.ZipFile(path) as ssp, zipfile.ZipFile(ssp.open("resources/RotorBearing.fmu")) as fmu:
-            return json.loads(fmu.read("resources/core.json"))["module"] != expected
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
-        return True
+    return build_inputs.recorded_digest(dist) != expected
 
 
 def default_ssp(build_if_missing: bool = True, native: bool = False) -> Path:
@@ -45,9 +40,7 @@ def default_ssp(build_if_missing: bool = True, native: bool = False) -> Path:
     missing or was built from other sources than these."""
     python_ssp = dist_dir() / SSP_NAME
     path = dist_dir() / "native" / SSP_NAME if native else python_ssp
-    # one build writes both systems: the native one is stale when it is older than the other
-    stale = not path.is_file() or _stale(python_ssp) or (
-        native and python_ssp.is_file() and path.stat().st_mtime < python_ssp.stat().st_mtime)
+    stale = not path.is_file() or _stale(dist_dir())
     if build_if_missing and stale:
         run = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dist_dir())],
                              capture_output=True, text=True)

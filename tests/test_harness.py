@@ -144,22 +144,15 @@ def test_bad_system_files_are_refused_clearly(tmp_path, content, message):
     assert "Traceback" not in run.stderr
 
 
-def test_a_system_built_from_other_sources_is_seen_as_stale(ssp, tmp_path):
-    import io
+def test_a_system_built_from_other_sources_is_seen_as_stale(fmu_dir, tmp_path):
+    import json
     from harness.system import _stale
-    assert not _stale(ssp)
-    old = tmp_path / "old.ssp"
-    with zipfile.ZipFile(ssp) as src, zipfile.ZipFile(old, "w") as dst:
-        for item in src.infolist():
-            data = src.read(item.filename)
-            if item.filename == "resources/RotorBearing.fmu":
-                buffer = io.BytesIO()
-                with zipfile.ZipFile(io.BytesIO(data)) as fmu, zipfile.ZipFile(buffer, "w") as new:
-                    for member in fmu.infolist():
-                        body = fmu.read(member.filename)
-                        if member.filename == "resources/core.json":
-                            body = b'{"module": "rotorbearing_000000000000"}'
-                        new.writestr(member, body)
-                data = buffer.getvalue()
-            dst.writestr(item, data)
+    assert not _stale(fmu_dir)
+    record = json.loads((fmu_dir / "build-inputs.json").read_text())
+    old = tmp_path / "old"
+    old.mkdir()
+    assert _stale(old)                             # no record: built by something else
+    (old / "build-inputs.json").write_text(json.dumps({**record, "inputs_sha256": "0" * 64}))
     assert _stale(old)
+    (old / "build-inputs.json").write_text(json.dumps(record))
+    assert not _stale(old)

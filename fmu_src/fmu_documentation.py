@@ -1,0 +1,219 @@
+"""What every FMU carries for a user browsing a library: documentation/index.html and an icon.
+
+Both come from the tables the modelDescription is written from (the slave's
+variables, the declared ranges, the model's metadata) and from the model
+notes below, so the page cannot disagree with the interface it documents.
+The icon is drawn here, pixel by pixel, so that a build is reproducible
+byte for byte and needs no plotting library.
+
+Where the standards put them:
+- FMI 2.0: ``documentation/index.html`` and ``model.png`` at the archive's root;
+- FMI 3.0: ``documentation/index.html`` and ``terminalsAndIcons/icon.png``.
+"""
+from __future__ import annotations
+
+import html
+import math
+import struct
+import zlib
+
+import numpy as np
+
+from model_description import causality_of
+
+#: the model notes: what it is, its equations in brief, its sources and its limits
+NOTES = {
+    "RotorBearing": {
+        "summary": "A rigid rotor on one deep-groove ball bearing (NSK 6002 by default), two degrees of "
+                   "freedom (x horizontal, y vertical), integrated by fixed-step RK4 inside each doStep. "
+                   "The balls orbit with the cage, so the bearing's stiffness varies at the ball-pass "
+                   "(varying-compliance) frequency; with the radial internal clearance and the Hertzian "
+                   "contact this makes the response nonlinear.",
+        "equations": [
+            "m x'' + c x' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 cos θ_j = F_x(t)",
+            "m y'' + c y' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 sin θ_j = F_y(t) − W",
+            "θ_j = ω_cage t + 2π (j − 1) / N,   ω_cage = ω r_inner / (r_inner + r_outer)",
+            "F_x, F_y: the inputs F_ext_x, F_ext_y (fixed in space) plus F_rot (fixed in the rotor), "
+            "and the unbalance m_u e ω² when it is a parameter; W: the constant radial load",
+            "K: Hertzian contact stiffness of a ball on both races; γ: the radial clearance "
+            "(radial_clearance at reference_temperature, changed by the rings' thermal expansion at "
+            "their operating temperatures; a negative γ is a preload)",
+            "interval outputs (over each communication step): vibration levels, contact pressure, "
+            "friction torque (Palmgren), basic and modified rating life (ISO 281, a_ISO with the "
+            "lubricant's viscosity ratio κ from ASTM D341 and Hamrock–Dowson film thickness)",
+        ],
+        "sources": [
+            "Dynamic analysis of rotor–ball bearing system of air conditioning motor of electric vehicle "
+            "(the model's equations 8–11 and its study case: NSK 6002, 5500 rpm, 9–11 balls)",
+            "ISO 281:2007 (dynamic load rating, life, a_ISO), ISO 76:2006 (static load rating)",
+            "ASTM D341-09 (viscosity against temperature); Hamrock and Dowson (1977), minimum film thickness",
+            "Harris and Kotzalas, Rolling Bearing Analysis (Hertz contact, kinematics)",
+        ],
+        "limits": [
+            "Radial plane only: no axial load, no tilt of the rotor, no contact angle change.",
+            "Rigid rotor and housing; the bearing's own damping is a viscous coefficient.",
+            "No ball–cage or ball–race slip; the cage turns at its kinematic speed.",
+            "Ring fits (interference on shaft and housing) are not modelled in the clearance.",
+            "Each doStep holds the inputs constant over the step (omega changes linearly with alpha).",
+            "A communication step of more than max_solver_steps_per_step solver steps is refused.",
+        ],
+    },
+    "MotorLoad": {
+        "summary": "The mechanical side of an EV e-compressor drive: the rotor's inertia, a PI speed "
+                   "controller with a torque limit and anti-windup, a scroll compressor's load torque, "
+                   "and the bearings' friction torque fed back from RotorBearing.",
+        "equations": [
+            "J ω' = T_motor − T_load(ω) − T_bearing tanh(ω / 1 rad/s)",
+            "T_motor = clamp(K_p e + K_i ∫e dt, −T_max, T_max),   e = ω_ref − ω",
+            "T_load = T_0 tanh(ω / 1 rad/s) + k ω |ω|",
+            "integrated by fixed-step RK4 inside each doStep",
+        ],
+        "sources": [
+            "A small EV air-conditioning compressor (about 1.2 kW at 5500 rpm): inertia, load and "
+            "speed-loop tuning are estimates for that class, stated in the parameters' defaults",
+        ],
+        "limits": [
+            "No electrical dynamics: the torque follows the controller instantly.",
+            "The load torque is a smooth average over the compression cycle, not its pulsation.",
+        ],
+    },
+    "Unbalance": {
+        "summary": "The rotor's unbalance as a force in the rotor's frame, from an unbalance m·e or an "
+                   "ISO 21940-11 balance grade, growing with the speed and lagging while the rotor "
+                   "accelerates.",
+        "equations": [
+            "F = U (ω² r̂ − α t̂),   U = m e, or U = m G / ω_s for a balance grade G at service speed ω_s",
+            "r̂ along the unbalance (rotor angle + phase), t̂ its tangent",
+        ],
+        "sources": ["ISO 21940-11:2016 (balance quality grades)"],
+        "limits": ["A single plane of unbalance; a rigid rotor."],
+    },
+}
+
+_STYLE = ("body{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}"
+          "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #bbb;padding:2px 6px;"
+          "text-align:left;vertical-align:top}th{background:#eee}code,.eq{font-family:monospace}")
+
+
+def _range_text(ranges, name) -> tuple[str, str]:
+    if name not in ranges:
+        return "", ""
+    lower, lower_inclusive, upper, upper_inclusive = ranges[name]
+    low = "" if math.isinf(lower) else ("≥ " if lower_inclusive else "> ") + f"{lower:g}"
+    high = "" if math.isinf(upper) else ("≤ " if upper_inclusive else "< ") + f"{upper:g}"
+    return low, high
+
+
+def _row(cells) -> str:
+    return "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>"
+
+
+def documentation_html(interface, fmi_version: int, flavour: str) -> bytes:
+    """documentation/index.html of one FMU (``flavour``: how it runs, e.g. "native C")."""
+    notes = NOTES[interface.name]
+    e = html.escape
+    start, stop, step = interface.default_experiment
+    parts = [
+        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{e(interface.name)}</title><style>{_STYLE}</style></head><body>",
+        f"<h1>{e(interface.name)}</h1>",
+        f"<p>{e(interface.description)}</p>",
+        f"<p>FMI {fmi_version}.0 co-simulation, {e(flavour)}; version {e(interface.version)}, "
+        f"{e(interface.author)}. Default experiment: {start:g} to {stop:g} s, step {step:g} s. "
+        "SI units throughout, except where a unit says otherwise.</p>",
+        "<h2>The model</h2>", f"<p>{e(notes['summary'])}</p>",
+        "<h2>Equations in brief</h2><ul>",
+        *[f'<li class="eq">{e(line)}</li>' for line in notes["equations"]], "</ul>",
+        "<h2>Variables</h2>",
+        "<table><tr><th>name</th><th>causality</th><th>unit</th><th>start</th><th>min</th><th>max</th>"
+        "<th>description</th></tr>",
+    ]
+    for v in interface.variables:
+        low, high = _range_text(interface.ranges, v.name)
+        start_value = "" if v.causality in ("output", "calculatedParameter") else v.start
+        parts.append(_row((v.name, causality_of(v, interface, fmi_version), v.unit or "1", start_value, low, high, v.description)))
+    if fmi_version == 3:
+        for a in interface.arrays:
+            parts.append(_row((f"{a.name}[{a.dimension}]", a.causality, a.unit or "1", "", "", "",
+                               a.description)))
+    parts += ["</table>", "<h2>Sources</h2><ul>", *[f"<li>{e(s)}</li>" for s in notes["sources"]], "</ul>",
+              "<h2>Limits</h2><ul>", *[f"<li>{e(s)}</li>" for s in notes["limits"]], "</ul>",
+              "</body></html>", ""]
+    return "\n".join(parts).encode("utf-8")
+
+
+# --- the icon --------------------------------------------------------------------------------
+
+ICON_SIZE = 128
+_SUPERSAMPLE = 4
+_STEEL, _DARK, _ACCENT = (0.62, 0.66, 0.72), (0.25, 0.28, 0.33), (0.85, 0.35, 0.10)
+
+
+def _grid():
+    n = ICON_SIZE * _SUPERSAMPLE
+    c = (np.arange(n) + 0.5) / n * 2.0 - 1.0       # -1 .. 1 across the icon
+    return np.meshgrid(c, -c)
+
+
+def _disc(x, y, cx, cy, r):
+    return (x - cx) ** 2 + (y - cy) ** 2 <= r * r
+
+
+def _shapes(name, x, y):
+    """(mask, colour) layers, back to front, on the [-1, 1] square."""
+    radius = np.hypot(x, y)
+    if name == "RotorBearing":
+        balls = np.zeros_like(x, dtype=bool)
+        for j in range(9):
+            a = 2.0 * math.pi * j / 9 + math.pi / 2
+            balls |= _disc(x, y, 0.64 * math.cos(a), 0.64 * math.sin(a), 0.15)
+        return [((radius <= 0.97) & (radius >= 0.80), _STEEL), (balls, _DARK),
+                ((radius <= 0.48) & (radius >= 0.30), _STEEL), (radius <= 0.18, _ACCENT)]
+    if name == "MotorLoad":
+        angle = np.arctan2(y, x)
+        teeth = (radius <= 0.97) & (radius >= 0.62) & (np.cos(12 * angle) > -0.2)
+        return [((radius <= 0.97) & (radius >= 0.80), _STEEL), (teeth, _STEEL),
+                ((radius <= 0.55) & (radius >= 0.20), _DARK), (radius <= 0.12, _ACCENT)]
+    if name == "Unbalance":
+        arrow = (np.abs(y - 0.55) <= 0.05) & (x >= 0.15) & (x <= 0.75) | \
+                ((x >= 0.70) & (x <= 0.95) & (np.abs(y - 0.55) <= 0.2 * (0.95 - x) / 0.25))
+        return [(radius <= 0.80, _STEEL), (radius <= 0.12, _DARK),
+                (_disc(x, y, 0.0, 0.55, 0.17), _ACCENT), (arrow, _ACCENT)]
+    raise KeyError(f"no icon for {name!r}")
+
+
+def icon_rgba(name: str) -> np.ndarray:
+    """The icon as a (size, size, 4) uint8 array, antialiased by supersampling."""
+    x, y = _grid()
+    rgba = np.zeros(x.shape + (4,))
+    for mask, colour in _shapes(name, x, y):
+        rgba[mask] = (*colour, 1.0)
+    s = _SUPERSAMPLE
+    rgba = rgba.reshape(ICON_SIZE, s, ICON_SIZE, s, 4).mean(axis=(1, 3))
+    colour = np.where(rgba[..., 3:] > 0, rgba[..., :3] / np.maximum(rgba[..., 3:], 1e-12), 0.0)
+    return np.round(np.concatenate([colour, rgba[..., 3:]], axis=-1) * 255.0).astype(np.uint8)
+
+
+def _png(rgba: np.ndarray) -> bytes:
+    height, width, _ = rgba.shape
+    raw = b"".join(b"\x00" + rgba[row].tobytes() for row in range(height))
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
+def icon_png(name: str) -> bytes:
+    return _png(icon_rgba(name))
+
+
+def icon_path(fmi_version: int) -> str:
+    return "model.png" if fmi_version == 2 else "terminalsAndIcons/icon.png"
+
+
+def extra_files(interface, fmi_version: int, flavour: str) -> dict[str, bytes]:
+    """Archive path -> content of the documentation and the icon."""
+    return {"documentation/index.html": documentation_html(interface, fmi_version, flavour),
+            icon_path(fmi_version): icon_png(interface.name)}

@@ -1,0 +1,50 @@
+"""dist/ is rebuilt when any file that goes into an FMU changes, a C source as well as the core."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc")
+ENSURE = "from harness.system import default_ssp; print(default_ssp(native=True))"
+
+
+def _copy_of_the_project(tmp_path: Path, fmu_dir: Path) -> Path:
+    copy = tmp_path / "project"
+    for folder in ("rotorbearing", "fmu_src", "harness"):
+        shutil.copytree(ROOT / folder, copy / folder, ignore=IGNORE)
+    shutil.copy2(ROOT / "build_fmu.py", copy / "build_fmu.py")
+    shutil.copytree(fmu_dir, copy / "dist")      # built from the same sources: current
+    return copy
+
+
+def _ensure(copy: Path) -> None:
+    env = {**os.environ, "PYTHONPATH": str(copy), "ROTORBEARING_DIST": str(copy / "dist")}
+    run = subprocess.run([sys.executable, "-c", ENSURE], cwd=copy, env=env, capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 0, run.stderr
+
+
+def _native_kernel_source(copy: Path) -> bytes:
+    with zipfile.ZipFile(copy / "dist" / "native" / "fmi2" / "RotorBearing.fmu") as fmu:
+        return fmu.read("sources/kernel.c")
+
+
+def test_an_edited_c_source_rebuilds_the_native_fmus(tmp_path, fmu_dir):
+    if not (fmu_dir / "native" / "fmi2" / "RotorBearing.fmu").exists():
+        import pytest
+        pytest.skip("no C compiler: no native FMUs")
+    copy = _copy_of_the_project(tmp_path, fmu_dir)
+    built = (copy / "dist" / "native" / "fmi2" / "RotorBearing.fmu").stat().st_mtime_ns
+    _ensure(copy)                                   # current: nothing is rebuilt
+    assert (copy / "dist" / "native" / "fmi2" / "RotorBearing.fmu").stat().st_mtime_ns == built
+
+    kernel = copy / "fmu_src" / "native" / "kernel.c"
+    kernel.write_bytes(kernel.read_bytes() + b"\n/* an edit after the build */\n")
+    assert b"an edit after the build" not in _native_kernel_source(copy)
+    _ensure(copy)
+    assert b"an edit after the build" in _native_kernel_source(copy)
