@@ -25,16 +25,16 @@ from model_description import causality_of
 NOTES = {
     "RotorBearing": {
         "summary": "A rigid rotor on one deep-groove ball bearing (NSK 6002 by default), two degrees of "
-                   "freedom (x horizontal, y vertical), integrated by fixed-step RK4 inside each doStep. "
+                   "freedom (x along the radial load, y across it), integrated by fixed-step RK4 inside each doStep. "
                    "The balls orbit with the cage, so the bearing's stiffness varies at the ball-pass "
                    "(varying-compliance) frequency; with the radial internal clearance and the Hertzian "
                    "contact this makes the response nonlinear.",
         "equations": [
-            "m x'' + c x' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 cos θ_j = F_x(t)",
-            "m y'' + c y' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 sin θ_j = F_y(t) − W",
+            "m x'' + c x' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 cos θ_j = W + F_x(t)",
+            "m y'' + c y' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 sin θ_j = F_y(t)",
             "θ_j = ω_cage t + 2π (j − 1) / N,   ω_cage = ω r_inner / (r_inner + r_outer)",
             "F_x, F_y: the inputs F_ext_x, F_ext_y (fixed in space) plus F_rot (fixed in the rotor), "
-            "and the unbalance m_u e ω² when it is a parameter; W: the constant radial load",
+            "and the unbalance force unbalance·ω² along the rotor angle; W: the constant radial load, along +x",
             "K: Hertzian contact stiffness of a ball on both races; γ: the radial clearance "
             "(radial_clearance at reference_temperature, changed by the rings' thermal expansion at "
             "their operating temperatures; a negative γ is a preload)",
