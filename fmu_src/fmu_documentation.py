@@ -95,7 +95,7 @@ _STYLE = ("body{font-family:sans-serif;max-width:70em;margin:2em auto;line-heigh
           "text-align:left;vertical-align:top}th{background:#eee}code,.eq{font-family:monospace}")
 
 
-def _range_text(ranges, name) -> tuple[str, str]:
+def range_text(ranges, name) -> tuple[str, str]:
     if name not in ranges:
         return "", ""
     lower, lower_inclusive, upper, upper_inclusive = ranges[name]
@@ -129,7 +129,7 @@ def documentation_html(interface, fmi_version: int, flavour: str) -> bytes:
         "<th>description</th></tr>",
     ]
     for v in interface.variables:
-        low, high = _range_text(interface.ranges, v.name)
+        low, high = range_text(interface.ranges, v.name)
         start_value = "" if v.causality in ("output", "calculatedParameter") else v.start
         parts.append(_row((v.name, causality_of(v, interface, fmi_version), v.unit or "1", start_value, low, high, v.description)))
     if fmi_version == 3:

@@ -12,7 +12,7 @@ which the launcher starts in a host that has no Python, and
 
 Where no compiler for a platform is found, that platform keeps pythonfmu's
 plain binary, and the build says so: such a binary needs libpython preloaded
-and PYTHONPATH in a host without Python (README, "What a host needs").
+and PYTHONPATH in a host without Python (docs/native-fmus-and-hosts.md, "What a host needs").
 """
 from __future__ import annotations
 
@@ -100,7 +100,7 @@ class Launchers:
                           else "a C compiler ($CC, cc, gcc or clang)")
                 print(f"build_fmu: no launcher for {platform}: {wanted} was not found. The FMUs' {platform} "
                       f"binary is pythonfmu's plain one, which needs libpython preloaded and PYTHONPATH set in a "
-                      f"host without Python (README, 'What a host needs').", file=sys.stderr)
+                      f"host without Python (docs/native-fmus-and-hosts.md, 'What a host needs').", file=sys.stderr)
                 self._binaries[platform] = None
             else:
                 with tempfile.TemporaryDirectory(prefix="launcher-") as temp:

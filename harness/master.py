@@ -12,7 +12,7 @@ The built-in system defaults to ``jacobi``: the RotorBearing FMU extends the
 speed it receives at t_n with the motor's acceleration over the step, which
 is exact for a ramp when the speed is the one at t_n; Gauss-Seidel hands it
 the speed at t_n+1 and so shifts the rotor angle by alpha*H per step (the
-README's "Coupling accuracy" gives the figures).
+docs/coupling-accuracy.md gives the figures).
 
 Time is t_n = t0 + n*H (an integer count of steps, never a running sum); a
 stop time that is not a whole number of steps ends with one shorter step.

@@ -23,7 +23,7 @@ FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
 #: after initialization, per Integer parameter 3 + 2, per input 7 values before and 7
 #: while stepping + wrong type, per calculated parameter 1 (set), and 8 bad calls (5 bad
 #: steps, 2 too long, the unknown reference) and a tiny step; a variable added without its
-#: cases, or cases lost, changes these (the README gives the total, 746)
+#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 746)
 EXPECTED_CASES = {"RotorBearing": 492, "MotorLoad": 156, "Unbalance": 98}
 REAL_VALUES, INTEGER_VALUES = 7, 3
 

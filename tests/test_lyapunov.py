@@ -70,7 +70,7 @@ def test_an_unbalance_of_2e_5_is_chaotic_for_every_ball_count(n_balls, exponent)
     lam = case_lyapunov(n_balls, 2e-5, 0.5)
     print(f"{n_balls} balls: largest exponent {lam:.1f} /s")
     assert lam > 10 * an.LYAPUNOV_CHAOS
-    assert lam == pytest.approx(exponent, abs=1.0)          # the README's figure, to its last digit
+    assert lam == pytest.approx(exponent, abs=1.0)          # the documentation's figure (docs/sweeps-and-dynamics.md), to its last digit
     p = rb.RotorBearingParameters(n_balls=n_balls, unbalance=2e-5)
     r = rb.simulate(p, stop_time=3.0, output_interval=1e-4)
     section = an.poincare_section(r["time"], r["x"], r["y"], r["vx"], r["vy"], r["rotor_angle"], 2 * math.pi,

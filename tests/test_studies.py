@@ -355,7 +355,7 @@ def test_stiffness_command_prints_the_hertz_figures():
     approx = bearing_stiffness(4.762e-3, 9.37e-3 + 14.43e-3, exact=False)
     assert f"exact {exact.total:.4g}" in run.stdout and f"Hamrock-Brewe {approx.total:.4g}" in run.stdout, run.stdout
     assert f"for 11 balls, zero clearance: {stribeck_ratio(11):.4g}" in run.stdout, run.stdout
-    # the README's figures: 7.21e9 exact, 7.24e9 Hamrock-Brewe, 2 % from the paper's 7.055e9, Stribeck 4.364
+    # the figures of docs/sweeps-and-dynamics.md: 7.21e9 exact, 7.24e9 Hamrock-Brewe, 2 % from the paper's 7.055e9, Stribeck 4.364
     assert (round(exact.total, -7), round(approx.total, -7), round(stribeck_ratio(11), 3)) == (7.21e9, 7.24e9, 4.364)
     assert_allclose(exact.total / 7.055e9, 1.02, atol=0.005)
 
@@ -377,7 +377,7 @@ def test_bearing_frequencies_against_a_published_bearing_and_the_papers_cage_rat
 
 @pytest.mark.parametrize("n_balls,speed_rpm", [(9, 12200.0), (9, 13000.0), (9, 12100.0), (11, 5400.0), (10, 11800.0)])
 def test_the_balanced_rotor_stays_regular_where_its_exponent_is_largest(n_balls, speed_rpm):
-    # the five points of the README's 453-point sweep (1000-16000 rpm, 9-11 balls) with the
+    # the five points of the 453-point sweep in docs/sweeps-and-dynamics.md (1000-16000 rpm, 9-11 balls) with the
     # largest exponents: +0.87, +0.56, +0.56, +0.22, +0.04 /s, all below chaos (+1 /s)
     _, metrics, error = evaluate_point({"speed_rpm": speed_rpm, "n_balls": n_balls}, SweepSettings())
     assert error is None, error

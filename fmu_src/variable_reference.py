@@ -1,0 +1,70 @@
+"""docs/variables.md: every FMU's variables, from the tables the modelDescriptions are written from.
+
+    python fmu_src/variable_reference.py docs/variables.md
+
+tests/test_docs.py checks that the file in the repository is what this writes.
+"""
+from __future__ import annotations
+
+import importlib
+import sys
+from pathlib import Path
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from fmu_documentation import NOTES, range_text  # noqa: E402
+from model_description import CALCULATED_PARAMETER, OUTPUT  # noqa: E402
+from native_build import interface_of  # noqa: E402
+
+MODELS = ("RotorBearing", "MotorLoad", "Unbalance")
+
+
+def _cell(text) -> str:
+    return str(text).replace("|", "\\|")
+
+
+def model_section(name: str) -> list[str]:
+    interface = interface_of(name, getattr(importlib.import_module(name), name), 3)
+    start, stop, step = interface.default_experiment
+    lines = [f"## {name}", "", interface.description + ".", "", NOTES[name]["summary"], "",
+             f"Default experiment: {start:g} to {stop:g} s, communication step {step:g} s.", "",
+             "| name | causality | type | unit | start | min | max | description |",
+             "|---|---|---|---|---|---|---|---|"]
+    for v in interface.variables:
+        low, high = range_text(interface.ranges, v.name)
+        start_value = "" if v.causality in (OUTPUT, CALCULATED_PARAMETER) else v.start
+        lines.append("| " + " | ".join(_cell(c) for c in (
+            f"`{v.name}`", v.causality, "Integer" if v.integer else "Real", v.unit or "–", start_value, low, high,
+            v.description)) + " |")
+    for a in interface.arrays:
+        lines.append("| " + " | ".join(_cell(c) for c in (
+            f"`{a.name}`", a.causality + " (FMI 3.0 only)", f"Float64[{a.dimension}]", a.unit or "–", "", "", "",
+            a.description)) + " |")
+    if interface.structural:
+        names = ", ".join(f"`{n}`" for n in interface.structural)
+        lines += ["", f"In the FMI 3.0 FMUs {names} is a structural parameter (UInt64), set in configuration "
+                      f"mode only."]
+    return lines + [""]
+
+
+def variable_reference() -> str:
+    lines = ["# Variable reference", "",
+             "Every variable of every FMU, as its modelDescription declares it. The pythonfmu and the "
+             "native FMUs, FMI 2.0 and 3.0, declare the same variables, in the same order, with the same "
+             "value references (FMI 3.0 adds the arrays, then `time`, after them). Written by "
+             "`python fmu_src/variable_reference.py docs/variables.md` from the variable tables the "
+             "modelDescriptions are written from; a test checks that this page is current.", ""]
+    for name in MODELS:
+        lines += model_section(name)
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    target = Path(sys.argv[1]) if len(sys.argv) > 1 else None
+    text = variable_reference()
+    if target is None:
+        print(text, end="")
+    else:
+        target.write_text(text, encoding="utf-8")
