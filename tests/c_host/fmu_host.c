@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "fmi2FunctionTypes.h"
+#include "step_loop.h"
 
 #ifdef _WIN32   /* the same host cross-compiled for Windows (MinGW-w64), for the native FMUs */
 #include <windows.h>
@@ -45,9 +46,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
     fmi2##name##TYPE *name = (fmi2##name##TYPE *)symbol(lib, "fmi2" #name);        \
     if (!name) { fprintf(stderr, "missing fmi2" #name "\n"); return 3; }
 
-#define CHECK(call)                                                                \
-    if ((call) > fmi2Warning) { fprintf(stderr, "%s failed\n", #call); return 4; }
-
 int main(int argc, char **argv) {
     if (argc < 7) {
         fprintf(stderr, "usage: %s DIR MODEL_IDENTIFIER GUID OUTPUT_VR STOP STEP [VR=VALUE ...]\n", argv[0]);
@@ -76,25 +74,10 @@ int main(int argc, char **argv) {
     fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     fmi2Component c = Instantiate("c_host", fmi2CoSimulation, guid, resources, &callbacks, fmi2False, fmi2True);
     if (!c) { fprintf(stderr, "fmi2Instantiate failed\n"); return 4; }
-    CHECK(SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, stop))
-    CHECK(EnterInitializationMode(c))
-    for (int i = 7; i < argc; i++) {          /* start values: VR=VALUE */
-        fmi2ValueReference vr = (fmi2ValueReference)atoi(argv[i]);
-        const char *eq = strchr(argv[i], '=');
-        fmi2Real value = eq ? atof(eq + 1) : 0.0;
-        CHECK(SetReal(c, &vr, 1, &value))
-    }
-    CHECK(ExitInitializationMode(c))
-    long n = (long)(stop / step + 0.5);
-    fmi2Real value;
-    CHECK(GetReal(c, &out_vr, 1, &value))
-    printf("%.17g,%.17g\n", 0.0, value);
-    for (long k = 0; k < n; k++) {
-        CHECK(DoStep(c, k * step, step, fmi2True))
-        CHECK(GetReal(c, &out_vr, 1, &value))
-        printf("%.17g,%.17g\n", (k + 1) * step, value);
-    }
-    CHECK(Terminate(c))
+    StepApi api = {SetupExperiment, EnterInitializationMode, ExitInitializationMode, SetReal, DoStep, GetReal,
+                   Terminate};
+    int status = step_loop(&api, c, out_vr, stop, step, argc - 7, argv + 7, stderr, 4);
+    if (status != 0) return status;
     FreeInstance(c);
     /* Only for pythonfmu's plain binary, with $FMU_HOST_FINALIZE set: its
      * export library resets a static shared_ptr from its destructor function

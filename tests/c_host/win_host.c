@@ -13,6 +13,7 @@
 #include <windows.h>
 
 #include "fmi2FunctionTypes.h"
+#include "step_loop.h"
 
 static const char *NAMES[] = {
     "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
@@ -36,7 +37,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
 }
 
 #define LOAD(name) fmi2##name##TYPE *name = (fmi2##name##TYPE *)(void *)GetProcAddress(lib, "fmi2" #name);
-#define CHECK(call) if ((call) > fmi2Warning) { printf("%s failed\n", #call); return 5; }
 
 int main(int argc, char **argv) {
     if (argc != 7) { fprintf(stderr, "usage: %s DLL GUID RESOURCE_URI OUTPUT_VR STOP STEP\n", argv[0]); return 2; }
@@ -53,19 +53,10 @@ int main(int argc, char **argv) {
     fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     fmi2Component c = Instantiate("wine", fmi2CoSimulation, argv[2], argv[3], &callbacks, fmi2False, fmi2False);
     if (!c) { printf("fmi2Instantiate returned NULL\n"); return 4; }
-    CHECK(SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, stop))
-    CHECK(EnterInitializationMode(c))
-    CHECK(ExitInitializationMode(c))
-    long n = (long)(stop / step + 0.5);
-    fmi2Real value;
-    CHECK(GetReal(c, &vr, 1, &value))
-    printf("%.17g,%.17g\n", 0.0, value);
-    for (long k = 0; k < n; k++) {
-        CHECK(DoStep(c, k * step, step, fmi2True))
-        CHECK(GetReal(c, &vr, 1, &value))
-        printf("%.17g,%.17g\n", (k + 1) * step, value);
-    }
-    CHECK(Terminate(c))
+    StepApi api = {SetupExperiment, EnterInitializationMode, ExitInitializationMode, NULL, DoStep, GetReal,
+                   Terminate};
+    int status = step_loop(&api, c, vr, stop, step, 0, NULL, stdout, 5);
+    if (status != 0) return status;
     FreeInstance(c);
     fflush(stdout);
     return 0;
