@@ -26,6 +26,7 @@ ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))
 from fmu_bundle import core_module_name, stage_bundle  # noqa: E402  (fmu_src/ is not a package)
+import container_build  # noqa: E402
 from launcher_build import with_launcher  # noqa: E402
 from model_description import complete_model_description, declared_ranges  # noqa: E402
 
@@ -125,7 +126,8 @@ def main(argv=None) -> int:
 
 
 def build_native_fmus(names, dest: Path) -> int:
-    """dest/fmi2/*.fmu, dest/fmi3/*.fmu and dest/EVCompressor.ssp (on the FMI 2.0 ones)."""
+    """dest/fmi2/*.fmu, dest/fmi3/*.fmu, and on the FMI 2.0 ones dest/EVCompressor.ssp and the same
+    system as one FMU, dest/EVCompressor.fmu."""
     import native_build
     toolchains = native_build.compilers()
     if not toolchains["linux"] and not toolchains["windows"]:
@@ -153,7 +155,21 @@ def build_native_fmus(names, dest: Path) -> int:
             print(f"build_fmu: building the native SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
         print(f"built {path}")
+        try:
+            path = build_container(dest / "fmi2", dest / f"{container_build.CONTAINER_NAME}.fmu")
+        except Exception as error:
+            print(f"build_fmu: building {container_build.CONTAINER_NAME}.fmu failed: {type(error).__name__}: {error}", file=sys.stderr)
+            return 1
+        print(f"built {path}")
     return 0
+
+
+def build_container(fmu_dir: Path, path: Path, starts: dict | None = None) -> Path:
+    """The built-in system on the native FMI 2.0 FMUs in ``fmu_dir`` as one FMU (see fmu_src/container_build.py)."""
+    from harness.builtin_system import builtin_system
+    from harness.master import dependency_order
+    system = builtin_system(fmu_dir)
+    return container_build.build_container(system, dependency_order(system), "RotorBearing", path, starts=starts)
 
 
 def build_system(fmu_dir: Path, path: Path | None = None) -> Path:

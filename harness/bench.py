@@ -172,7 +172,8 @@ def _fmu_loop(path, step, span):
     md = fmpy.read_model_description(path)
     unzipped = fmpy.extract(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="RotorBearing", instanceName="bench")
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName="bench")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -316,6 +317,20 @@ def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
             "native_fmu_start_s": statistics.median(once() for _ in range(3))}
 
 
+def bench_container(path: Path, quick: bool, native_coupled_rtf: float) -> dict:
+    """EVCompressor.fmu (the native system as one FMU, inner step 1e-4 s) in fmpy's doStep loop,
+    by communication step; and at 1e-4 s against the harness on the same FMUs, measured in the
+    same run.  Skipped when the build made no container (no C compiler)."""
+    if not path.is_file():
+        print(f"bench: {path} does not exist: evcompressor_fmu_rtf skipped", file=sys.stderr)
+        return {}
+    span = 0.5 if quick else 2.0
+    rtf = {f"{step:g}": statistics.median(_fmu_loop(str(path), step, span) for _ in range(3))
+           for step in (1e-4, 1e-3, 1e-2)}
+    return {"evcompressor_fmu_rtf": rtf,
+            "evcompressor_fmu_ratio_to_native_coupled": rtf["0.0001"] / native_coupled_rtf}
+
+
 def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:
     from .system import default_ssp, dist_dir
     default_ssp()                     # the FMUs must exist
@@ -330,6 +345,8 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
              ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
              ("start", lambda: bench_start(fmu)),
              ("native", lambda: bench_native(native_fmu, quick, figures["kernel_steps_per_s"])),
+             ("container", lambda: bench_container(dist_dir() / "native" / "EVCompressor.fmu", quick,
+                                                   figures["native_coupled_rtf"])),
              ("drive cycle", lambda: bench_drive_cycle(quick)),
              ("faults", lambda: bench_faults(quick)), ("timing noise", lambda: bench_fault_off_against_main(quick)),
              ("dataset", lambda: bench_dataset(quick))]
