@@ -48,7 +48,14 @@ def assert_identical(reference, result):
 
 
 def test_the_container_is_the_harness_bit_for_bit(fmu_dir, container, monkeypatch):
-    assert_identical(harness_run(fmu_dir, monkeypatch, STOP), container_run(container, STOP))
+    reference = harness_run(fmu_dir, monkeypatch, STOP)
+    assert_identical(reference, container_run(container, STOP))
+    # a system tool's longer communication step: whole numbers of inner steps, the same samples
+    for every in (10, 100):
+        result = container_run(container, STOP, step=every * STEP)
+        np.testing.assert_allclose(result["time"], reference["time"][::every], rtol=0, atol=1e-12)
+        for name in RECORDED:
+            np.testing.assert_array_equal(result[name], reference[f"RotorBearing.{name}"][::every], err_msg=name)
 
 
 def test_with_an_unbalance_in_a_ramp_it_is_still_the_harness_and_not_gauss_seidel(fmu_dir, monkeypatch, tmp_path):
