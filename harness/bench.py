@@ -319,16 +319,20 @@ def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
 
 def bench_container(path: Path, quick: bool, native_coupled_rtf: float) -> dict:
     """EVCompressor.fmu (the native system as one FMU, inner step 1e-4 s) in fmpy's doStep loop,
-    by communication step; and at 1e-4 s against the harness on the same FMUs, measured in the
-    same run.  Skipped when the build made no container (no C compiler)."""
+    by communication step; at 1e-4 s against the harness on the same FMUs (measured in the same
+    run), and at 1e-2 s against the native RotorBearing alone (its floor: the bearing's kernel),
+    interleaved.  Skipped when the build made no container (no C compiler)."""
     if not path.is_file():
         print(f"bench: {path} does not exist: evcompressor_fmu_rtf skipped", file=sys.stderr)
         return {}
     span = 0.5 if quick else 2.0
     rtf = {f"{step:g}": statistics.median(_fmu_loop(str(path), step, span) for _ in range(3))
            for step in (1e-4, 1e-3, 1e-2)}
+    bearing = str(path.parent / "fmi2" / "RotorBearing.fmu")
+    alone = statistics.median(_fmu_loop(str(path), 1e-2, span) / _fmu_loop(bearing, 1e-2, span) for _ in range(3))
     return {"evcompressor_fmu_rtf": rtf,
-            "evcompressor_fmu_ratio_to_native_coupled": rtf["0.0001"] / native_coupled_rtf}
+            "evcompressor_fmu_ratio_to_native_coupled": rtf["0.0001"] / native_coupled_rtf,
+            "evcompressor_fmu_ratio_to_rotor_bearing_0.01": alone}
 
 
 def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:
