@@ -155,10 +155,11 @@ def build_native_fmus(names, dest: Path) -> int:
             print(f"build_fmu: building the native SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
         print(f"built {path}")
+        packed = f"{container_build.CONTAINER_NAME}.fmu"
         try:
-            path = build_container(dest / "fmi2", dest / f"{container_build.CONTAINER_NAME}.fmu")
+            path = build_container(dest / "fmi2", dest / packed)
         except Exception as error:
-            print(f"build_fmu: building {container_build.CONTAINER_NAME}.fmu failed: {type(error).__name__}: {error}", file=sys.stderr)
+            print(f"build_fmu: building {packed} failed: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
         print(f"built {path}")
     return 0
