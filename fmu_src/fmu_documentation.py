@@ -77,6 +77,28 @@ NOTES = {
             "The load torque is a smooth average over the compression cycle, not its pulsation.",
         ],
     },
+    "EVCompressor": {
+        "summary": "The built-in system as one FMU: MotorLoad (the drive: inertia, PI speed control, the "
+                   "compressor's load torque), Unbalance and RotorBearing, with RotorBearing's friction "
+                   "torque fed back to MotorLoad, each the native FMU of the same name, stepped by "
+                   "fmu-manipulation-toolbox's FMU container at an inner step of 1e-4 s.",
+        "equations": [
+            "the equations of MotorLoad, Unbalance and RotorBearing (see their documentation)",
+            "coupling: Jacobi, as the harness's master: MotorLoad steps in parallel with an inner "
+            "container that steps Unbalance, then RotorBearing, so that the unbalance force of the "
+            "step's start reaches the bearing within the step; the friction torque reaches the drive "
+            "one inner step later",
+            "bit for bit `python -m harness simulate --native` at 1e-4 s",
+        ],
+        "sources": ["fmu-manipulation-toolbox (Renault, BSD-2-Clause): the FMU container"],
+        "limits": [
+            "A communication step must be a whole number of inner steps (1e-4 s).",
+            "RotorBearing's interval outputs (x_p2p, displacement_rms, the friction and power means) "
+            "cover its last inner step, not the communication interval; the totals (energy_loss, the "
+            "lives) cover the whole run.",
+            "No FMU state get/set or serialization.",
+        ],
+    },
     "Unbalance": {
         "summary": "The rotor's unbalance as a force in the rotor's frame, from an unbalance m·e or an "
                    "ISO 21940-11 balance grade, growing with the speed and lagging while the rotor "
@@ -174,6 +196,11 @@ def _shapes(name, x, y):
         teeth = (radius <= 0.97) & (radius >= 0.62) & (np.cos(12 * angle) > -0.2)
         return [((radius <= 0.97) & (radius >= 0.80), _STEEL), (teeth, _STEEL),
                 ((radius <= 0.55) & (radius >= 0.20), _DARK), (radius <= 0.12, _ACCENT)]
+    if name == "EVCompressor":    # the drive's stator around the bearing
+        angle = np.arctan2(y, x)
+        teeth = (radius <= 0.97) & (radius >= 0.74) & (np.cos(12 * angle) > -0.2)
+        bearing = _shapes("RotorBearing", x / 0.66, y / 0.66)
+        return [((radius <= 0.97) & (radius >= 0.86), _STEEL), (teeth, _STEEL)] + bearing
     if name == "Unbalance":
         arrow = (np.abs(y - 0.55) <= 0.05) & (x >= 0.15) & (x <= 0.75) | \
                 ((x >= 0.70) & (x <= 0.95) & (np.abs(y - 0.55) <= 0.2 * (0.95 - x) / 0.25))

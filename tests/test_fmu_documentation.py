@@ -12,6 +12,10 @@ from fmpy import read_model_description
 
 MODELS = ("RotorBearing", "MotorLoad", "Unbalance")
 FLAVOURS = {"pythonfmu": ("", 2), "native-fmi2": ("native/fmi2/", 2), "native-fmi3": ("native/fmi3/", 3)}
+#: (FMU file in dist/, FMI version) of every FMU the build writes
+FMUS = {f"{model}-{flavour}": (f"{folder}{model}.fmu", version)
+        for model in MODELS for flavour, (folder, version) in FLAVOURS.items()}
+FMUS["EVCompressor-container"] = ("native/EVCompressor.fmu", 2)
 ICON = {2: "model.png", 3: "terminalsAndIcons/icon.png"}
 
 
@@ -51,11 +55,10 @@ def _png_size(data: bytes) -> tuple[int, int]:
     return width, height
 
 
-@pytest.mark.parametrize("flavour", FLAVOURS)
-@pytest.mark.parametrize("model", MODELS)
-def test_documentation_and_icon_inside(fmu_dir, model, flavour):
-    folder, version = FLAVOURS[flavour]
-    path = fmu_dir / f"{folder}{model}.fmu"
+@pytest.mark.parametrize("fmu", FMUS)
+def test_documentation_and_icon_inside(fmu_dir, fmu):
+    name, version = FMUS[fmu]
+    path = fmu_dir / name
     if not path.exists():
         pytest.skip(f"{path} not built (no C compiler)")
     with zipfile.ZipFile(path) as z:
@@ -67,7 +70,8 @@ def test_documentation_and_icon_inside(fmu_dir, model, flavour):
     parser.feed(page)
     documented = {row[0].split("[")[0]: (row[1], row[2]) for row in parser.rows}
     declared = {v.name: (v.causality, v.declaredType.unit if v.declaredType and v.declaredType.unit else v.unit)
-                for v in read_model_description(str(path)).modelVariables if v.name != "time"}
+                for v in read_model_description(str(path)).modelVariables
+                if v.name != "time" and v.causality != "local"}
     assert set(documented) == set(declared)
     for name, (causality, unit) in declared.items():
         assert documented[name] == (causality, unit or "1"), name
