@@ -161,21 +161,23 @@ def build_native_fmus(names, dest: Path) -> int:
                 return 1
             print(f"built {path} ({', '.join(platforms)})")
     if set(names) == set(FMUS):
-        try:
-            from harness.builtin_system import SSP_NAME
-            path = build_system(dest / "fmi2", dest / SSP_NAME)
-        except Exception as error:
-            print(f"build_fmu: building the native SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
-            return 1
-        print(f"built {path}")
+        from harness.builtin_system import SSP_NAME
         packed = f"{container_build.CONTAINER_NAME}.fmu"
-        try:
-            path = build_container(dest / "fmi2", dest / packed)
-        except Exception as error:
-            print(f"build_fmu: building {packed} failed: {type(error).__name__}: {error}", file=sys.stderr)
+        if not (_built("the native SSP", lambda: build_system(dest / "fmi2", dest / SSP_NAME))
+                and _built(packed, lambda: build_container(dest / "fmi2", dest / packed))):
             return 1
-        print(f"built {path}")
     return 0
+
+
+def _built(what: str, make) -> bool:
+    """Run one build step; a failure is one line for the user, not a traceback."""
+    try:
+        path = make()
+    except Exception as error:
+        print(f"build_fmu: building {what} failed: {type(error).__name__}: {error}", file=sys.stderr)
+        return False
+    print(f"built {path}")
+    return True
 
 
 def build_container(fmu_dir: Path, path: Path, starts: dict | None = None) -> Path:
