@@ -12,17 +12,15 @@ from __future__ import annotations
 
 import ctypes
 import logging
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass
 
-import fmpy
 import numpy as np
 from fmpy.fmi1 import FMICallException, calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
+from . import fmu_cache
 from .errors import FMUCallError, UserError
 
 log = logging.getLogger("harness.fmu")
@@ -115,7 +113,8 @@ class FMUInstance:
         self.name = instance_name
         self.path = str(path)
         try:
-            self.model_description = fmpy.read_model_description(self.path)
+            key = fmu_cache.digest(self.path)
+            self.model_description = fmu_cache.model_description(self.path, key)
         except Exception as error:
             raise UserError(f"{instance_name}: {self.path} is not a readable FMU: {error}") from None
         md = self.model_description
@@ -128,12 +127,13 @@ class FMUInstance:
             for v in md.modelVariables}
         self.messages: list[tuple[int, str]] = []
         self.timed, self.call_time = False, 0.0      # benchmarks: time spent inside the FMU's calls
-        self._unzipped = tempfile.mkdtemp(prefix=f"fmu-{instance_name}-")
+        self._unpacked = None
         self.slave = None
         self._initialized = False
         try:
-            fmpy.extract(self.path, self._unzipped)
-            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self._unzipped,
+            self._unpacked = fmu_cache.acquire(self.path, key, md.coSimulation.canBeInstantiatedOnlyOncePerProcess,
+                                               prefix=f"fmu-{instance_name}-")
+            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=str(self._unpacked.directory),
                                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
             self._callbacks = self._make_callbacks()
             self.call("instantiate", self.slave.instantiate, loggingOn=True, callbacks=self._callbacks)
@@ -216,6 +216,15 @@ class FMUInstance:
     def do_step(self, t: float, h: float):
         self.raw("fmi2DoStep", t, h, 1)
 
+    # -- the compiled step loop's view ------------------------------------------------
+    @property
+    def component_address(self) -> int:
+        return self.slave.component
+
+    def function_address(self, function: str) -> int:
+        """The address of the loaded library's FMI function ``function``."""
+        return ctypes.cast(self._raw[function], ctypes.c_void_p).value
+
     def close(self):
         """Terminate (if initialized) and free; never raises."""
         if self.slave is not None:
@@ -234,7 +243,9 @@ class FMUInstance:
             self.slave = None
         if _LIVE.get(self.name) is self:
             del _LIVE[self.name]
-        shutil.rmtree(self._unzipped, ignore_errors=True)
+        if self._unpacked is not None:
+            fmu_cache.release(self._unpacked)
+            self._unpacked = None
 
     def __enter__(self):
         return self

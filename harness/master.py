@@ -27,12 +27,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import compiled_loop
 from .errors import UserError
 from .fmu_instance import FMUInstance
 from .progress import Progress
 from .ssp import System
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
+#: how the step loop runs: compiled (the default where numba is on) or in Python (the reference)
+LOOPS = ("compiled", "python")
 
 
 class _DeferredInterrupt:
@@ -116,7 +119,8 @@ def _check_value(key, value):
 
 def co_simulate(system: System, stop_time: float, step: float, parameters: dict | None = None,
                 outputs: list[str] | None = None, algorithm: str = "jacobi", start_time: float | None = None,
-                progress: bool = False, timing: dict | None = None, inputs: dict | None = None) -> np.ndarray:
+                progress: bool = False, timing: dict | None = None, inputs: dict | None = None,
+                loop: str | None = None) -> np.ndarray:
     """Run ``system``; return a structured array: ``time``, then one column per
     recorded ``Component.variable``, one row per communication point.
 
@@ -124,9 +128,19 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
     of time, evaluated at the start of each communication step (a profile).
 
     With a ``timing`` dict, the seconds of the step loop spent inside each
-    FMU's calls are put there (``{component: s, "loop": s}``)."""
+    FMU's calls are put there (``{component: s, "loop": s}``).
+
+    ``loop`` is one of LOOPS (None: compiled where numba is on): both make
+    the same FMI calls on the same values, and so the same results."""
     if algorithm not in ALGORITHMS:
         raise UserError(f"algorithm = {algorithm!r} is not allowed: must be one of {', '.join(ALGORITHMS)}")
+    if loop is None:
+        loop = "compiled" if compiled_loop.AVAILABLE else "python"
+    if loop not in LOOPS:
+        raise UserError(f"loop = {loop!r} is not allowed: must be one of {', '.join(LOOPS)}")
+    if loop == "compiled" and not compiled_loop.AVAILABLE:
+        raise UserError("loop = 'compiled' is not available: numba is off (ROTORBEARING_DISABLE_JIT) "
+                        "or the platform is not 64-bit")
     t0 = system.start_time if start_time is None else float(start_time)
     for name, value in (("stop_time", stop_time), ("step", step)):
         _check_value(name, value)
@@ -164,7 +178,7 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
             for inst in instances.values():
                 inst.timed = timing is not None
             return _run(system, instances, plans, signals, recorded, overrides, order, algorithm, t0, step,
-                        n_full, last, n_rows, stop_time, progress, timing, interrupt, external)
+                        n_full, last, n_rows, stop_time, progress, timing, interrupt, external, loop)
     finally:
         if quiet_before is None:
             os.environ.pop("ROTORBEARING_FMU_QUIET", None)
@@ -255,7 +269,7 @@ def _read_outputs(plan, values):
 
 
 def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
-         n_rows, stop_time, progress, timing, interrupt, external=()):
+         n_rows, stop_time, progress, timing, interrupt, external=(), loop="python"):
     signal_of = {}
     for plan in plans.values():
         for batch, index in plan.outputs.values():
@@ -285,12 +299,18 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
         inst.call_time = 0.0
     loop_start = time.perf_counter()
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
-    _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt,
-          external)
+    if loop == "compiled":
+        program = compiled_loop.Program(plans, order, stateful, algorithm, external)
+        in_calls = compiled_loop.run(program, values, table, columns, t0, step, n_full, last, n_rows, bar, interrupt,
+                                     external, timed=timing is not None)
+    else:
+        _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar,
+              interrupt, external)
+        in_calls = {inst.name: inst.call_time for inst in instances.values()}
     bar.close()
     if timing is not None:
         timing["loop"] = time.perf_counter() - loop_start
-        timing.update({name: inst.call_time for name, inst in instances.items()})
+        timing.update({name: in_calls.get(inst.name, 0.0) for name, inst in instances.items()})
 
     dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if instances[c].info(v).type == "Real" else "i8")
                                 for c, v in recorded]
