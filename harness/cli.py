@@ -18,6 +18,8 @@ from .errors import FMUCallError, HarnessError, UserError
 
 
 NATIVE_HELP = "run the built-in system on the native (C) FMUs, dist/native/EVCompressor.ssp"
+ENGINE_HELP = ("what runs the co-simulation: the harness's master, or libcosim (C++, through libcosimpy; "
+               "it passes a feedthrough output on a step later) (default: harness)")
 
 
 def _simulate(args) -> int:
@@ -27,7 +29,7 @@ def _simulate(args) -> int:
     outputs = [o for text in args.outputs for o in text.split(",") if o] if args.outputs else None
     result = simulate(args.system, stop_time=args.stop_time, step=args.step, parameters=parameters,
                       outputs=outputs, algorithm=args.algorithm, out=args.out, native=args.native,
-                      progress=args.progress if args.progress is not None else sys.stderr.isatty())
+                      engine=args.engine, progress=args.progress if args.progress is not None else sys.stderr.isatty())
     print(f"wrote {args.out / 'result.csv'} and {args.out / 'result.npz'}: {len(result)} rows, "
           f"{len(result.dtype.names) - 1} columns, t = {result['time'][0]:g} .. {result['time'][-1]:g} s")
     return 0
@@ -114,7 +116,7 @@ def _drive_cycle(args) -> int:
     profile = read_profile(args.profile) if args.profile is not None else None
     s = run_drive_cycle(args.out, profile=profile, step=args.step, balance_grade=args.balance_grade,
                         n_balls=args.n_balls, progress=not args.quiet, native=args.native,
-                        viscosity_40=args.viscosity_40, viscosity_100=args.viscosity_100)
+                        viscosity_40=args.viscosity_40, viscosity_100=args.viscosity_100, engine=args.engine)
     print(f"drive cycle of {s['duration_s']:g} s: friction energy {s['energy_loss_j']:.1f} J (mean "
           f"{s['mean_power_loss_w']:.2f} W), vibration up to {s['max_displacement_rms_um']:.3f} µm rms, contact "
           f"pressure up to {s['max_contact_pressure_mpa']:.0f} MPa, L10 {s['l10_life_h']:.3g} h, L10m "
@@ -242,6 +244,7 @@ def _one_line_error(command: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import ENGINES
     from .master import ALGORITHMS
     from .system import DEFAULT_STEP
     parser = argparse.ArgumentParser(prog="python -m harness",
@@ -267,6 +270,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=None,
                      help="show a progress bar (default: when stderr is a terminal)")
     sim.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    sim.add_argument("--engine", dest="engine", choices=ENGINES, default="harness", help=ENGINE_HELP)
     sim.set_defaults(run=_simulate)
 
     from .paper import SPEED_RPM, STOP_TIME, TRANSIENT
@@ -390,6 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     cycle.add_argument("--out", dest="out", type=Path, default=Path("out/cycle"), help="output folder")
     cycle.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     cycle.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    cycle.add_argument("--engine", dest="engine", choices=ENGINES, default="harness", help=ENGINE_HELP)
     cycle.set_defaults(run=_drive_cycle)
 
     stiff = commands.add_parser("stiffness", help="the contact stiffness K from the bearing's geometry (Hertz)")

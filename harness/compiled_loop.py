@@ -26,6 +26,26 @@ FUNCTION = {EXTERNAL: "fmi2SetReal", DO_STEP: "fmi2DoStep", GET_REAL: "fmi2GetRe
 #: a chunk of steps lasts about this long [s]: the latency of Ctrl-C and of the progress bar
 CHUNK_SECONDS = 0.05
 AVAILABLE = not JIT_DISABLED and ctypes.sizeof(ctypes.c_void_p) == 8
+#: loading the compiled loop costs a process 0.3 to 1 s once (numba's start); the Python loop
+#: costs some 25 us a step more: a run of fewer steps in a process that has not loaded it runs in Python
+WORTH_FROM_STEPS = 20_000
+_loaded = False
+
+
+def worth(n_steps: int) -> bool:
+    """Whether a run of ``n_steps`` is faster in the compiled loop here and now."""
+    return AVAILABLE and (_loaded or n_steps >= WORTH_FROM_STEPS)
+
+
+def warm_up() -> None:
+    """Load (or compile) the compiled loop now: a run of no steps."""
+    global _loaded
+    empty = np.zeros((0, 8), dtype=np.int64)
+    _steps(0, 0, 0.0, 1.0, 0, 0.0, empty, np.zeros(1, np.uint32), np.zeros(1, np.int64), np.zeros(1),
+           np.zeros(1, np.int32), np.zeros(1), np.zeros((0, 0)), np.zeros((1, 0)), np.zeros(0, np.intp), False,
+           np.zeros(1, np.int64))
+    _counter()
+    _loaded = True
 
 if AVAILABLE:
     import numba
@@ -171,6 +191,7 @@ def run(program: Program, values, table, columns, t0, step, n_full, last, n_rows
         timed: bool) -> dict:
     """Step the program from row 0 to the last row of ``table``; returns the seconds spent in each
     instance's calls when ``timed`` (by the cycle counter, scaled by the chunks' wall time)."""
+    warm_up()
     cycles = np.zeros(len(program.instances), dtype=np.int64)
     functions = [function for _, function in external]
     n, chunk, wall, counted = 0, 16, 0.0, 0

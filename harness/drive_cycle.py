@@ -140,10 +140,12 @@ def check_profile(profile: np.ndarray, where: str = "profile") -> np.ndarray:
 
 def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade: float = 2.5, n_balls: int = 11,
                     progress: bool = True, native: bool = False, figure: bool = True,
-                    viscosity_40: float = CYCLE_OIL[0], viscosity_100: float = CYCLE_OIL[1]) -> dict:
+                    viscosity_40: float = CYCLE_OIL[0], viscosity_100: float = CYCLE_OIL[1],
+                    engine: str = "harness") -> dict:
     """Run the cycle; write drive_cycle.csv, drive_cycle.json, drive_cycle.png into ``out``.
     The oil's viscosity follows its curve through ``viscosity_40`` and ``viscosity_100`` [m^2/s]
-    at the profile's oil temperature (both 0: RotorBearing's lubricant_viscosity holds)."""
+    at the profile's oil temperature (both 0: RotorBearing's lubricant_viscosity holds).
+    ``engine`` is one of ``harness.ENGINES``."""
     from . import simulate
     profile = check_profile(default_profile() if profile is None else profile)
     if not (math.isfinite(step) and 1e-5 <= step <= 0.1):
@@ -169,7 +171,8 @@ def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade
     default_ssp(native=native)        # built before the clock starts
     start = time.perf_counter()
     result = simulate(stop_time=duration, step=step, parameters=parameters, outputs=RECORDED,
-                      progress=progress, native=native, inputs={"MotorLoad.speed_command": command, **conditions})
+                      progress=progress, native=native, inputs={"MotorLoad.speed_command": command, **conditions},
+                      engine=engine)
     wall = time.perf_counter() - start
     table = _table(result)
     summary = _summary(table, duration, step, wall, balance_grade, n_balls, native)

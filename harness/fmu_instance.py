@@ -103,28 +103,42 @@ class Batch:
             self.fmu.raw(self._set, self._vr, self._n, self._buffer)
 
 
-class FMUInstance:
+class FMUDescription:
+    """What the master knows of an FMU before loading it: its variables (another engine runs on this)."""
+
+    def __init__(self, path, name: str):
+        self.name = name
+        self.path = str(path)
+        try:
+            self.key = fmu_cache.digest(self.path)
+            self.model_description = fmu_cache.model_description(self.path, self.key)
+        except Exception as error:
+            raise UserError(f"{name}: {self.path} is not a readable FMU: {error}") from None
+        md = self.model_description
+        if md.coSimulation is None:
+            raise UserError(f"{name}: {self.path} is not a co-simulation FMU")
+        feedthrough = {u.variable.name for u in md.outputs if u.dependencies}
+        self.variables = {
+            v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
+                                 v.name in feedthrough)
+            for v in md.modelVariables}
+
+    def info(self, name: str) -> VariableInfo:
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise UserError(f"{self.name} has no variable {name!r}") from None
+
+
+class FMUInstance(FMUDescription):
     def __init__(self, path, instance_name: str):
         # the name routes the FMU's messages: keep it unique among the open instances
         base, k = instance_name, 1
         while instance_name in _LIVE:
             k += 1
             instance_name = f"{base}#{k}"
-        self.name = instance_name
-        self.path = str(path)
-        try:
-            key = fmu_cache.digest(self.path)
-            self.model_description = fmu_cache.model_description(self.path, key)
-        except Exception as error:
-            raise UserError(f"{instance_name}: {self.path} is not a readable FMU: {error}") from None
-        md = self.model_description
-        if md.coSimulation is None:
-            raise UserError(f"{instance_name}: {self.path} is not a co-simulation FMU")
-        feedthrough = {u.variable.name for u in md.outputs if u.dependencies}
-        self.variables = {
-            v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
-                                 v.name in feedthrough)
-            for v in md.modelVariables}
+        super().__init__(path, instance_name)
+        md, key = self.model_description, self.key
         self.messages: list[tuple[int, str]] = []
         self.timed, self.call_time = False, 0.0      # benchmarks: time spent inside the FMU's calls
         self._unpacked = None
@@ -185,12 +199,6 @@ class FMUInstance:
         raise FMUCallError(f"{self.name}: {what} failed: {reason}")
 
     # -- variables ----------------------------------------------------------------
-    def info(self, name: str) -> VariableInfo:
-        try:
-            return self.variables[name]
-        except KeyError:
-            raise UserError(f"{self.name} has no variable {name!r}") from None
-
     def batch(self, names, kind) -> Batch:
         return Batch(self, [self.info(n) for n in names], kind)
 

@@ -117,6 +117,75 @@ def _check_value(key, value):
         raise UserError(f"{key} = {value!r} is not allowed: must be a finite number")
 
 
+@dataclass(frozen=True)
+class Grid:
+    """The communication points t_n = t0 + n*step, n < n_rows; a stop time that is not a whole
+    number of steps ends with one shorter step ``last`` (else ``last`` is 0)."""
+    t0: float
+    step: float
+    stop_time: float
+    n_full: int
+    last: float
+    n_rows: int
+
+    @classmethod
+    def of(cls, t0: float, stop_time: float, step: float) -> "Grid":
+        for name, value in (("stop_time", stop_time), ("step", step)):
+            _check_value(name, value)
+        if not step > 0.0:
+            raise UserError(f"step = {step!r} is not allowed: must be > 0 [s]")
+        if not stop_time > t0:
+            raise UserError(f"stop_time = {stop_time!r} is not allowed: must be after the start time {t0!r} [s]")
+        n_full = int(math.floor((stop_time - t0) / step * (1 + 1e-12)))
+        last = (stop_time - t0) - n_full * step
+        last = 0.0 if last <= 1e-9 * step else last
+        return cls(t0, step, stop_time, n_full, last, n_full + (1 if last else 0) + 1)
+
+    def times(self) -> np.ndarray:
+        times = self.t0 + np.arange(self.n_rows) * self.step
+        if self.last:
+            times[-1] = self.stop_time
+        return times
+
+
+@dataclass
+class Run:
+    """A run's request, checked against the FMUs' variables (what every engine needs)."""
+    grid: Grid
+    overrides: dict       # (component, variable) -> value
+    recorded: list        # [(component, variable)]
+    profiles: list        # [(component, variable, function of time)]
+
+    def result(self, descriptions, table) -> np.ndarray:
+        """The structured result array of the recorded ``table`` (one column per recorded variable)."""
+        dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if descriptions[c].info(v).type == "Real" else "i8")
+                                    for c, v in self.recorded]
+        result = np.empty(self.grid.n_rows, dtype=dtype)
+        result["time"] = self.grid.times()
+        for j, (c, v) in enumerate(self.recorded):
+            result[f"{c}.{v}"] = table[:, j]
+        return result
+
+
+def check_algorithm(algorithm: str) -> None:
+    if algorithm not in ALGORITHMS:
+        raise UserError(f"algorithm = {algorithm!r} is not allowed: must be one of {', '.join(ALGORITHMS)}")
+
+
+def plan_run(system: System, descriptions: dict, grid: Grid, parameters, outputs, inputs) -> Run:
+    """Check the overrides, the recorded columns and the profile inputs against the FMUs' variables."""
+    overrides = {}
+    for key, value in (parameters or {}).items():
+        _check_value(key, value)
+        overrides[_split_name(key, system)] = value
+    for (comp, var) in overrides:
+        info = descriptions[comp].info(var)
+        if info.causality not in ("parameter", "input"):
+            raise UserError(f"{comp}.{var} is an {info.causality}; only parameters and inputs can be set")
+    return Run(grid, overrides, _recorded(outputs, system, descriptions),
+               _profile_inputs(inputs, system, descriptions))
+
+
 def co_simulate(system: System, stop_time: float, step: float, parameters: dict | None = None,
                 outputs: list[str] | None = None, algorithm: str = "jacobi", start_time: float | None = None,
                 progress: bool = False, timing: dict | None = None, inputs: dict | None = None,
@@ -130,33 +199,21 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
     With a ``timing`` dict, the seconds of the step loop spent inside each
     FMU's calls are put there (``{component: s, "loop": s}``).
 
-    ``loop`` is one of LOOPS (None: compiled where numba is on): both make
-    the same FMI calls on the same values, and so the same results."""
-    if algorithm not in ALGORITHMS:
-        raise UserError(f"algorithm = {algorithm!r} is not allowed: must be one of {', '.join(ALGORITHMS)}")
+    ``loop`` is one of LOOPS (None: the faster for this run, see
+    ``compiled_loop.worth``): both make the same FMI calls on the same
+    values, and so the same results."""
+    check_algorithm(algorithm)
+    grid = Grid.of(system.start_time if start_time is None else float(start_time), stop_time, step)
     if loop is None:
-        loop = "compiled" if compiled_loop.AVAILABLE else "python"
+        loop = "compiled" if compiled_loop.worth(grid.n_rows - 1) else "python"
     if loop not in LOOPS:
         raise UserError(f"loop = {loop!r} is not allowed: must be one of {', '.join(LOOPS)}")
     if loop == "compiled" and not compiled_loop.AVAILABLE:
         raise UserError("loop = 'compiled' is not available: numba is off (ROTORBEARING_DISABLE_JIT) "
                         "or the platform is not 64-bit")
-    t0 = system.start_time if start_time is None else float(start_time)
-    for name, value in (("stop_time", stop_time), ("step", step)):
-        _check_value(name, value)
-    if not step > 0.0:
-        raise UserError(f"step = {step!r} is not allowed: must be > 0 [s]")
-    if not stop_time > t0:
-        raise UserError(f"stop_time = {stop_time!r} is not allowed: must be after the start time {t0!r} [s]")
-    n_full = int(math.floor((stop_time - t0) / step * (1 + 1e-12)))
-    last = (stop_time - t0) - n_full * step
-    last = 0.0 if last <= 1e-9 * step else last
-    n_rows = n_full + (1 if last else 0) + 1
-
-    overrides = {}
     for key, value in (parameters or {}).items():
         _check_value(key, value)
-        overrides[_split_name(key, system)] = value
+        _split_name(key, system)
 
     order = dependency_order(system)
     quiet_before = os.environ.get("ROTORBEARING_FMU_QUIET")
@@ -168,17 +225,13 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
                 instances[comp.name] = stack.enter_context(FMUInstance(comp.fmu_path, comp.name))
                 if interrupt.pending:
                     raise KeyboardInterrupt
-            for (comp, var) in overrides:
-                info = instances[comp].info(var)
-                if info.causality not in ("parameter", "input"):
-                    raise UserError(f"{comp}.{var} is an {info.causality}; only parameters and inputs can be set")
-            recorded = _recorded(outputs, system, instances)
-            plans, signals = _plan(system, instances, recorded, order)
-            external = _external_inputs(inputs, system, instances)
+            run = plan_run(system, instances, grid, parameters, outputs, inputs)
+            plans, signals = _plan(system, instances, run.recorded, order)
+            external = [(instances[comp].batch([var], "Real"), function) for comp, var, function in run.profiles]
             for inst in instances.values():
                 inst.timed = timing is not None
-            return _run(system, instances, plans, signals, recorded, overrides, order, algorithm, t0, step,
-                        n_full, last, n_rows, stop_time, progress, timing, interrupt, external, loop)
+            return _run(system, instances, plans, signals, run, order, algorithm, progress, timing, interrupt,
+                        external, loop)
     finally:
         if quiet_before is None:
             os.environ.pop("ROTORBEARING_FMU_QUIET", None)
@@ -186,19 +239,19 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
             os.environ["ROTORBEARING_FMU_QUIET"] = quiet_before
 
 
-def _external_inputs(inputs, system, instances):
-    """[(batch of one input, function of time)] for the inputs given as profiles."""
+def _profile_inputs(inputs, system, descriptions):
+    """[(component, variable, function of time)] for the inputs given as profiles."""
     connected = {(c.end_element, c.end_connector) for c in system.connections}
-    external = []
+    profiles = []
     for key, function in (inputs or {}).items():
         comp, var = _split_name(key, system)
-        info = instances[comp].info(var)
+        info = descriptions[comp].info(var)
         if info.causality != "input" or info.type != "Real":
             raise UserError(f"{key} is not a Real input: only inputs can follow a profile")
         if (comp, var) in connected:
             raise UserError(f"{key} is connected in the system: it cannot also follow a profile")
-        external.append((instances[comp].batch([var], "Real"), function))
-    return external
+        profiles.append((comp, var, function))
+    return profiles
 
 
 def _apply_inputs(external, t):
@@ -207,15 +260,15 @@ def _apply_inputs(external, t):
         batch.write_buffer()
 
 
-def _recorded(outputs, system, instances):
+def _recorded(outputs, system, descriptions):
     if outputs is None:
         return [(c.name, v.name) for c in system.components
-                for v in instances[c.name].variables.values()
+                for v in descriptions[c.name].variables.values()
                 if v.causality == "output" and v.type in ("Real", "Integer")]
     recorded = []
     for key in outputs:
         comp, var = _split_name(key, system)
-        info = instances[comp].info(var)
+        info = descriptions[comp].info(var)
         if info.type not in ("Real", "Integer"):
             raise UserError(f"{key} is of type {info.type}; only Real and Integer can be recorded")
         recorded.append((comp, var))
@@ -268,8 +321,8 @@ def _read_outputs(plan, values):
         values.put(index, batch.read())
 
 
-def _run(system, instances, plans, n_signals, recorded, overrides, order, algorithm, t0, step, n_full, last,
-         n_rows, stop_time, progress, timing, interrupt, external=(), loop="python"):
+def _run(system, instances, plans, n_signals, run, order, algorithm, progress, timing, interrupt, external, loop):
+    grid, recorded = run.grid, run.recorded
     signal_of = {}
     for plan in plans.values():
         for batch, index in plan.outputs.values():
@@ -277,50 +330,41 @@ def _run(system, instances, plans, n_signals, recorded, overrides, order, algori
                 signal_of[(plan.instance.name, info.name)] = i
     columns = np.asarray([signal_of[key] for key in recorded], dtype=np.intp)
     values = np.zeros(n_signals)
-    table = np.empty((n_rows, len(columns)))
+    table = np.empty((grid.n_rows, len(columns)))
 
     # initialization: parameters (the SSD's, then the overrides), then each
     # component leaves initialization mode in dependency order on its inputs
     for comp in system.components:
-        instances[comp.name].setup(t0, stop_time)
+        instances[comp.name].setup(grid.t0, grid.stop_time)
         for var, value in comp.parameters.items():
             instances[comp.name].set_value(var, value)
-    for (comp, var), value in overrides.items():
+    for (comp, var), value in run.overrides.items():
         instances[comp].set_value(var, value)
-    _apply_inputs(external, t0)
+    _apply_inputs(external, grid.t0)
     for name in order:
         _set_inputs(plans[name], values)
         plans[name].instance.exit_initialization()
         _read_outputs(plans[name], values)
     table[0] = values[columns]
 
-    bar = Progress(n_rows - 1, enabled=progress)
+    bar = Progress(grid.n_rows - 1, enabled=progress)
     for inst in instances.values():
         inst.call_time = 0.0
     loop_start = time.perf_counter()
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
+    steps = (grid.t0, grid.step, grid.n_full, grid.last, grid.n_rows)
     if loop == "compiled":
         program = compiled_loop.Program(plans, order, stateful, algorithm, external)
-        in_calls = compiled_loop.run(program, values, table, columns, t0, step, n_full, last, n_rows, bar, interrupt,
-                                     external, timed=timing is not None)
+        in_calls = compiled_loop.run(program, values, table, columns, *steps, bar, interrupt, external,
+                                     timed=timing is not None)
     else:
-        _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar,
-              interrupt, external)
+        _loop(plans, order, stateful, values, table, columns, algorithm, *steps, bar, interrupt, external)
         in_calls = {inst.name: inst.call_time for inst in instances.values()}
     bar.close()
     if timing is not None:
         timing["loop"] = time.perf_counter() - loop_start
         timing.update({name: in_calls.get(inst.name, 0.0) for name, inst in instances.items()})
-
-    dtype = [("time", "f8")] + [(f"{c}.{v}", "f8" if instances[c].info(v).type == "Real" else "i8")
-                                for c, v in recorded]
-    result = np.empty(n_rows, dtype=dtype)
-    result["time"] = t0 + np.arange(n_rows) * step
-    if last:
-        result["time"][-1] = stop_time
-    for j, (c, v) in enumerate(recorded):
-        result[f"{c}.{v}"] = table[:, j]
-    return result
+    return run.result(instances, table)
 
 
 def _loop(plans, order, stateful, values, table, columns, algorithm, t0, step, n_full, last, n_rows, bar, interrupt,
