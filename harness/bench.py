@@ -204,15 +204,21 @@ def bench_fmu(path: str, quick: bool) -> dict:
     return out
 
 
-def bench_coupled(quick: bool, native: bool = False) -> dict:
+def bench_coupled(quick: bool, native: bool = False, step: float = 1e-4, span: float | None = None,
+                  engine: str = "harness") -> dict:
+    """The built-in system through ``harness.simulate``, the median of 3 runs after a warm one (the
+    compiled loop loaded, the FMUs unpacked: what a process that runs more than once pays)."""
     import harness
-    span = 0.5 if quick else 2.0
-    harness.simulate(stop_time=0.01, native=native)
+    from .compiled_loop import AVAILABLE, warm_up
+    span = (0.5 if quick else 2.0) if span is None else span
+    if AVAILABLE:
+        warm_up()
+    harness.simulate(stop_time=0.01, native=native, engine=engine)
     runs = []
     for _ in range(3):
         timing = {}
         start = time.perf_counter()
-        harness.simulate(stop_time=span, timing=timing, native=native)
+        harness.simulate(stop_time=span, step=step, timing=timing, native=native, engine=engine)
         runs.append((time.perf_counter() - start, timing))
     wall, timing = sorted(runs, key=lambda r: r[0])[1]
     in_fmus = sum(v for k, v in timing.items() if k != "loop")
@@ -306,6 +312,10 @@ def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
     rate = statistics.median(_native_kernel_rate(path, span) for _ in range(3 if quick else 7))
     loop = statistics.median(_fmu_loop(path, 1e-4, span / 2) for _ in range(3))
     coupled = bench_coupled(quick, native=True)
+    # a 10 s run at the drive cycle's step, set-up included, in the harness and in libcosim
+    at_cycle_step = {engine: bench_coupled(quick, native=True, step=1e-2, span=10.0, engine=engine)
+                     for engine in _engines()}
+    in_libcosim = bench_coupled(quick, native=True, engine="libcosim") if "libcosim" in at_cycle_step else None
 
     def once():
         run = subprocess.run([sys.executable, "-c", _START, path], capture_output=True, text=True, check=True)
@@ -313,7 +323,18 @@ def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
     return {"native_kernel_steps_per_s": rate, "native_kernel_ratio_to_numba": rate / numba_steps_per_s,
             "native_fmu_rtf_dostep_0.0001": loop, "native_coupled_rtf": coupled["coupled_rtf"],
             "native_coupled_rtf_with_setup": coupled["coupled_rtf_with_setup"],
+            "native_coupled_master_share": coupled["coupled_master_share"],
+            "native_coupled_rtf_0.01": at_cycle_step["harness"]["coupled_rtf_with_setup"],
+            **({"native_libcosim_rtf_with_setup": in_libcosim["coupled_rtf_with_setup"],
+                "native_libcosim_rtf_0.01": at_cycle_step["libcosim"]["coupled_rtf_with_setup"]}
+               if in_libcosim else {}),
             "native_fmu_start_s": statistics.median(once() for _ in range(3))}
+
+
+def _engines() -> list[str]:
+    """The engines that can run here (libcosim needs libcosimpy)."""
+    import importlib.util
+    return ["harness"] + (["libcosim"] if importlib.util.find_spec("libcosimpy") else [])
 
 
 def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:

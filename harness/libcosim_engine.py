@@ -138,16 +138,16 @@ def co_simulate(system, stop_time: float, step: float, parameters: dict | None =
 
 def _samples(internal, observer, slave: int, reference: int, kind: str, n: int) -> np.ndarray:
     """The ``n`` samples from step 0 of one variable (libcosimpy's own reader drops the last one)."""
-    ctype = ctypes.c_double if kind == "Real" else ctypes.c_int
     function = internal.wrap_function(
         lib=internal.libcosimc(),
         funcname="cosim_observer_slave_get_real_samples" if kind == "Real" else
         "cosim_observer_slave_get_integer_samples",
-        argtypes=[ctypes.c_void_p, ctypes.c_int, ctypes.c_uint32, ctypes.c_int64, ctypes.c_size_t,
-                  ctypes.POINTER(ctype), ctypes.POINTER(ctypes.c_int64), ctypes.POINTER(ctypes.c_int64)],
-        restype=ctypes.c_int64)
-    values, steps, times = (ctype * n)(), (ctypes.c_int64 * n)(), (ctypes.c_int64 * n)()
-    got = function(ctypes.cast(observer.ptr(), ctypes.c_void_p), slave, reference, 0, n, values, steps, times)
-    if got != n or list(steps) != list(range(n)):
+        argtypes=[ctypes.c_void_p, ctypes.c_int, ctypes.c_uint32, ctypes.c_int64, ctypes.c_size_t] +
+        [ctypes.c_void_p] * 3, restype=ctypes.c_int64)
+    values = np.empty(n, dtype=np.float64 if kind == "Real" else np.intc)
+    steps, times = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    got = function(ctypes.cast(observer.ptr(), ctypes.c_void_p), slave, reference, 0, n, values.ctypes.data,
+                   steps.ctypes.data, times.ctypes.data)
+    if got != n or not np.array_equal(steps, np.arange(n)):
         raise FMUCallError(f"libcosim: {got} samples of {n} recorded for value reference {reference} of slave {slave}")
-    return np.array(values[:], dtype=float)
+    return values.astype(float)
