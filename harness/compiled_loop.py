@@ -4,9 +4,9 @@ results are equal bit for bit; only the Python between the calls is gone.
 
 The loop calls each FMU's fmi2DoStep / fmi2Get* / fmi2Set* through the
 addresses of the already-loaded library's functions (every pointer passed as
-an integer of pointer width, which the x86-64 calling conventions pass as a
-pointer).  The per-step work is a small program of operations, resolved once
-from the master's plans.  It runs in chunks of steps, so that Ctrl-C, the
+a 64-bit integer, which the 64-bit calling conventions pass as a pointer).
+The per-step work is a small program of operations, resolved once from the
+master's plans.  It runs in chunks of steps, so that Ctrl-C, the
 progress bar and the profile inputs are taken between chunks.
 """
 from __future__ import annotations

@@ -34,7 +34,7 @@ from .progress import Progress
 from .ssp import System
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
-#: how the step loop runs: compiled (the default where numba is on) or in Python (the reference)
+#: how the step loop runs: compiled by numba (where it pays, see compiled_loop.worth) or in Python
 LOOPS = ("compiled", "python")
 
 
@@ -211,7 +211,7 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
     if loop == "compiled" and not compiled_loop.AVAILABLE:
         raise UserError("loop = 'compiled' is not available: numba is off (ROTORBEARING_DISABLE_JIT) "
                         "or the platform is not 64-bit")
-    for key, value in (parameters or {}).items():
+    for key, value in (parameters or {}).items():      # before the FMUs load; plan_run checks the rest
         _check_value(key, value)
         _split_name(key, system)
 

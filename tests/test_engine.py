@@ -52,6 +52,11 @@ def test_the_compiled_loop_gives_the_python_loops_numbers(native_ssp, tmp_path, 
     assert_same(a, b)
 
 
+def test_the_compiled_loop_runs_the_pythonfmu_system_as_the_python_loop(fmu_dir, tmp_path):
+    a, b = both_loops(fmu_dir / "EVCompressor.ssp", tmp_path, stop_time=0.03, step=1e-4, parameters=RUN)
+    assert_same(a, b)
+
+
 def test_a_profile_in_the_compiled_loop_gives_the_python_loops_numbers(native_ssp, tmp_path):
     command = {"MotorLoad.speed_command": lambda t: 600.0 * min(t / 0.1, 1.0)}
     a, b = both_loops(native_ssp, tmp_path, stop_time=0.15, step=1e-4, inputs=command,
