@@ -3,7 +3,8 @@ folder under the SHA-256 of its content, and its modelDescription is parsed
 once per process, so that a run's set-up is loading the libraries only.
 
 A folder is made under a temporary name and renamed into place when complete
-(a concurrent process loses the race harmlessly).  An FMU that is already in
+(a concurrent process loses the race harmlessly), and checked against the
+FMU's own sizes and CRC-32s each time it is used.  An FMU that is already in
 use in this process, or that may be instantiated only once per process, gets
 a private copy, as every instance had before: its library is then loaded
 from another file, with state of its own.
@@ -14,6 +15,8 @@ import hashlib
 import os
 import shutil
 import tempfile
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -73,9 +76,10 @@ def release(unpacked: Unpacked) -> None:
 
 
 def _shared(path, key: str) -> Path | None:
-    """The cached folder of ``key``, extracted now if missing; None if the cache cannot be written."""
+    """The cached folder of ``key``, checked against the FMU and extracted (again) if it is not
+    whole; None if the cache cannot be written."""
     target = cache_root() / key
-    if (target / "modelDescription.xml").is_file():
+    if _whole(target, path):
         return target
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -83,10 +87,30 @@ def _shared(path, key: str) -> Path | None:
     except OSError:
         return None
     try:
+        if target.exists():
+            os.rename(target, staging / "damaged")   # a library loaded from it stays mapped
         fmpy.extract(str(path), staging / "fmu")
         os.rename(staging / "fmu", target)       # atomic; loses a race harmlessly
     except OSError:
         pass
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-    return target if (target / "modelDescription.xml").is_file() else None
+    return target if _whole(target, path) else None
+
+
+def _whole(folder: Path, path) -> bool:
+    """Whether ``folder`` holds every file of the FMU ``path`` with its size and CRC-32: a folder
+    from the cache is trusted no more than any input (a run cut short, a file edited or removed)."""
+    if not (folder / "modelDescription.xml").is_file():
+        return False
+    with zipfile.ZipFile(path) as z:
+        for info in z.infolist():
+            if info.is_dir():
+                continue
+            member = folder / info.filename
+            try:
+                if member.stat().st_size != info.file_size or zlib.crc32(member.read_bytes()) != info.CRC:
+                    return False
+            except OSError:
+                return False
+    return True

@@ -142,3 +142,17 @@ def test_an_fmu_is_unpacked_once_and_a_second_instance_gets_its_own_copy(fmu_dir
     assert not private.exists() and (tmp_path / "cache" / key / "modelDescription.xml").is_file()
     with FMUInstance(path, "C") as c:                 # released: the shared folder again
         assert c._unpacked.directory == tmp_path / "cache" / key
+
+
+def test_a_damaged_cached_fmu_is_unpacked_again(fmu_dir, tmp_path, monkeypatch):
+    monkeypatch.setenv(fmu_cache.CACHE_ENV, str(tmp_path / "cache"))
+    path = fmu_dir / "native" / "fmi2" / "Unbalance.fmu"
+    folder = tmp_path / "cache" / fmu_cache.digest(path)
+    with FMUInstance(path, "A"):
+        pass
+    library = next((folder / "binaries").rglob("*.so"))
+    whole = library.read_bytes()
+    library.write_bytes(whole[: len(whole) // 2])            # a run cut short while extracting
+    with FMUInstance(path, "A") as a:
+        assert a._unpacked.directory == folder and not a._unpacked.private
+    assert library.read_bytes() == whole
