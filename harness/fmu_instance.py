@@ -12,17 +12,15 @@ from __future__ import annotations
 
 import ctypes
 import logging
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass
 
-import fmpy
 import numpy as np
 from fmpy.fmi1 import FMICallException, calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
+from . import fmu_cache
 from .errors import FMUCallError, UserError
 
 log = logging.getLogger("harness.fmu")
@@ -105,35 +103,51 @@ class Batch:
             self.fmu.raw(self._set, self._vr, self._n, self._buffer)
 
 
-class FMUInstance:
+class FMUDescription:
+    """What the master knows of an FMU before loading it: its variables (another engine runs on this)."""
+
+    def __init__(self, path, name: str):
+        self.name = name
+        self.path = str(path)
+        try:
+            self.key = fmu_cache.digest(self.path)
+            self.model_description = fmu_cache.model_description(self.path, self.key)
+        except Exception as error:
+            raise UserError(f"{name}: {self.path} is not a readable FMU: {error}") from None
+        md = self.model_description
+        if md.coSimulation is None:
+            raise UserError(f"{name}: {self.path} is not a co-simulation FMU")
+        feedthrough = {u.variable.name for u in md.outputs if u.dependencies}
+        self.variables = {
+            v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
+                                 v.name in feedthrough)
+            for v in md.modelVariables}
+
+    def info(self, name: str) -> VariableInfo:
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise UserError(f"{self.name} has no variable {name!r}") from None
+
+
+class FMUInstance(FMUDescription):
     def __init__(self, path, instance_name: str):
         # the name routes the FMU's messages: keep it unique among the open instances
         base, k = instance_name, 1
         while instance_name in _LIVE:
             k += 1
             instance_name = f"{base}#{k}"
-        self.name = instance_name
-        self.path = str(path)
-        try:
-            self.model_description = fmpy.read_model_description(self.path)
-        except Exception as error:
-            raise UserError(f"{instance_name}: {self.path} is not a readable FMU: {error}") from None
-        md = self.model_description
-        if md.coSimulation is None:
-            raise UserError(f"{instance_name}: {self.path} is not a co-simulation FMU")
-        feedthrough = {u.variable.name for u in md.outputs if u.dependencies}
-        self.variables = {
-            v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
-                                 v.name in feedthrough)
-            for v in md.modelVariables}
+        super().__init__(path, instance_name)
+        md, key = self.model_description, self.key
         self.messages: list[tuple[int, str]] = []
         self.timed, self.call_time = False, 0.0      # benchmarks: time spent inside the FMU's calls
-        self._unzipped = tempfile.mkdtemp(prefix=f"fmu-{instance_name}-")
+        self._unpacked = None
         self.slave = None
         self._initialized = False
         try:
-            fmpy.extract(self.path, self._unzipped)
-            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self._unzipped,
+            self._unpacked = fmu_cache.acquire(self.path, key, md.coSimulation.canBeInstantiatedOnlyOncePerProcess,
+                                               prefix=f"fmu-{instance_name}-")
+            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=str(self._unpacked.directory),
                                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
             self._callbacks = self._make_callbacks()
             self.call("instantiate", self.slave.instantiate, loggingOn=True, callbacks=self._callbacks)
@@ -185,12 +199,6 @@ class FMUInstance:
         raise FMUCallError(f"{self.name}: {what} failed: {reason}")
 
     # -- variables ----------------------------------------------------------------
-    def info(self, name: str) -> VariableInfo:
-        try:
-            return self.variables[name]
-        except KeyError:
-            raise UserError(f"{self.name} has no variable {name!r}") from None
-
     def batch(self, names, kind) -> Batch:
         return Batch(self, [self.info(n) for n in names], kind)
 
@@ -216,6 +224,15 @@ class FMUInstance:
     def do_step(self, t: float, h: float):
         self.raw("fmi2DoStep", t, h, 1)
 
+    # -- the compiled step loop's view ------------------------------------------------
+    @property
+    def component_address(self) -> int:
+        return self.slave.component
+
+    def function_address(self, function: str) -> int:
+        """The address of the loaded library's FMI function ``function``."""
+        return ctypes.cast(self._raw[function], ctypes.c_void_p).value
+
     def close(self):
         """Terminate (if initialized) and free; never raises."""
         if self.slave is not None:
@@ -234,7 +251,9 @@ class FMUInstance:
             self.slave = None
         if _LIVE.get(self.name) is self:
             del _LIVE[self.name]
-        shutil.rmtree(self._unzipped, ignore_errors=True)
+        if self._unpacked is not None:
+            fmu_cache.release(self._unpacked)
+            self._unpacked = None
 
     def __enter__(self):
         return self
