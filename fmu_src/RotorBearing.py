@@ -6,6 +6,7 @@ the communication point.  Inputs are held over the step.
 """
 import math
 import numbers
+import operator
 
 from rotorbearing_fmu_loader import load_core
 
@@ -134,6 +135,11 @@ ARRAY_OUTPUTS = (
 
 
 _INPUT_NAMES = ("omega", "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase")   # as _model_state lists them
+_read_inputs = operator.itemgetter(*_INPUT_NAMES)
+_read_conditions = operator.itemgetter("inner_ring_temperature", "outer_ring_temperature", "oil_temperature",
+                                       "viscosity_factor")
+_MINIMUM_LOAD_RATIO_AT = core.communication.W_OUTPUTS + core.communication.OUTPUTS.index("minimum_load_ratio")
+_UNCHECKED = object()
 _MODEL_STATE_FIELDS = ("state", "solver_steps", "extra_time", "speed", "totals", "clearance", "viscosity", "inputs")
 restored_floats = core.fmi_slave.restored_floats
 
@@ -148,7 +154,7 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._model = None
-        self._inputs = core.Inputs()
+        self._inputs = _read_inputs(self._values)    # held over a step, in the order of core.Inputs
 
     def _initialize(self):
         values = self._values
@@ -156,67 +162,60 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
             **{name: values[name] for name in _PARAMETER_NAMES}, omega=values["omega"])
         self._model = core.RotorBearingModel(params)
         self._constants = constants = core.interval.BearingConstants.of(params)
-        self._totals = core.interval.RunTotals()
+        self._packed = core.communication.pack(params, constants)
+        self._work = core.communication.new_work()
+        self._step_problems = {}
+        self._totals = core.interval.RunTotals(core.communication.totals_of(self._work))
         values["dynamic_load_rating_used"] = constants.dynamic_load_rating
         values["static_load_rating_used"] = constants.static_load_rating
         values["fatigue_load_limit_used"] = constants.fatigue_load_limit
-        self._read_inputs()
-        self._speed = self._inputs.omega
+        self._inputs = _read_inputs(values)
+        self._speed = self._inputs[0]
+        self._conditions = None
         self._set_conditions()
         self._update_outputs()
-        values.update(core.interval.initial_outputs(params.x_start, params.y_start, values["max_ball_load"],
-                                                    constants))
-        values.update(core.interval.initial_envelope_outputs(
-            values["max_ball_load"], math.sqrt(values["bearing_force_x"] ** 2 + values["bearing_force_y"] ** 2),
-            self._inputs.omega, self._viscosity, constants))
+        values.update(core.interval.initial_outputs(
+            params.x_start, params.y_start, values["max_ball_load"],
+            math.sqrt(values["bearing_force_x"] ** 2 + values["bearing_force_y"] ** 2), self._inputs[0],
+            self._viscosity, constants))
+        self._bind_outputs(core.communication.OUTPUTS, core.communication.outputs_of(self._work))
 
     def _set_conditions(self):
-        """The operating clearance and viscosity from the inputs, held over the next step."""
+        """The operating clearance and viscosity from the inputs, held over the next step (computed
+        again only when the inputs they come from change)."""
         values, params = self._values, self._model.params
-        clearance = core.clearance.operating_clearance(params, values["inner_ring_temperature"],
-                                                       values["outer_ring_temperature"])
+        conditions = _read_conditions(values)
+        if conditions == self._conditions:
+            return
+        inner, outer, oil, factor = conditions
+        clearance = core.clearance.operating_clearance(params, inner, outer)
         self._model.set_clearance(clearance)
-        self._viscosity = core.lubrication.operating_viscosity(params, values["oil_temperature"],
-                                                               values["viscosity_factor"])
+        self._viscosity = core.lubrication.operating_viscosity(params, oil, factor)
         values["operating_clearance"], values["operating_viscosity"] = clearance, self._viscosity
-
-    def _read_inputs(self):
-        inputs, values = self._inputs, self._values
-        inputs.omega, inputs.alpha = values["omega"], values["alpha"]
-        inputs.F_ext_x, inputs.F_ext_y = values["F_ext_x"], values["F_ext_y"]
-        inputs.F_rot, inputs.F_rot_phase = values["F_rot"], values["F_rot_phase"]
+        self._conditions = conditions
 
     def _step_problem(self, step_size):
-        p = self._model.params
-        return core.split.step_count_problem(step_size, p.solver_step, p.max_solver_steps_per_step,
-                                             "communicationStepSize")
+        problem = self._step_problems.get(step_size, _UNCHECKED)    # a host keeps to one or a few step sizes
+        if problem is _UNCHECKED:
+            p = self._model.params
+            problem = self._step_problems[step_size] = core.split.step_count_problem(
+                step_size, p.solver_step, p.max_solver_steps_per_step, "communicationStepSize")
+        return problem
 
     def _step(self, step_size):
-        self._read_inputs()
+        self._inputs = inputs = _read_inputs(self._values)
         self._set_conditions()
-        x_ref, y_ref = self._model.state[0], self._model.state[1]
-        self._model.advance(step_size, self._inputs, collect=True)
-        self._speed = self._inputs.omega + self._inputs.alpha * step_size
-        inputs, stats, totals = self._inputs, self._model.stats, self._totals
-        self._values.update(core.interval.interval_outputs(stats, x_ref, y_ref, inputs.omega, inputs.alpha, step_size,
-                                                           self._viscosity, self._constants, totals))
-        self._values.update(core.interval.envelope_outputs(stats, inputs.omega, inputs.alpha, step_size,
-                                                           self._viscosity, self._constants, totals))
-        self._update_outputs()
-        ratio = self._values["minimum_load_ratio"]
-        if ratio < 1.0 and not totals.warned_minimum_load:
-            totals.warned_minimum_load = 1.0
+        warn = self._model.advance_with_outputs(step_size, *inputs, self._viscosity, self._packed, self._work)
+        self._speed = inputs[0] + inputs[1] * step_size
+        self._outputs_written()
+        if warn:
+            ratio = self._work.item(_MINIMUM_LOAD_RATIO_AT)
             self.log(core.interval.minimum_load_warning(ratio).replace("%", "%%"), core.fmi_slave.Fmi2Status.warning)
 
     def _update_outputs(self):
-        model, values = self._model, self._values
-        (values["x"], values["y"], values["vx"], values["vy"], values["rotor_angle"],
-         values["cage_angle"]) = model.state.tolist()
-        fx, fy, n_loaded, max_load, ax, ay = model.state_outputs(self._inputs, self._speed)
-        values["ax"], values["ay"] = ax, ay
-        values["bearing_force_x"], values["bearing_force_y"] = fx, fy
-        values["n_loaded_balls"], values["max_ball_load"] = n_loaded, max_load
-        values["f_vc"] = model.f_vc(self._speed)
+        """The outputs at the communication point, from the model's state (outside the steps)."""
+        self._values.update(self._model.outputs_at_state(core.Inputs(*self._inputs), self._speed, self._packed,
+                                                         self._work))
 
     def _model_state(self):
         if self._model is None:
@@ -224,8 +223,7 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         return {"state": [float(v) for v in self._model.state], "solver_steps": self._model.solver_steps,
                 "extra_time": self._model.extra_time, "speed": self._speed, "totals": self._totals.as_list(),
                 "clearance": self._model.clearance, "viscosity": self._viscosity,
-                "inputs": [self._inputs.omega, self._inputs.alpha, self._inputs.F_ext_x, self._inputs.F_ext_y,
-                           self._inputs.F_rot, self._inputs.F_rot_phase]}
+                "inputs": list(self._inputs)}
 
     def _restore_model_state(self, data):
         """Each field checked as rotor_bearing.c's model_restored checks it (ValueError)."""
@@ -267,6 +265,5 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._totals.restore(totals)
         self._viscosity = viscosity
         self._model.set_clearance(clearance)
-        (self._inputs.omega, self._inputs.alpha, self._inputs.F_ext_x, self._inputs.F_ext_y,
-         self._inputs.F_rot, self._inputs.F_rot_phase) = inputs
+        self._inputs = tuple(inputs)
         self._update_outputs()

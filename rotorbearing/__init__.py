@@ -3,7 +3,7 @@ compressor motor: Hertzian contact, radial clearance, varying compliance,
 fixed-step RK4.  The one implementation of the physics."""
 __version__ = "0.1.0"
 
-from . import clearance, interval, lubrication, motor, ratings, unbalance
+from . import clearance, communication, interval, lubrication, motor, ratings, unbalance
 from .kinematics import cage_ratio, rotation_frequency, varying_compliance_frequency
 from .model import DivergenceError, Inputs, RotorBearingModel, simulate, split_duration
 from .parameters import RPM, ParameterError, RotorBearingParameters

@@ -7,16 +7,23 @@ rating life and the minimum-load check.
 The kernel accumulates the samples at the start of every solver step of an
 interval (``kernel.advance``'s ``stats``, weighted by the step length); this
 module turns those sums into outputs, so the FMU adapter and any other user
-compute them the same way.
+compute them the same way.  It is compiled code over arrays (the constants
+packed by ``BearingConstants.as_array``, the run's totals in ``RunTotals.values``)
+so that one compiled call takes an FMU's whole communication step (see
+``communication``); the native kernel (fmu_src/native/rotor_bearing.c)
+computes the same, operation for operation.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
+
+import numpy as np
 
 from . import friction, kernel, life, ratings
+from ._jit import njit
 from .hertz import pressure_coefficient
-from .lubrication import FilmConstants, film_thickness, rated_viscosity
+from .lubrication import FilmConstants, film_thickness_of, rated_viscosity
 from .parameters import RotorBearingParameters
 
 #: the interval outputs, in the FMU's order
@@ -25,6 +32,13 @@ OUTPUTS = ("x_mean", "y_mean", "x_p2p", "y_p2p", "displacement_rms", "accelerati
 #: the operating envelope's interval outputs, after the others in the FMU
 ENVELOPE_OUTPUTS = ("film_thickness", "lambda_ratio", "viscosity_ratio", "life_modification_factor", "l10m_life",
                     "minimum_load_ratio")
+#: where the envelope's outputs start in an array of OUTPUTS + ENVELOPE_OUTPUTS
+ENVELOPE_AT = len(OUTPUTS)
+
+#: BearingConstants.as_array's layout: its fields in order, the film's six last
+(C_PITCH_DIAMETER, C_PRESSURE, C_LOAD_FRICTION, C_F0, C_DYNAMIC_LOAD_RATING, C_STATIC_LOAD_RATING,
+ C_FATIGUE_LOAD_LIMIT, C_FILM, C_ROUGHNESS, C_CONTAMINATION) = (0, 1, 2, 3, 4, 5, 6, 7, 13, 14)
+C_SIZE = 15
 
 
 @dataclass(frozen=True)
@@ -49,92 +63,121 @@ class BearingConstants:
                    friction.load_torque_coefficient(dm, c0), p.viscous_friction_factor, c, c0, cu,
                    FilmConstants.of(p), p.surface_roughness, p.contamination_factor)
 
-    def viscous(self, omega: float, viscosity: float) -> float:
-        return friction.viscous_torque(omega, viscosity, self.pitch_diameter, self.f0)
+    def as_array(self) -> np.ndarray:
+        """The constants as compiled code takes them (layout C_*)."""
+        values = (self.pitch_diameter, self.pressure, self.load_friction, self.f0, self.dynamic_load_rating,
+                  self.static_load_rating, self.fatigue_load_limit, *astuple(self.film), self.roughness,
+                  self.contamination)
+        assert len(values) == C_SIZE
+        return np.array(values, dtype=np.float64)
+
+
+#: RunTotals.values' layout: energy [J], sum Fr^3 dphi [N^3 rad], sum dphi [rad], duration [s], sum over
+#: intervals of sum Fr^3 dphi / a_ISO [N^3 rad], and 1 once the minimum-load warning was given
+(T_ENERGY, T_CUBE_LOAD_REVOLUTIONS, T_REVOLUTIONS, T_DURATION, T_MODIFIED_DAMAGE, T_WARNED_MINIMUM_LOAD) = range(6)
+T_SIZE = 6
 
 
 class RunTotals:
-    """Sums over the whole run: energy, and the load history of the rating life."""
+    """Sums over the whole run: energy, and the load history of the rating lives (layout T_*), in
+    ``values``, an array the compiled step updates in place (a view into its work array, or its own)."""
 
-    def __init__(self):
-        self.energy = 0.0                  # J
-        self.cube_load_revolutions = 0.0   # N^3 rad
-        self.revolutions = 0.0             # rad
-        self.duration = 0.0                # s
-        self.modified_damage = 0.0         # N^3 rad: sum over intervals of sum Fr^3 dphi / a_ISO
-        self.warned_minimum_load = 0.0     # 1 once the minimum-load warning was given
+    def __init__(self, values: np.ndarray | None = None):
+        self.values = np.zeros(T_SIZE) if values is None else values
+        self.values[:] = 0.0
 
     def as_list(self):
-        return [self.energy, self.cube_load_revolutions, self.revolutions, self.duration, self.modified_damage,
-                self.warned_minimum_load]
+        return self.values.tolist()
 
     def restore(self, values):
-        (self.energy, self.cube_load_revolutions, self.revolutions, self.duration, self.modified_damage,
-         self.warned_minimum_load) = (float(v) for v in values)
+        self.values[:] = [float(v) for v in values]
 
 
-def initial_outputs(x: float, y: float, load: float, constants: BearingConstants) -> dict:
-    """The outputs before any step: the state itself, nothing spread yet."""
-    return {"x_mean": x, "y_mean": y, "x_p2p": 0.0, "y_p2p": 0.0, "displacement_rms": 0.0,
-            "acceleration_rms": 0.0, "max_ball_load_peak": load,
-            "max_contact_pressure": constants.pressure * load ** (1.0 / 3.0), "friction_torque": 0.0,
-            "power_loss": 0.0, "energy_loss": 0.0, "l10_life": life.UNLOADED_LIFE_H}
+def initial_outputs(x: float, y: float, load: float, radial_load: float, omega: float, viscosity: float,
+                    constants: BearingConstants) -> dict:
+    """OUTPUTS and ENVELOPE_OUTPUTS before any step: the state itself, nothing spread yet, at the
+    start state's largest ball load and radial bearing load [N], the speed [rad/s] and viscosity
+    [m^2/s]; no life used yet."""
+    out = np.empty(len(OUTPUTS) + len(ENVELOPE_OUTPUTS))
+    write_initial(x, y, load, radial_load, omega, viscosity, constants.as_array(), out, 0)
+    return dict(zip(OUTPUTS + ENVELOPE_OUTPUTS, out.tolist()))
 
 
-def initial_envelope_outputs(load: float, radial_load: float, omega: float, viscosity: float,
-                             constants: BearingConstants) -> dict:
-    """The envelope's outputs before any step: at the start state's largest ball load and
-    radial bearing load [N], the speed [rad/s] and viscosity [m^2/s]; no life used yet."""
-    film = film_thickness(load, omega, viscosity, constants.film)
-    kappa = _kappa(viscosity, abs(omega), constants)
-    return {"film_thickness": film, "lambda_ratio": film / constants.roughness, "viscosity_ratio": kappa,
-            "life_modification_factor": life.life_modification_factor(kappa, constants.contamination,
-                                                                      constants.fatigue_load_limit, radial_load),
-            "l10m_life": life.UNLOADED_LIFE_H,
-            "minimum_load_ratio": _minimum_load_ratio(radial_load, abs(omega), viscosity, constants)}
+@njit
+def write_initial(x, y, load, radial_load, omega, viscosity, c, out, at):
+    """``initial_outputs`` into out[at:] (OUTPUTS, then ENVELOPE_OUTPUTS)."""
+    out[at] = x
+    out[at + 1] = y
+    for k in range(2, 6):
+        out[at + k] = 0.0
+    out[at + 6] = load
+    out[at + 7] = c[C_PRESSURE] * load ** (1.0 / 3.0)
+    out[at + 8] = 0.0
+    out[at + 9] = 0.0
+    out[at + 10] = 0.0
+    out[at + 11] = life.UNLOADED_LIFE_H
+    e = at + ENVELOPE_AT
+    film = _film(load, omega, viscosity, c)
+    kappa = _kappa(viscosity, abs(omega), c[C_PITCH_DIAMETER])
+    out[e] = film
+    out[e + 1] = film / c[C_ROUGHNESS]
+    out[e + 2] = kappa
+    out[e + 3] = life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], radial_load)
+    out[e + 4] = life.UNLOADED_LIFE_H
+    out[e + 5] = _minimum_load_ratio(radial_load, abs(omega), viscosity, c[C_PITCH_DIAMETER])
 
 
-def envelope_outputs(stats, omega: float, alpha: float, duration: float, viscosity: float,
-                     constants: BearingConstants, totals: RunTotals) -> dict:
-    """The envelope's outputs of one interval (and the run's modified-life damage, updated).
+@njit
+def _film(load, omega, viscosity, c):
+    return film_thickness_of(load, omega, viscosity, c[C_FILM], c[C_FILM + 1], c[C_FILM + 2], c[C_FILM + 3],
+                             c[C_FILM + 4], c[C_FILM + 5])
+
+
+@njit
+def write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at):
+    """The envelope's outputs of one interval into out[at:] (ENVELOPE_OUTPUTS), and the run's
+    modified-life damage updated; nothing when the interval had no solver step (see write_interval).
 
     The film is the Hamrock–Dowson film at the interval's largest ball load and lowest speed,
     its smallest over the interval at constant speed and a lower bound on a ramp; kappa, a_ISO
     and the minimum load are at the interval's mean speed and its loads' means (cube mean per
     revolution for the life, plain mean for the minimum load)."""
     w = stats[kernel.ST_WEIGHT]
-    if w == 0.0:       # no solver step in the interval (see interval_outputs): the outputs hold
-        return {}
+    if w == 0.0:
+        return
     end = omega + alpha * duration
     slowest = 0.0 if omega * end <= 0.0 else min(abs(omega), abs(end))
-    film = film_thickness(float(stats[kernel.ST_LOAD_PEAK]), slowest, viscosity, constants.film)
+    film = _film(stats[kernel.ST_LOAD_PEAK], slowest, viscosity, c)
     mean_speed = stats[kernel.ST_SPEED] / w
-    kappa = _kappa(viscosity, mean_speed, constants)
+    kappa = _kappa(viscosity, mean_speed, c[C_PITCH_DIAMETER])
     equivalent = (stats[kernel.ST_FR3_SPEED] / stats[kernel.ST_SPEED]) ** (1.0 / 3.0) \
         if stats[kernel.ST_SPEED] > 0.0 else 0.0
-    a_iso = life.life_modification_factor(kappa, constants.contamination, constants.fatigue_load_limit, equivalent)
-    totals.modified_damage += stats[kernel.ST_FR3_SPEED] / a_iso
-    outputs = {"film_thickness": film, "lambda_ratio": film / constants.roughness, "viscosity_ratio": kappa,
-               "life_modification_factor": a_iso,
-               "l10m_life": life.modified_life_from_history(constants.dynamic_load_rating, totals.modified_damage,
-                                                            totals.duration),
-               "minimum_load_ratio": _minimum_load_ratio(stats[kernel.ST_FR] / w, mean_speed, viscosity, constants)}
-    return {name: float(value) for name, value in outputs.items()}
+    a_iso = life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], equivalent)
+    totals[T_MODIFIED_DAMAGE] += stats[kernel.ST_FR3_SPEED] / a_iso
+    out[at] = film
+    out[at + 1] = film / c[C_ROUGHNESS]
+    out[at + 2] = kappa
+    out[at + 3] = a_iso
+    out[at + 4] = life.modified_life_from_history(c[C_DYNAMIC_LOAD_RATING], totals[T_MODIFIED_DAMAGE],
+                                                  totals[T_DURATION])
+    out[at + 5] = _minimum_load_ratio(stats[kernel.ST_FR] / w, mean_speed, viscosity, c[C_PITCH_DIAMETER])
 
 
-def _kappa(viscosity: float, speed: float, constants: BearingConstants) -> float:
+@njit
+def _kappa(viscosity, speed, pitch_diameter):
     """nu / nu1 at the speed [rad/s]; at standstill 0 (no film builds up)."""
     if not speed > 0.0:
         return 0.0
-    return viscosity / rated_viscosity(speed * 60.0 / (2.0 * math.pi), constants.pitch_diameter)
+    return viscosity / rated_viscosity(speed * 60.0 / (2.0 * math.pi), pitch_diameter)
 
 
 #: minimum_load_ratio reported at standstill, where no minimum load applies
 UNLOADED_RATIO = 1e12
 
 
-def _minimum_load_ratio(radial_load: float, speed: float, viscosity: float, constants: BearingConstants) -> float:
-    minimum = ratings.minimum_load(viscosity, speed * 60.0 / (2.0 * math.pi), constants.pitch_diameter)
+@njit
+def _minimum_load_ratio(radial_load, speed, viscosity, pitch_diameter):
+    minimum = ratings.minimum_load(viscosity, speed * 60.0 / (2.0 * math.pi), pitch_diameter)
     if not minimum > 0.0:
         return UNLOADED_RATIO
     ratio = radial_load / minimum
@@ -148,43 +191,52 @@ def minimum_load_warning(ratio: float) -> str:
             f"the rating lives lose their meaning (this warning is given once per run)")
 
 
-def interval_outputs(stats, x_ref: float, y_ref: float, omega: float, alpha: float, duration: float,
-                     viscosity: float, constants: BearingConstants, totals: RunTotals) -> dict:
-    """The outputs of one interval from the kernel's sums (and the run's totals, updated).
+@njit
+def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, at):
+    """The outputs of one interval from the kernel's sums into out[at:] (OUTPUTS), and the run's
+    totals updated.
 
     An interval without a solver step (shorter than split_duration's 1e-9 of
     one, e.g. the leftover a master's rounding makes) has no sample: it
-    changes nothing, and the outputs keep their last values (an empty dict)."""
+    changes nothing, and the outputs keep their last values."""
     w = stats[kernel.ST_WEIGHT]
     if w == 0.0:
-        return {}
+        return
     mx, my = stats[kernel.ST_X] / w, stats[kernel.ST_Y] / w
     var = _positive(stats[kernel.ST_XX] / w - mx * mx) + _positive(stats[kernel.ST_YY] / w - my * my)
     mean_ax, mean_ay = stats[kernel.ST_AX] / w, stats[kernel.ST_AY] / w
     var_a = _positive(stats[kernel.ST_AXX] / w - mean_ax * mean_ax) + _positive(stats[kernel.ST_AYY] / w - mean_ay * mean_ay)
     # the speed term follows the speed, omega + alpha*t over the interval: Simpson's rule (exact at constant speed)
-    speeds = (omega, omega + 0.5 * alpha * duration, omega + alpha * duration)
-    viscous = [constants.viscous(s, viscosity) for s in speeds]
-    m0 = (viscous[0] + 4.0 * viscous[1] + viscous[2]) / 6.0
-    p0 = (viscous[0] * abs(speeds[0]) + 4.0 * viscous[1] * abs(speeds[1]) + viscous[2] * abs(speeds[2])) / 6.0
-    torque = m0 + constants.load_friction * stats[kernel.ST_FR15] / w
-    power = p0 + constants.load_friction * stats[kernel.ST_FR15_SPEED] / w
-    totals.energy += power * duration
-    totals.cube_load_revolutions += stats[kernel.ST_FR3_SPEED]
-    totals.revolutions += stats[kernel.ST_SPEED]
-    totals.duration += w
-    peak = float(stats[kernel.ST_LOAD_PEAK])
-    outputs = {"x_mean": x_ref + mx, "y_mean": y_ref + my,
-            "x_p2p": stats[kernel.ST_X_MAX] - stats[kernel.ST_X_MIN],
-            "y_p2p": stats[kernel.ST_Y_MAX] - stats[kernel.ST_Y_MIN],
-            "displacement_rms": math.sqrt(var), "acceleration_rms": math.sqrt(var_a),
-            "max_ball_load_peak": peak, "max_contact_pressure": constants.pressure * peak ** (1.0 / 3.0),
-            "friction_torque": torque, "power_loss": power, "energy_loss": totals.energy,
-            "l10_life": life.life_from_history(constants.dynamic_load_rating, totals.cube_load_revolutions,
-                                               totals.revolutions, totals.duration)}
-    return {name: float(value) for name, value in outputs.items()}    # plain floats: the FMU state is JSON
+    s0, s1, s2 = omega, omega + 0.5 * alpha * duration, omega + alpha * duration
+    dm, f0 = c[C_PITCH_DIAMETER], c[C_F0]
+    v0 = friction.viscous_torque(s0, viscosity, dm, f0)
+    v1 = friction.viscous_torque(s1, viscosity, dm, f0)
+    v2 = friction.viscous_torque(s2, viscosity, dm, f0)
+    m0 = (v0 + 4.0 * v1 + v2) / 6.0
+    p0 = (v0 * abs(s0) + 4.0 * v1 * abs(s1) + v2 * abs(s2)) / 6.0
+    torque = m0 + c[C_LOAD_FRICTION] * stats[kernel.ST_FR15] / w
+    power = p0 + c[C_LOAD_FRICTION] * stats[kernel.ST_FR15_SPEED] / w
+    totals[T_ENERGY] += power * duration
+    totals[T_CUBE_LOAD_REVOLUTIONS] += stats[kernel.ST_FR3_SPEED]
+    totals[T_REVOLUTIONS] += stats[kernel.ST_SPEED]
+    totals[T_DURATION] += w
+    peak = stats[kernel.ST_LOAD_PEAK]
+    out[at] = x_ref + mx
+    out[at + 1] = y_ref + my
+    out[at + 2] = stats[kernel.ST_X_MAX] - stats[kernel.ST_X_MIN]
+    out[at + 3] = stats[kernel.ST_Y_MAX] - stats[kernel.ST_Y_MIN]
+    out[at + 4] = math.sqrt(var)
+    out[at + 5] = math.sqrt(var_a)
+    out[at + 6] = peak
+    out[at + 7] = c[C_PRESSURE] * peak ** (1.0 / 3.0)
+    out[at + 8] = torque
+    out[at + 9] = power
+    out[at + 10] = totals[T_ENERGY]
+    out[at + 11] = life.life_from_history(c[C_DYNAMIC_LOAD_RATING], totals[T_CUBE_LOAD_REVOLUTIONS],
+                                          totals[T_REVOLUTIONS], totals[T_DURATION])
 
 
-def _positive(value: float) -> float:
+@njit
+def _positive(value):
     """A variance that rounding made slightly negative is zero."""
     return value if value > 0.0 else 0.0

@@ -13,17 +13,21 @@ from __future__ import annotations
 
 import math
 
+from ._jit import njit
+
 #: L10 [h] reported before any load or rotation (an unloaded bearing does not wear)
 UNLOADED_LIFE_H = 1e12
 
 
+@njit
 def rating_life_hours(dynamic_load_rating: float, equivalent_load: float, speed_rpm: float) -> float:
     """L10h [h] at a constant equivalent load [N] and speed [rpm]."""
     if not (equivalent_load > 0.0 and abs(speed_rpm) > 0.0):
         return UNLOADED_LIFE_H
-    return min((dynamic_load_rating / equivalent_load) ** 3 * 1e6 / (60.0 * abs(speed_rpm)), UNLOADED_LIFE_H)
+    return min((dynamic_load_rating / equivalent_load) ** 3.0 * 1e6 / (60.0 * abs(speed_rpm)), UNLOADED_LIFE_H)
 
 
+@njit
 def life_from_history(dynamic_load_rating: float, cube_load_revolutions: float, revolutions: float,
                       duration: float) -> float:
     """L10h [h] from sums over the run: sum Fr^3 dphi [N^3 rad], sum dphi [rad], and its duration [s]."""
@@ -43,6 +47,7 @@ KAPPA_MAX = 4.0
 A_ISO_MAX = 50.0
 
 
+@njit
 def life_modification_factor(kappa: float, contamination: float, fatigue_load_limit: float,
                              equivalent_load: float) -> float:
     """a_ISO of radial ball bearings (ISO 281:2007, eq. for ball bearings in 9.3.3.2), kappa limited
@@ -65,11 +70,12 @@ def life_modification_factor(kappa: float, contamination: float, fatigue_load_li
     return a if a < A_ISO_MAX else A_ISO_MAX
 
 
+@njit
 def modified_life_from_history(dynamic_load_rating: float, modified_damage: float, duration: float) -> float:
     """L10m [h] by Palmgren–Miner from sum over intervals of (sum Fr^3 dphi) / a_ISO [N^3 rad] and
     the run's duration [s]: with constant conditions, a_ISO (C/P)^3 1e6 / (60 n)."""
     if not (modified_damage > 0.0 and duration > 0.0):
         return UNLOADED_LIFE_H
-    fraction_per_second = modified_damage / (2.0 * math.pi * 1e6 * dynamic_load_rating ** 3) / duration
+    fraction_per_second = modified_damage / (2.0 * math.pi * 1e6 * dynamic_load_rating ** 3.0) / duration
     hours = 1.0 / (3600.0 * fraction_per_second)
     return hours if hours < UNLOADED_LIFE_H else UNLOADED_LIFE_H

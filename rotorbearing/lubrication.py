@@ -34,9 +34,10 @@ Everything here is SI outside: m^2/s, K, m, N, rad/s.  The native kernel
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 
 from . import hertz
+from ._jit import njit
 
 #: the temperatures of a datasheet's two viscosities [K]
 T40 = 313.15
@@ -78,6 +79,7 @@ def operating_viscosity(p, oil_temperature: float, viscosity_factor: float) -> f
     return base * viscosity_factor
 
 
+@njit
 def rated_viscosity(speed_rpm: float, pitch_diameter: float) -> float:
     """ISO 281's nu1 [m^2/s] at ``speed_rpm`` [r/min] > 0 and pitch diameter [m]."""
     n = abs(speed_rpm)
@@ -111,9 +113,15 @@ class FilmConstants:
 def film_thickness(load: float, omega: float, viscosity: float, c: FilmConstants) -> float:
     """Hamrock–Dowson h_min [m] of the inner contact of a ball under ``load`` [N] at rotor speed
     ``omega`` [rad/s] with the kinematic viscosity ``viscosity`` [m^2/s]."""
+    return film_thickness_of(load, omega, viscosity, *astuple(c))
+
+
+@njit
+def film_thickness_of(load, omega, viscosity, rx, e_prime, entrainment, side_leakage, pressure_viscosity, density):
+    """``film_thickness`` with the FilmConstants given field by field (as compiled code holds them)."""
     q = load if load > FILM_LOAD_FLOOR else FILM_LOAD_FLOOR
-    u = c.entrainment * abs(omega)
-    speed = c.density * viscosity * u / (c.e_prime * c.rx)
-    material = c.pressure_viscosity * c.e_prime
-    load_parameter = q / (c.e_prime * c.rx * c.rx)
-    return 3.63 * speed ** 0.68 * material ** 0.49 * load_parameter ** -0.073 * c.side_leakage * c.rx
+    u = entrainment * abs(omega)
+    speed = density * viscosity * u / (e_prime * rx)
+    material = pressure_viscosity * e_prime
+    load_parameter = q / (e_prime * rx * rx)
+    return 3.63 * speed ** 0.68 * material ** 0.49 * load_parameter ** -0.073 * side_leakage * rx

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernel
+from . import communication, kernel
 from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
 from .parameters import ParameterError, RotorBearingParameters
@@ -78,20 +78,47 @@ class RotorBearingModel:
         """Advance by ``duration`` [s]; raise DivergenceError if the run leaves
         the physical range (the state then stays at the last good step).
         With ``collect`` the interval's statistics go to ``self.stats``."""
-        if not (duration > 0.0 and math.isfinite(duration)):
-            raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
-        p = self.params
-        split = self._splits.get(duration)
-        if split is None:
-            split = self._splits[duration] = checked_split(duration, p.solver_step, p.max_solver_steps_per_step)
-        n_steps, h_last = split
+        n_steps, h_last = self._split(duration)
         if collect:
             kernel.reset_stats(self.stats)
+        p = self.params
         status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
                                       self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,
                                       self.stats if collect else kernel.NO_STATS, self._fault)
+        self._count(status, done, n_steps, h_last)
+
+    def advance_with_outputs(self, duration: float, omega: float, alpha: float, F_ext_x: float, F_ext_y: float,
+                             F_rot: float, F_rot_phase: float, viscosity: float, packed, work) -> bool:
+        """``advance`` with the inputs as numbers (those of ``Inputs``), and the FMU's outputs at its
+        end and of the interval into ``work`` (see ``communication``: ``packed`` holds this model's
+        constants), in one compiled call; the speed-dependent ones at the speed the step ends at,
+        ``viscosity`` [m^2/s] the oil's.  Returns whether the minimum-load warning is due now."""
+        n_steps, h_last = self._split(duration)
+        status, done, warn = communication.step(self.state, self._fault, packed, work, n_steps, h_last, duration,
+                                                omega, alpha, F_ext_x, F_ext_y, F_rot, F_rot_phase, self._bearing[2],
+                                                viscosity)
+        self._count(status, done, n_steps, h_last)
+        return warn
+
+    def outputs_at_state(self, inputs: Inputs, speed: float, packed, work) -> dict:
+        """What ``advance_with_outputs`` writes of the state (communication.STATE_OUTPUTS and
+        n_loaded_balls), at the current state, as a dict (and into ``work``)."""
+        return communication.state_outputs(self.state, self._fault, packed, work, speed, inputs, self._bearing[2])
+
+    def _split(self, duration: float) -> tuple[int, float]:
+        """(whole solver steps, a last shortened one) of ``duration``, checked."""
+        split = self._splits.get(duration)
+        if split is None:
+            if not (duration > 0.0 and math.isfinite(duration)):
+                raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
+            p = self.params
+            split = self._splits[duration] = checked_split(duration, p.solver_step, p.max_solver_steps_per_step)
+        return split
+
+    def _count(self, status: int, done: int, n_steps: int, h_last: float) -> None:
+        """Count the steps the kernel took; DivergenceError if it stopped at a fault."""
         if status != kernel.OK:
-            t_fail = self.time_since_start + min(done, n_steps) * p.solver_step
+            t_fail = self.time_since_start + min(done, n_steps) * self.params.solver_step
             self.solver_steps += min(done, n_steps)
             raise DivergenceError(self._divergence_message(status, t_fail))
         self.solver_steps += n_steps

@@ -18,6 +18,8 @@ for operation.
 """
 from __future__ import annotations
 
+from ._jit import njit
+
 #: ISO 281:2007 Table 2, single-row radial contact groove ball bearings: (D cos(alpha)/d_m, f_c)
 FC_TABLE = ((0.01, 29.1), (0.02, 35.8), (0.03, 40.3), (0.04, 43.8), (0.05, 46.7), (0.06, 49.1), (0.07, 51.1),
             (0.08, 52.8), (0.09, 54.3), (0.10, 55.5), (0.11, 56.6), (0.12, 57.5), (0.13, 58.2), (0.14, 58.8),
@@ -86,6 +88,7 @@ def ratings_used(p) -> tuple[float, float, float]:
 MINIMUM_LOAD_FACTOR = 0.025
 
 
+@njit
 def minimum_load(viscosity: float, speed_rpm: float, pitch_diameter: float) -> float:
     """F_rm [N], the radial load below which the balls skid (SKF, *Rolling bearings* catalogue,
     deep-groove ball bearings: F_rm = k_r (nu n / 1000)^(2/3) (d_m / 100)^2 kN, nu in mm^2/s,

@@ -26,6 +26,12 @@ instance as it was.
 Subclasses declare ``VARIABLES`` (see ``fmi_variables``) and implement
 ``_initialize``, ``_step``, ``_model_state`` / ``_restore_model_state``, and
 ``_step_problem`` where a step can be too long to take.
+
+A model whose compiled step writes its outputs into an array binds it
+(``_bind_outputs``) and says when a step wrote it (``_outputs_written``):
+copying some forty values into the dict each step would cost more than the
+step, so getReal reads them from the array and the dict catches up only
+when something else reads it (``_sync``, before every other entry point).
 """
 from __future__ import annotations
 
@@ -70,6 +76,7 @@ def _entry_point(method):
     @functools.wraps(method)
     def guarded(self, *args):
         try:
+            self._sync()
             return method(self, *args)
         except FMUError:
             raise
@@ -88,6 +95,11 @@ class GuardedSlave(Fmi2Slave):
         # cheap: pythonfmu instantiates the class at build time too
         self._spec = {v.name: v for v in self.VARIABLES}
         self._resolved = {}
+        self._reads = {}                    # getReal's value references -> (names, indices in the bound array)
+        self._bound_names = ()              # outputs the model writes into self._bound (see _bind_outputs)
+        self._bound = None
+        self._bound_integers = ()           # the Integer ones among them (the array holds them as floats)
+        self._stale = False                 # the bound array is newer than self._values
         self._values = {v.name: (int(v.start) if v.integer else float(v.start)) for v in self.VARIABLES}
         self._phase = "instantiated"        # -> "initialization" -> "stepping"
         self._fault = None                  # first model fault, sticks until reset
@@ -103,7 +115,7 @@ class GuardedSlave(Fmi2Slave):
     def _register(self, var: Variable):
         kind = Integer if var.integer else Real
         kwargs = dict(causality=_CAUSALITY[var.causality], description=var.description,
-                      getter=lambda name=var.name: self._values[name],
+                      getter=lambda name=var.name: self._value(name),
                       setter=lambda value, v=var: self._set(v, value))
         if var.causality == PARAMETER:
             kwargs.update(variability=Fmi2Variability.fixed, initial=Fmi2Initial.exact)
@@ -118,6 +130,38 @@ class GuardedSlave(Fmi2Slave):
 
     def _set(self, var: Variable, value):
         self._values[var.name] = self._accepted(var, value)
+
+    def _value(self, name):
+        self._sync()
+        return self._values[name]
+
+    # -- outputs written in place by a compiled step --------------------------
+    def _bind_outputs(self, names, array):
+        """The outputs ``names`` are ``array``'s values from now on (written in place)."""
+        self._sync()
+        self._bound_names, self._bound = tuple(names), array
+        self._bound_integers = tuple(name for name in names if self._spec[name].integer)
+        self._reads = {}
+        self._load_bound()
+
+    def _outputs_written(self):
+        self._stale = True
+
+    def _sync(self):
+        """Bring the dict up to the bound array."""
+        if self._stale:
+            self._stale = False
+            values = self._values
+            values.update(zip(self._bound_names, self._bound.tolist()))
+            for name in self._bound_integers:
+                values[name] = int(values[name])
+
+    def _load_bound(self):
+        """Bring the bound array to the dict (after the dict was set as a whole)."""
+        self._stale = False
+        if self._bound is not None:
+            values = self._values
+            self._bound[:] = [values[name] for name in self._bound_names]
 
     def _accepted(self, var: Variable, value):
         """``value`` as it will be stored, or a refusal naming the variable."""
@@ -158,12 +202,27 @@ class GuardedSlave(Fmi2Slave):
 
     def get_real(self, vrs):   # guarded inline: this is on every step's path
         try:
+            key = tuple(vrs)
+            read = self._reads.get(key)
+            if read is None:
+                read = self._reads[key] = self._read_plan(vrs)
+            names, at = read
+            if self._stale:
+                if at is not None:         # all in the bound array: read there, the dict can wait
+                    item = self._bound.item
+                    return [item(i) for i in at]
+                self._sync()
             values = self._values
-            return [values[name] for name in self._names(vrs, Real)]
+            return [values[name] for name in names]
         except FMUError:
             raise
         except Exception as error:
             self._bug("get_real", error)
+
+    def _read_plan(self, vrs):
+        names = self._names(vrs, Real)
+        index = {name: i for i, name in enumerate(self._bound_names)}
+        return names, (tuple(index[name] for name in names) if all(name in index for name in names) else None)
 
     @_entry_point
     def get_integer(self, vrs):
@@ -316,11 +375,13 @@ class GuardedSlave(Fmi2Slave):
             self._refuse(f"setFMUstate refused: {problem}")
 
     def _apply_state(self, state):
+        self._stale = False                 # the state's values replace the bound array's
         self._values = dict(state["values"])
         self._phase, self._fault = state["phase"], state["fault"]
         self._start_time, self._time_base = state["start_time"], state["time_base"]
         self._n_steps, self._step_size = state["n_steps"], state["step_size"]
         self._restore_model_state(state["model"])
+        self._load_bound()
 
     def _check_model_presence(self, present: bool):
         """For ``_restore_model_state``: a model exists once initialized, always unless initialization failed."""
