@@ -26,6 +26,7 @@ ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))
 from fmu_bundle import core_module_name, stage_bundle  # noqa: E402  (fmu_src/ is not a package)
+from kernel_cache import add_kernels  # noqa: E402
 from launcher_build import with_launcher  # noqa: E402
 from model_description import complete_model_description, declared_ranges  # noqa: E402
 
@@ -73,6 +74,7 @@ def build(name: str, dest: Path) -> Path:
                 if item.filename == "modelDescription.xml":
                     data = complete_model_description(data, variables, bounds)
                 target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
+        add_kernels(partial, name)   # the first start's compiled kernels, for a machine with this CPU
         os.replace(partial, final)   # atomic: never a half-written FMU in dist/
     return final
 

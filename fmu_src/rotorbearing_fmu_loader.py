@@ -5,7 +5,10 @@ Each FMU bundles the core package under a name unique to its content
 so FMUs of different versions never share a module in one process.  The
 package is copied once to a per-user folder that survives re-extraction of
 the FMU, and imported from there: numba then keeps its compiled kernels
-beside it and a second run does not compile again.
+beside it and a second run does not compile again.  The kernels an FMU
+carries, compiled at build time (see kernel_cache.py in the sources), come
+along; an FMU of the same core that finds the folder made by another adds
+those it lacks.
 
 Where no bundle is present (the slave run from the source tree, as the
 build and the harness do to read its variable table) the same package is
@@ -42,6 +45,7 @@ def _stable_copy(source: Path, name: str):
     root = cache_root()
     target = root / name
     if (target / "__init__.py").is_file():
+        _add_kernels(source / "__pycache__", target / "__pycache__")
         return root
     try:
         root.mkdir(parents=True, exist_ok=True)
@@ -55,6 +59,26 @@ def _stable_copy(source: Path, name: str):
     except OSError:
         return None
     return root if (target / "__init__.py").is_file() else None
+
+
+def _add_kernels(shipped: Path, cache: Path):
+    """numba's files of each function in ``shipped`` whose function has none in ``cache`` (an index
+    is never mixed with another's data); its data first, its index last, each renamed into place."""
+    if not shipped.is_dir():
+        return
+    try:
+        cache.mkdir(exist_ok=True)
+        present = {p.name for p in cache.iterdir()}
+        for index in sorted(shipped.glob("*.nbi")):
+            stem = index.name[:-len(".nbi")]
+            if any(n.startswith(stem + ".") for n in present):
+                continue
+            for path in sorted(shipped.glob(stem + ".*.nbc")) + [index]:
+                staging = cache / f".{path.name}.{os.getpid()}"
+                shutil.copyfile(path, staging)
+                os.replace(staging, cache / path.name)
+    except OSError:
+        pass     # numba compiles what it does not find
 
 
 def _import_package(name, folder: Path, more_folders=()):
