@@ -254,16 +254,24 @@ f.terminate(); f.freeInstance()
 
 
 def bench_start(path: str) -> dict:
-    def once(cache):
-        env = {**os.environ, "ROTORBEARING_CACHE_DIR": cache}
+    """The first start in a fresh process: on a new machine with the build's CPU (the FMU's own
+    compiled kernels), again (the kernels cached beside the core), and on a CPU the FMU carries
+    no kernels for (numba's cache pointed at an empty folder: it compiles them)."""
+    def once(cache, numba_cache=None):
+        env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+        env["ROTORBEARING_CACHE_DIR"] = cache
+        if numba_cache is not None:
+            env["NUMBA_CACHE_DIR"] = numba_cache
         run = subprocess.run([sys.executable, "-c", _START, path], capture_output=True, text=True, check=True, env=env)
         return float(run.stdout.strip().splitlines()[-1])
-    cold, warm = [], []
+    cold, warm, compiled = [], [], []
     for _ in range(2):
-        with tempfile.TemporaryDirectory() as cache:
-            cold.append(once(cache))      # empty cache: numba compiles
+        with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as numba_cache:
+            cold.append(once(cache))      # empty cache: the kernels come from the FMU
             warm.append(once(cache))      # the same cache: numba loads
-    return {"fmu_start_cold_s": statistics.median(cold), "fmu_start_warm_s": statistics.median(warm)}
+            compiled.append(once(os.path.join(cache, "other"), numba_cache))
+    return {"fmu_start_cold_s": statistics.median(cold), "fmu_start_warm_s": statistics.median(warm),
+            "fmu_start_compile_s": statistics.median(compiled)}
 
 
 def machine() -> dict:

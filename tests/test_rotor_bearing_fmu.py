@@ -433,6 +433,55 @@ def test_the_core_is_cached_where_the_variables_say(rotor_bearing_fmu, tmp_path,
     assert list((core / "__pycache__").glob("kernel.*.nbi")), sorted(p.name for p in core.rglob("*"))
 
 
+FIRST_START = """
+import sys, fmpy
+from fmpy.fmi2 import FMU2Slave
+path = sys.argv[1]
+md = fmpy.read_model_description(path)
+f = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier='RotorBearing', instanceName='s')
+f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); f.exitInitializationMode()
+for k in range(3):
+    f.doStep(k * 1e-4, 1e-4)
+f.terminate(); f.freeInstance()
+"""
+
+
+def test_the_first_start_loads_the_kernels_the_fmu_carries_and_compiles_nothing(rotor_bearing_fmu, tmp_path):
+    with zipfile.ZipFile(rotor_bearing_fmu) as z:
+        module = json.loads(z.read("resources/core.json"))["module"]
+        inside = f"resources/core/{module}/__pycache__/"
+        shipped = {n[len(inside):]: z.read(n) for n in z.namelist() if n.startswith(inside)}
+    assert any(n.startswith("communication.step-") and n.endswith(".nbi") for n in shipped), sorted(shipped)
+    env = {k: v for k, v in __import__("os").environ.items() if k != "NUMBA_CACHE_DIR"}
+    run = subprocess.run([sys.executable, "-c", FIRST_START, rotor_bearing_fmu], capture_output=True, text=True,
+                         timeout=600, env={**env, "ROTORBEARING_CACHE_DIR": str(tmp_path / "cores")})
+    assert run.returncode == 0, run.stderr[-2000:]
+    # numba rewrites a function's index when it compiles an overload: none was, none written
+    cache = tmp_path / "cores" / module / "__pycache__"
+    after = {p.name: p.read_bytes() for p in cache.iterdir() if p.suffix in (".nbi", ".nbc")}
+    assert after == shipped, (set(after) ^ set(shipped), [n for n in shipped if after.get(n) != shipped[n]])
+
+
+def test_a_core_folder_made_by_another_fmu_gets_the_kernels_it_lacks(tmp_path):
+    from conftest import ROOT
+    sys.path.insert(0, str(ROOT / "fmu_src"))
+    try:
+        import rotorbearing_fmu_loader as loader
+    finally:
+        sys.path.remove(str(ROOT / "fmu_src"))
+    shipped, cache = tmp_path / "shipped", tmp_path / "cache"
+    shipped.mkdir()
+    cache.mkdir()
+    for name, data in {"kernel.advance-1.py311.nbi": b"index a", "kernel.advance-1.py311.1.nbc": b"data a",
+                       "motor.step-5.py311.nbi": b"index b", "motor.step-5.py311.1.nbc": b"data b"}.items():
+        (shipped / name).write_bytes(data)
+    (cache / "motor.step-5.py311.nbi").write_bytes(b"compiled here")     # this machine's, kept as it is
+    loader._add_kernels(shipped, cache)
+    assert {p.name: p.read_bytes() for p in cache.iterdir()} == {
+        "kernel.advance-1.py311.nbi": b"index a", "kernel.advance-1.py311.1.nbc": b"data a",
+        "motor.step-5.py311.nbi": b"compiled here"}
+
+
 def test_the_fmu_needs_numpy_and_numba_only(rotor_bearing_fmu):
     """What a host's Python must have: numpy and numba, not scipy (the Hertz contact stress
     of the interval outputs solves its elliptic integrals itself)."""
