@@ -29,6 +29,7 @@ from build_inputs import inputs_digest, write_record  # noqa: E402  (fmu_src/ is
 import container_build  # noqa: E402
 from fmu_bundle import core_module_name, stage_bundle  # noqa: E402
 from fmu_documentation import extra_files  # noqa: E402
+from kernel_cache import add_kernels  # noqa: E402
 from launcher_build import with_launcher  # noqa: E402
 from model_description import complete_model_description, declared_ranges  # noqa: E402
 
@@ -82,6 +83,7 @@ def build(name: str, dest: Path) -> Path:
                     target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
             for path, data in extras.items():
                 target.writestr(path, data, compress_type=zipfile.ZIP_DEFLATED)
+        add_kernels(partial, name)   # the first start's compiled kernels, for a machine with this CPU
         os.replace(partial, final)   # atomic: never a half-written FMU in dist/
     return final
 
