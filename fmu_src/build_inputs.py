@@ -23,7 +23,7 @@ _FILES = ("build_fmu.py", "harness/builtin_system.py", "harness/ssp.py")
 
 
 def input_files(root: Path = ROOT) -> list[Path]:
-    files = [root / f for f in _FILES]
+    files = [root / f for f in _FILES if (root / f).is_file()]   # a tree without harness/ builds the FMUs only
     for folder in _FOLDERS:
         files += [p for p in (root / folder).rglob("*")
                   if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"]
