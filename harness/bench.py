@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -316,6 +317,43 @@ def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
             "native_fmu_start_s": statistics.median(once() for _ in range(3))}
 
 
+#: the plain C timing host (tests/c_host/dostep_host.c) and what it runs: 10 s simulated a step size, 5 repeats
+DOSTEP_HOST = Path(__file__).resolve().parent.parent / "tests" / "c_host" / "dostep_host.c"
+DOSTEP_SPAN, DOSTEP_REPEATS, DOSTEP_STEPS = 10.0, 5, (1e-4, 1e-2)
+
+
+def bench_native_dostep(path: str) -> dict:
+    """The native FMI 2.0 RotorBearing in a plain C host, doStep alone (no reads, no Python):
+    simulated s per wall s at 1e-4 s and at 1e-2 s, where the 1000 kernel steps a call take
+    nearly all the time.  Their ratio is how near a short step comes to the kernel's limit;
+    best of 5 interleaved runs (and medians).  The host is compiled here with gcc: without
+    gcc there is no figure."""
+    import fmpy
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        print("bench: no gcc, native_dostep_ratio_1e-4_to_1e-2 skipped", file=sys.stderr)
+        return {}
+    md = fmpy.read_model_description(path)
+    with tempfile.TemporaryDirectory() as folder:
+        exe = Path(folder) / "dostep_host"
+        headers = Path(fmpy.__file__).parent / "c-code"
+        subprocess.run([gcc, "-std=c99", "-O2", f"-I{headers}", "-o", str(exe), str(DOSTEP_HOST), "-ldl"],
+                       check=True, capture_output=True, text=True)
+        unzipped = fmpy.extract(path, unzipdir=str(Path(folder) / "fmu"))
+        run = subprocess.run([str(exe), unzipped, md.coSimulation.modelIdentifier, md.guid, repr(DOSTEP_SPAN),
+                              str(DOSTEP_REPEATS), *map(repr, DOSTEP_STEPS)], check=True, capture_output=True,
+                             text=True)
+    rtf = {}
+    for line in run.stdout.split("\n"):
+        if line.strip():
+            step, best, median = (float(v) for v in line.split())
+            rtf[step] = (best, median)
+    short, long = (rtf[step] for step in DOSTEP_STEPS)
+    return {"native_dostep_ratio_1e-4_to_1e-2": short[0] / long[0],
+            "native_dostep_ratio_median_1e-4_to_1e-2": short[1] / long[1],
+            "native_dostep_rtf_1e-4": short[0], "native_dostep_rtf_1e-2": long[0]}
+
+
 def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:
     from .system import default_ssp, dist_dir
     default_ssp()                     # the FMUs must exist
@@ -330,6 +368,7 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
              ("paper", lambda: bench_paper(quick)), ("sweep", lambda: bench_sweep(quick)),
              ("start", lambda: bench_start(fmu)),
              ("native", lambda: bench_native(native_fmu, quick, figures["kernel_steps_per_s"])),
+             ("native doStep in a C host", lambda: bench_native_dostep(native_fmu)),
              ("drive cycle", lambda: bench_drive_cycle(quick)),
              ("faults", lambda: bench_faults(quick)), ("timing noise", lambda: bench_fault_off_against_main(quick)),
              ("dataset", lambda: bench_dataset(quick))]

@@ -105,35 +105,57 @@ void rb_film_constants(RbFilm *film, double ball_diameter, double pitch_diameter
     film->density = density;
 }
 
-double rb_film_thickness(double load, double omega, double viscosity, const RbFilm *c) {
-    double q = load > 1e-3 ? load : 1e-3;
+/* the film's formula 3.63 U^0.68 G^0.49 W^-0.073 (1 - e^-0.68k) Rx is evaluated left to right: its
+ * first factors, of the speed and viscosity alone, are one value that a caller may keep */
+double rb_film_speed_factor(double omega, double viscosity, const RbFilm *c) {
     double u = c->entrainment * fabs(omega);
     double speed = c->density * viscosity * u / (c->e_prime * c->rx);
     double material = c->pressure_viscosity * c->e_prime;
+    return 3.63 * pow(speed, 0.68) * pow(material, 0.49);
+}
+
+double rb_film_thickness_at(double load, double speed_factor, const RbFilm *c) {
+    double q = load > 1e-3 ? load : 1e-3;
     double load_parameter = q / (c->e_prime * c->rx * c->rx);
-    return 3.63 * pow(speed, 0.68) * pow(material, 0.49) * pow(load_parameter, -0.073) * c->side_leakage * c->rx;
+    return speed_factor * pow(load_parameter, -0.073) * c->side_leakage * c->rx;
+}
+
+double rb_film_thickness(double load, double omega, double viscosity, const RbFilm *c) {
+    return rb_film_thickness_at(load, rb_film_speed_factor(omega, viscosity, c), c);
 }
 
 /* -- modified rating life (life.py) ---------------------------------------------------- */
-double rb_life_modification_factor(double kappa, double contamination, double fatigue_load_limit,
-                                   double equivalent_load) {
+double rb_life_film_term(double kappa) {
     kappa = kappa > 4.0 ? 4.0 : (kappa < 0.1 ? 0.1 : kappa);
     double film;
     if (kappa < 0.4) film = 2.5671 - 2.2649 / pow(kappa, 0.054381);
     else if (kappa < 1.0) film = 2.5671 - 1.9987 / pow(kappa, 0.19087);
     else film = 2.5671 - 1.9987 / pow(kappa, 0.071739);
     if (film < 0.0) film = 0.0;
+    return pow(film, 0.83);
+}
+
+double rb_life_modification_factor_at(double film_term, double contamination, double fatigue_load_limit,
+                                      double equivalent_load) {
     if (!(equivalent_load > 0.0)) return 50.0;
     double stress = contamination * fatigue_load_limit / equivalent_load;
-    double base = 1.0 - pow(film, 0.83) * pow(stress, 1.0 / 3.0);
+    double base = 1.0 - film_term * pow(stress, 1.0 / 3.0);
     if (!(base > 0.0)) return 50.0;
     double a = 0.1 * pow(base, -9.3);
     return a < 50.0 ? a : 50.0;
 }
 
-double rb_modified_life_from_history(double dynamic_load_rating, double modified_damage, double duration) {
+double rb_life_modification_factor(double kappa, double contamination, double fatigue_load_limit,
+                                   double equivalent_load) {
+    return rb_life_modification_factor_at(rb_life_film_term(kappa), contamination, fatigue_load_limit,
+                                          equivalent_load);
+}
+
+double rb_damage_capacity(double dynamic_load_rating) { return 2.0 * RB_PI * 1e6 * pow(dynamic_load_rating, 3.0); }
+
+double rb_modified_life_from_history(double damage_capacity, double modified_damage, double duration) {
     if (!(modified_damage > 0.0 && duration > 0.0)) return RB_UNLOADED_LIFE_H;
-    double fraction_per_second = modified_damage / (2.0 * RB_PI * 1e6 * pow(dynamic_load_rating, 3.0)) / duration;
+    double fraction_per_second = modified_damage / damage_capacity / duration;
     double hours = 1.0 / (3600.0 * fraction_per_second);
     return hours < RB_UNLOADED_LIFE_H ? hours : RB_UNLOADED_LIFE_H;
 }

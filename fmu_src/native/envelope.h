@@ -31,10 +31,19 @@ typedef struct {
 void rb_film_constants(RbFilm *film, double ball_diameter, double pitch_diameter, double conformity,
                        double pressure_viscosity, double density);
 double rb_film_thickness(double load, double omega, double viscosity, const RbFilm *film);
+/* the same in two parts: the factor of the speed [rad/s] and viscosity, then the thickness at a load */
+double rb_film_speed_factor(double omega, double viscosity, const RbFilm *film);
+double rb_film_thickness_at(double load, double speed_factor, const RbFilm *film);
 
 /* life.py: a_ISO of radial ball bearings, and L10m [h] from the run's damage sum */
 double rb_life_modification_factor(double kappa, double contamination, double fatigue_load_limit,
                                    double equivalent_load);
-double rb_modified_life_from_history(double dynamic_load_rating, double modified_damage, double duration);
+/* the same in two parts: the lubrication's term of kappa alone, then a_ISO at a load */
+double rb_life_film_term(double kappa);
+double rb_life_modification_factor_at(double film_term, double contamination, double fatigue_load_limit,
+                                      double equivalent_load);
+/* 2 pi 1e6 C^3: the damage sum that L10m divides, a constant of the bearing */
+double rb_damage_capacity(double dynamic_load_rating);
+double rb_modified_life_from_history(double damage_capacity, double modified_damage, double duration);
 
 #endif

@@ -60,17 +60,24 @@ void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing
     }
 }
 
-/* eqs. 11a/11b divided by m, and the bearing force they contain */
+/* eqs. 11a/11b divided by m, with the bearing force (fbx, fby) they contain */
+ALWAYS_INLINE void newton(double vx, double vy, double cphi, double sphi, double inv_mass, const RbBearing *b,
+                          double fix_x, double fix_y, double rot_a, double rot_b, double fbx, double fby, double *ax,
+                          double *ay) {
+    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - fbx;
+    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - fby;
+    *ax = fx * inv_mass;
+    *ay = fy * inv_mass;
+}
+
+/* the acceleration and the bearing force it contains */
 ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
                                 double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
                                 double rot_a, double rot_b, double *ax, double *ay, double *fbx, double *fby,
                                 double *largest) {
     int loaded;
     bearing_force(x, y, cpsi, spsi, b, fbx, fby, &loaded, largest);
-    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
-    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
-    *ax = fx * inv_mass;
-    *ay = fy * inv_mass;
+    newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
 /* -- surface faults (rotorbearing/kernel.py fault_force, faults.py) ------------------ */
@@ -143,10 +150,7 @@ ALWAYS_INLINE void acceleration_faulty(double x, double y, double vx, double vy,
                                        double *largest) {
     int loaded;
     fault_force(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fbx, fby, &loaded, largest, NULL);
-    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
-    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
-    *ax = fx * inv_mass;
-    *ay = fy * inv_mass;
+    newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
 /* kernel._channel: cos, sin of off + m*a at a step's three stage times */
@@ -228,18 +232,16 @@ void rb_state_outputs(const double *s, double omega, double alpha, const RbBeari
                       double *ax, double *ay) {
     double cpsi = cos(s[5]), spsi = sin(s[5]), cphi = cos(s[4]), sphi = sin(s[4]);
     double ra = rot_a + b->unbalance * omega * omega, rb = rot_b + -b->unbalance * alpha;
-    double inv_mass = 1.0 / b->mass, fbx, fby, largest;
+    double inv_mass = 1.0 / b->mass;
     if (!b->fault.on) {
         bearing_force(s[0], s[1], cpsi, spsi, b, fx, fy, n_loaded, max_load);
-        acceleration(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, ax, ay,
-                     &fbx, &fby, &largest);
-        return;
+    } else {
+        double cd, sd, co, so, ci, si;
+        fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
+        fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
     }
-    double cd, sd, co, so, ci, si;
-    fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
-    fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
-    acceleration_faulty(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, cd, sd,
-                        co, so, ci, si, ax, ay, &fbx, &fby, &largest);
+    /* the force once: the acceleration's is the same evaluation */
+    newton(s[2], s[3], cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, *fx, *fy, ax, ay);
 }
 
 void rb_state_ball_loads(const double *s, const RbBearing *b, double *loads) {
@@ -302,8 +304,10 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     double rb = rot_b + -unbalance * alpha;
     int rotor_force = ra != 0.0 || rb != 0.0 || (accelerating && unbalance != 0.0);
     double step = h;
+    /* the rotations are computed only where they are used: a short doStep pays for each */
     double c_half_psi = cos(0.5 * step * omega * cage_ratio), s_half_psi = sin(0.5 * step * omega * cage_ratio);
-    double c_half_phi = cos(0.5 * step * omega), s_half_phi = sin(0.5 * step * omega);
+    double c_half_phi = 1.0, s_half_phi = 0.0;
+    if (rotor_force) { c_half_phi = cos(0.5 * step * omega); s_half_phi = sin(0.5 * step * omega); }
     double cphi = 1.0, cphi_m = 1.0, cphi_e = 1.0, sphi = 0.0, sphi_m = 0.0, sphi_e = 0.0;
     double cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e;
     double ra_m = ra, ra_e = ra;
@@ -322,16 +326,18 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         i_on = f->inner_amp != 0.0;
         off_i = f->inner_order * (psi0 - phi0); m_i = f->inner_order * (cage_ratio - 1.0);
     }
-    double ch_d = cos(0.5 * step * omega * m_d), sh_d = sin(0.5 * step * omega * m_d);
-    double ch_o = cos(0.5 * step * omega * m_o), sh_o = sin(0.5 * step * omega * m_o);
-    double ch_i = cos(0.5 * step * omega * m_i), sh_i = sin(0.5 * step * omega * m_i);
+    double ch_d = 1.0, sh_d = 0.0, ch_o = 1.0, sh_o = 0.0, ch_i = 1.0, sh_i = 0.0;
+    if (faulty) {
+        ch_d = cos(0.5 * step * omega * m_d); sh_d = sin(0.5 * step * omega * m_d);
+        ch_o = cos(0.5 * step * omega * m_o); sh_o = sin(0.5 * step * omega * m_o);
+        ch_i = cos(0.5 * step * omega * m_i); sh_i = sin(0.5 * step * omega * m_i);
+    }
     for (int64_t k = 0; k < n_total; k++) {
         if (k == n_steps) {
             step = h_last;
             c_half_psi = cos(0.5 * step * omega * cage_ratio);
             s_half_psi = sin(0.5 * step * omega * cage_ratio);
-            c_half_phi = cos(0.5 * step * omega);
-            s_half_phi = sin(0.5 * step * omega);
+            if (rotor_force) { c_half_phi = cos(0.5 * step * omega); s_half_phi = sin(0.5 * step * omega); }
             if (faulty) {
                 ch_d = cos(0.5 * step * omega * m_d); sh_d = sin(0.5 * step * omega * m_d);
                 ch_o = cos(0.5 * step * omega * m_o); sh_o = sin(0.5 * step * omega * m_o);

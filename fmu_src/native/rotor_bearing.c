@@ -133,8 +133,22 @@ static void set_up_bearing(Instance *inst) {
     V(static_load_rating_used) = m->static_rating;
     V(fatigue_load_limit_used) = m->fatigue_limit;
     m->load_friction = rb_load_torque_coefficient(m->pitch_diameter, m->static_rating);
+    m->damage_capacity = rb_damage_capacity(m->dynamic_rating);
+    /* what was kept derives from parameters that may have been restored */
+    m->base_viscosity.valid = m->friction.valid = m->at_mean_speed.valid = 0;
     rb_film_constants(&m->film, V(ball_diameter), dm, V(groove_conformity), V(pressure_viscosity_coefficient),
                       V(lubricant_density));
+}
+
+/* Whether k holds the values of these n arguments, compared bit for bit (-0.0 and NaN too); if
+ * not, it takes them and the caller computes k->value from them.  The outputs' functions of the
+ * operating point are pure: computed when it moves, they are what every step would compute. */
+static int kept(RbKept *k, const double *key, int n) {
+    size_t size = (size_t)n * sizeof(double);
+    if (k->valid && memcmp(k->key, key, size) == 0) return 1;
+    memcpy(k->key, key, size);
+    k->valid = 1;
+    return 0;
 }
 
 /* the operating clearance and viscosity from the inputs, held over the next step (RotorBearing._set_conditions) */
@@ -143,9 +157,13 @@ static void set_conditions(Instance *inst) {
     m->bearing.clearance = rb_operating_clearance(V(radial_clearance), V(reference_temperature), V(thermal_expansion),
                                                   V(inner_race_radius), V(ball_diameter), V(inner_ring_temperature),
                                                   V(outer_ring_temperature));
-    double base = V(viscosity_40) > 0.0 && V(viscosity_100) > 0.0
-                      ? rb_walther_viscosity(V(oil_temperature), V(viscosity_40), V(viscosity_100))
-                      : V(lubricant_viscosity);
+    double base = V(lubricant_viscosity);
+    if (V(viscosity_40) > 0.0 && V(viscosity_100) > 0.0) {
+        double key[3] = {V(oil_temperature), V(viscosity_40), V(viscosity_100)};
+        if (!kept(&m->base_viscosity, key, 3))
+            m->base_viscosity.value[0] = rb_walther_viscosity(key[0], key[1], key[2]);
+        base = m->base_viscosity.value[0];
+    }
     m->viscosity = base * V(viscosity_factor);
     V(operating_clearance) = m->bearing.clearance;
     V(operating_viscosity) = m->viscosity;
@@ -157,12 +175,46 @@ static double kappa(double viscosity, double speed, double pitch_diameter) {
     return viscosity / rb_rated_viscosity(speed * 60.0 / (2.0 * RB_PI), pitch_diameter);
 }
 
-/* interval._minimum_load_ratio */
-static double minimum_load_ratio(double radial_load, double speed, double viscosity, double pitch_diameter) {
-    double minimum = rb_minimum_load(viscosity, speed * 60.0 / (2.0 * RB_PI), pitch_diameter);
+/* ratings.minimum_load at the speed [rad/s] */
+static double minimum_load(double speed, double viscosity, double pitch_diameter) {
+    return rb_minimum_load(viscosity, speed * 60.0 / (2.0 * RB_PI), pitch_diameter);
+}
+
+/* interval._minimum_load_ratio, of the minimum load */
+static double minimum_load_ratio(double radial_load, double minimum) {
     if (!(minimum > 0.0)) return 1e12;
     double ratio = radial_load / minimum;
     return ratio < 1e12 ? ratio : 1e12;
+}
+
+/* of the speed omega + alpha*t over a step of duration and the viscosity: the viscous friction's
+ * torque and power by Simpson's rule (interval.interval_outputs' m0, p0), the film's speed factor at
+ * the step's slowest speed (interval.envelope_outputs) */
+static const double *speed_terms(Instance *inst, double omega, double alpha, double duration) {
+    ModelData *m = &inst->d.model;
+    double key[4] = {omega, alpha, duration, m->viscosity};
+    double *out = m->friction.value;
+    if (kept(&m->friction, key, 4)) return out;
+    double speeds[3] = {omega, omega + 0.5 * alpha * duration, omega + alpha * duration}, viscous[3];
+    for (int i = 0; i < 3; i++)
+        viscous[i] = rb_viscous_torque(speeds[i], m->viscosity, m->pitch_diameter, V(viscous_friction_factor));
+    out[0] = (viscous[0] + 4.0 * viscous[1] + viscous[2]) / 6.0;
+    out[1] = (viscous[0] * fabs(speeds[0]) + 4.0 * viscous[1] * fabs(speeds[1]) + viscous[2] * fabs(speeds[2])) / 6.0;
+    double end = speeds[2];
+    double slowest = omega * end <= 0.0 ? 0.0 : (fabs(end) < fabs(omega) ? fabs(end) : fabs(omega));
+    out[2] = rb_film_speed_factor(slowest, m->viscosity, &m->film);
+    return out;
+}
+
+/* of the interval's mean speed and the viscosity: kappa, a_ISO's lubrication term, F_rm */
+static const double *mean_speed_terms(ModelData *m, double mean_speed) {
+    double key[2] = {mean_speed, m->viscosity};
+    double *out = m->at_mean_speed.value;
+    if (kept(&m->at_mean_speed, key, 2)) return out;
+    out[0] = kappa(m->viscosity, mean_speed, m->pitch_diameter);
+    out[1] = rb_life_film_term(out[0]);
+    out[2] = minimum_load(mean_speed, m->viscosity, m->pitch_diameter);
+    return out;
 }
 
 /* interval.envelope_outputs, operation for operation */
@@ -171,20 +223,18 @@ static void envelope_outputs(Instance *inst, double omega, double alpha, double 
     const double *st = m->stats;
     double w = st[RB_ST_WEIGHT];
     if (w == 0.0) return;    /* no solver step in the interval: the outputs keep their last values */
-    double end = omega + alpha * duration;
-    double slowest = omega * end <= 0.0 ? 0.0 : (fabs(end) < fabs(omega) ? fabs(end) : fabs(omega));
-    double film = rb_film_thickness(st[RB_ST_LOAD_PEAK], slowest, m->viscosity, &m->film);
+    double film = rb_film_thickness_at(st[RB_ST_LOAD_PEAK], speed_terms(inst, omega, alpha, duration)[2], &m->film);
     double mean_speed = st[RB_ST_SPEED] / w;
-    double k = kappa(m->viscosity, mean_speed, m->pitch_diameter);
+    const double *at_mean = mean_speed_terms(m, mean_speed);
     double equivalent = st[RB_ST_SPEED] > 0.0 ? pow(st[RB_ST_FR3_SPEED] / st[RB_ST_SPEED], 1.0 / 3.0) : 0.0;
-    double a_iso = rb_life_modification_factor(k, V(contamination_factor), m->fatigue_limit, equivalent);
+    double a_iso = rb_life_modification_factor_at(at_mean[1], V(contamination_factor), m->fatigue_limit, equivalent);
     m->modified_damage += st[RB_ST_FR3_SPEED] / a_iso;
     V(film_thickness) = film;
     V(lambda_ratio) = film / V(surface_roughness);
-    V(viscosity_ratio) = k;
+    V(viscosity_ratio) = at_mean[0];
     V(life_modification_factor) = a_iso;
-    V(l10m_life) = rb_modified_life_from_history(m->dynamic_rating, m->modified_damage, m->duration);
-    V(minimum_load_ratio) = minimum_load_ratio(st[RB_ST_FR] / w, mean_speed, m->viscosity, m->pitch_diameter);
+    V(l10m_life) = rb_modified_life_from_history(m->damage_capacity, m->modified_damage, m->duration);
+    V(minimum_load_ratio) = minimum_load_ratio(st[RB_ST_FR] / w, at_mean[2]);
 }
 
 /* interval.minimum_load_warning, once per run */
@@ -213,11 +263,8 @@ static void interval_outputs(Instance *inst, double x_ref, double y_ref, double 
     double var = positive(st[RB_ST_XX] / w - mx * mx) + positive(st[RB_ST_YY] / w - my * my);
     double mean_ax = st[RB_ST_AX] / w, mean_ay = st[RB_ST_AY] / w;
     double var_a = positive(st[RB_ST_AXX] / w - mean_ax * mean_ax) + positive(st[RB_ST_AYY] / w - mean_ay * mean_ay);
-    double speeds[3] = {omega, omega + 0.5 * alpha * duration, omega + alpha * duration}, viscous[3];
-    for (int i = 0; i < 3; i++)
-        viscous[i] = rb_viscous_torque(speeds[i], m->viscosity, m->pitch_diameter, V(viscous_friction_factor));
-    double m0 = (viscous[0] + 4.0 * viscous[1] + viscous[2]) / 6.0;
-    double p0 = (viscous[0] * fabs(speeds[0]) + 4.0 * viscous[1] * fabs(speeds[1]) + viscous[2] * fabs(speeds[2])) / 6.0;
+    const double *terms = speed_terms(inst, omega, alpha, duration);
+    double m0 = terms[0], p0 = terms[1];
     double torque = m0 + m->load_friction * st[RB_ST_FR15] / w;
     double power = p0 + m->load_friction * st[RB_ST_FR15_SPEED] / w;
     m->energy += power * duration;
@@ -239,7 +286,13 @@ static void interval_outputs(Instance *inst, double x_ref, double y_ref, double 
     V(l10_life) = rb_life_from_history(m->dynamic_rating, m->cube_load_revolutions, m->revolutions, m->duration);
 }
 
-static void update_outputs(Instance *inst) {
+/* the force fixed in the rotor, in rotor axes */
+static void rotor_force(Instance *inst, double *rot_a, double *rot_b) {
+    *rot_a = V(F_rot) * cos(V(F_rot_phase));
+    *rot_b = V(F_rot) * sin(V(F_rot_phase));
+}
+
+static void update_outputs(Instance *inst, double rot_a, double rot_b) {
     ModelData *m = &inst->d.model;
     double fx, fy, max_load, ax, ay;
     int n_loaded;
@@ -250,8 +303,7 @@ static void update_outputs(Instance *inst) {
     V(rotor_angle) = m->state[4];
     V(cage_angle) = m->state[5];
     rb_state_outputs(m->state, m->speed, V(alpha), &m->bearing, V(radial_load) + V(F_ext_x), V(F_ext_y),
-                     V(F_rot) * cos(V(F_rot_phase)), V(F_rot) * sin(V(F_rot_phase)), &fx, &fy, &n_loaded, &max_load,
-                     &ax, &ay);
+                     rot_a, rot_b, &fx, &fy, &n_loaded, &max_load, &ax, &ay);
     V(ax) = ax;
     V(ay) = ay;
     V(bearing_force_x) = fx;
@@ -274,7 +326,9 @@ int model_initialize(Instance *inst, char *msg, size_t size) {
     m->speed = V(omega);
     m->initialized = 1;
     set_conditions(inst);
-    update_outputs(inst);
+    double rot_a, rot_b;
+    rotor_force(inst, &rot_a, &rot_b);
+    update_outputs(inst, rot_a, rot_b);
     /* interval.initial_outputs: the state itself, nothing spread yet */
     V(x_mean) = V(x_start);
     V(y_mean) = V(y_start);
@@ -292,7 +346,7 @@ int model_initialize(Instance *inst, char *msg, size_t size) {
     V(viscosity_ratio) = k;
     V(life_modification_factor) = rb_life_modification_factor(k, V(contamination_factor), m->fatigue_limit, radial);
     V(l10m_life) = RB_UNLOADED_LIFE_H;
-    V(minimum_load_ratio) = minimum_load_ratio(radial, speed, m->viscosity, m->pitch_diameter);
+    V(minimum_load_ratio) = minimum_load_ratio(radial, minimum_load(speed, m->viscosity, m->pitch_diameter));
     return 0;
 }
 
@@ -306,8 +360,8 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     int64_t n_steps, done;
     double h_last;
     rb_split_duration(h, solver_step, &n_steps, &h_last);
-    double rot_a = V(F_rot) * cos(V(F_rot_phase));
-    double rot_b = V(F_rot) * sin(V(F_rot_phase));
+    double rot_a, rot_b;
+    rotor_force(inst, &rot_a, &rot_b);
     double x_ref = m->state[0], y_ref = m->state[1];
     set_conditions(inst);
     rb_reset_stats(m->stats);
@@ -330,7 +384,7 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     m->speed = V(omega) + V(alpha) * h;
     interval_outputs(inst, x_ref, y_ref, V(omega), V(alpha), h);
     envelope_outputs(inst, V(omega), V(alpha), h);
-    update_outputs(inst);
+    update_outputs(inst, rot_a, rot_b);
     warn_minimum_load(inst);
     return 0;
 }

@@ -19,19 +19,9 @@
 #include <string.h>
 
 #include "fmi2FunctionTypes.h"
+#include "host_logger.h"
 
 #define MAX_FMUS 8
-
-static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
-                   fmi2String message, ...) {
-    va_list args;
-    (void)env; (void)category;
-    va_start(args, message);
-    fprintf(stderr, "[%s status %d] ", instance ? instance : "?", (int)status);
-    vfprintf(stderr, message, args);
-    fprintf(stderr, "\n");
-    va_end(args);
-}
 
 typedef struct {
     const char *dir, *model, *guid;
