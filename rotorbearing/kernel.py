@@ -161,7 +161,7 @@ def fault_angles(phi, psi, cage_ratio, fault):
     return cd, sd, math.cos(o), math.sin(o), math.cos(i), math.sin(i)
 
 
-@njit
+@njit(inline="always")
 def _outer_defect(cpsi, spsi, ca, sa):
     """cos and sin of psi - defect_angle from those of psi (no trigonometry)."""
     return cpsi * ca + spsi * sa, spsi * ca - cpsi * sa
@@ -266,17 +266,29 @@ def unbalance_force(unbalance, omega, alpha):
     return unbalance * omega * omega, -unbalance * alpha
 
 
-@njit
-def _channel(on, off, m, accelerating, a0, am, ae, ch, sh):
-    """cos and sin of a fault channel's angle off + m*a at a step's three stage times
+#: at constant speed a fault channel turns by the same rotation every step, so each step
+#: starts from the last one's end (angle addition, no trigonometry); rounding would pile up
+#: over a long call, so every CHANNEL_RESYNC steps of a call (and at its start) the angle is
+#: taken from exact trigonometry again (tests/test_faults.py bounds the drift)
+CHANNEL_RESYNC = 64
+
+
+@njit(inline="always")
+def _channel(on, off, m, accelerating, a0, am, ae, ch, sh, k, c_end, s_end):
+    """cos and sin of a fault channel's angle off + m*a at step k's three stage times
     (a: the rotor angle turned since the call's start); at constant speed by the
-    half-step rotation (ch, sh) of angle m*omega*h/2.  (1, 0) when it is off."""
+    half-step rotation (ch, sh) of angle m*omega*h/2 from the last step's end
+    (c_end, s_end), or from exact trigonometry where k % CHANNEL_RESYNC == 0.
+    (1, 0) when it is off."""
     if not on:
         return 1.0, 0.0, 1.0, 0.0, 1.0, 0.0
-    c, s = math.cos(off + m * a0), math.sin(off + m * a0)
     if accelerating:
-        return (c, s, math.cos(off + m * am), math.sin(off + m * am), math.cos(off + m * ae),
-                math.sin(off + m * ae))
+        return (math.cos(off + m * a0), math.sin(off + m * a0), math.cos(off + m * am), math.sin(off + m * am),
+                math.cos(off + m * ae), math.sin(off + m * ae))
+    if k % CHANNEL_RESYNC == 0:
+        c, s = math.cos(off + m * a0), math.sin(off + m * a0)
+    else:
+        c, s = c_end, s_end
     c_m = c * ch - s * sh
     s_m = s * ch + c * sh
     return c, s, c_m, s_m, c_m * ch - s_m * sh, s_m * ch + c_m * sh
@@ -339,6 +351,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     ch_d, sh_d = math.cos(0.5 * step * omega * m_d), math.sin(0.5 * step * omega * m_d)
     ch_o, sh_o = math.cos(0.5 * step * omega * m_o), math.sin(0.5 * step * omega * m_o)
     ch_i, sh_i = math.cos(0.5 * step * omega * m_i), math.sin(0.5 * step * omega * m_i)
+    cd_e = sd_e = co_e = so_e = ci_e = si_e = 0.0      # the channels at the last step's end
     for k in range(n_total):
         if k == n_steps:
             step = h_last
@@ -387,14 +400,17 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
             else:
                 a0 = am = ae = omega * tau
-            cd, sd, cd_m, sd_m, cd_e, sd_e = _channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d)
+            cd, sd, cd_m, sd_m, cd_e, sd_e = _channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, k,
+                                                      cd_e, sd_e)
             if outer_defect:
                 ca, sa = fault[F_COS_ANGLE], fault[F_SIN_ANGLE]
                 cd, sd = _outer_defect(cpsi, spsi, ca, sa)
                 cd_m, sd_m = _outer_defect(cpsi_m, spsi_m, ca, sa)
                 cd_e, sd_e = _outer_defect(cpsi_e, spsi_e, ca, sa)
-            co, so, co_m, so_m, co_e, so_e = _channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o)
-            ci, si, ci_m, si_m, ci_e, si_e = _channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i)
+            co, so, co_m, so_m, co_e, so_e = _channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, k,
+                                                      co_e, so_e)
+            ci, si, ci_m, si_m, ci_e, si_e = _channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, k,
+                                                      ci_e, si_e)
             ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force_faulty(
                 x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra, rb,
                 ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)

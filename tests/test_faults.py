@@ -8,6 +8,7 @@ import math
 import fmpy
 import numpy as np
 import pytest
+from numba import njit
 
 import rotorbearing as rb
 from harness import analysis as an
@@ -163,6 +164,40 @@ def test_no_fault_is_the_defect_free_arithmetic_bit_for_bit():
     # ax, ay are eqs. 11 at the recorded state: the velocity's derivative
     dv = np.gradient(a["vx"], a["time"])
     assert np.max(np.abs(dv[5:-5] - a["ax"][5:-5])) < 0.05 * np.ptp(a["ax"][5:-5])
+
+
+# -- the fault channels' incremental rotation ----------------------------------------------------
+@njit
+def _channel_error(off, m, omega, h, n):
+    """The largest difference, over n steps of one kernel call at constant speed, between the
+    channel's cos and sin as advance has kernel._channel turn them step by step and exact
+    trigonometry: cos and sin of the angle at its last resync, turned by cos and sin of the
+    angle m*omega*(k - k_resync)*h since (so that no rounding of a large angle enters)."""
+    ch, sh = math.cos(0.5 * h * omega * m), math.sin(0.5 * h * omega * m)
+    c_end = s_end = c_ref = s_ref = 0.0
+    k_ref, worst = 0, 0.0
+    for k in range(n):
+        a0 = omega * (k * h)
+        c, s, _, _, c_end, s_end = kernel._channel(True, off, m, False, a0, a0, a0, ch, sh, k, c_end, s_end)
+        if k % kernel.CHANNEL_RESYNC == 0:
+            c_ref, s_ref, k_ref = math.cos(off + m * a0), math.sin(off + m * a0), k
+        turned = m * omega * ((k - k_ref) * h)
+        ct, st = math.cos(turned), math.sin(turned)
+        worst = max(worst, abs(c - (c_ref * ct - s_ref * st)), abs(s - (s_ref * ct + c_ref * st)))
+    return worst
+
+
+@pytest.mark.parametrize("rate", ["ball spin", "inner waviness of order 12"])
+def test_the_fault_channels_stay_on_exact_trigonometry_over_1e7_steps(rate):
+    # the fastest channels: a ball defect turns at the spin ratio, an inner race's waviness at
+    # N (cage ratio - 1) times the rotor's speed
+    cage = R_IN / (R_IN + R_OUT)
+    m = cage * R_OUT / (D / 2) if rate == "ball spin" else 12 * (cage - 1.0)
+    worst = _channel_error(0.7, m, SPEED * rb.RPM, 1e-5, 10 ** 7)
+    # 1e-13 in cos and sin is 1e-13 rad: 1e-11 of the narrowest defect's half width (about
+    # 0.017 rad here), a depth error below 1e-15 m; between resyncs it grows by ~1e-16 a step
+    assert worst < 1e-13, worst
+    assert worst > 0.0        # the recurrence is in use: exact trigonometry would give 0 throughout
 
 
 # -- how far a ball drops into a defect -----------------------------------------------------

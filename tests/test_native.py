@@ -43,6 +43,11 @@ ROTOR_CASES = {
         lambda k, t: {"omega": 300.0 + 4000.0 * t, "alpha": 4000.0, "F_ext_y": 1.5, "F_rot": 2.0,
                       "F_rot_phase": 0.4 + t}, 1e-4),
     "ball defect, step not a whole number of solver steps": ({"n_balls": 9, **BALL_DEFECT}, None, 1.23e-4),
+    # steps of 100 solver steps: the channels turn incrementally across kernel.CHANNEL_RESYNC steps and resync
+    "ball defect, long steps": ({"n_balls": 9, **BALL_DEFECT}, None, 1e-3),
+    "inner-race defect and both wavinesses, long steps": (
+        {"n_balls": 10, **INNER_DEFECT, "outer_waviness_order": 7, "outer_waviness_amplitude": 3e-8,
+         "inner_waviness_order": 9, "inner_waviness_amplitude": 3e-8}, None, 1.0037e-3),
     # the operating envelope: the ratings from the geometry are those of every case above (9, 10, 11
     # balls); a preload, temperatures that ramp, a viscosity curve with a dilution that changes, ratings given
     "preload (a warm inner ring)": ({"n_balls": 9, "inner_ring_temperature": 373.15,

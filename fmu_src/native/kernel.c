@@ -153,20 +153,24 @@ ALWAYS_INLINE void acceleration_faulty(double x, double y, double vx, double vy,
     newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
-/* kernel._channel: cos, sin of off + m*a at a step's three stage times */
+/* kernel._channel: cos, sin of off + m*a at step k's three stage times; at constant speed
+ * from the last step's end (out[4], out[5] on entry) but every RB_CHANNEL_RESYNC steps */
 ALWAYS_INLINE void channel(int on, double off, double m, int accelerating, double a0, double am, double ae, double ch,
-                           double sh, double *out) {
+                           double sh, int64_t k, double *out) {
     if (!on) {
         out[0] = 1.0; out[1] = 0.0; out[2] = 1.0; out[3] = 0.0; out[4] = 1.0; out[5] = 0.0;
         return;
     }
-    double c = cos(off + m * a0), s = sin(off + m * a0);
-    out[0] = c; out[1] = s;
     if (accelerating) {
+        out[0] = cos(off + m * a0); out[1] = sin(off + m * a0);
         out[2] = cos(off + m * am); out[3] = sin(off + m * am);
         out[4] = cos(off + m * ae); out[5] = sin(off + m * ae);
         return;
     }
+    double c, s;
+    if (k % RB_CHANNEL_RESYNC == 0) { c = cos(off + m * a0); s = sin(off + m * a0); }
+    else { c = out[4]; s = out[5]; }
+    out[0] = c; out[1] = s;
     double c_m = c * ch - s * sh;
     double s_m = s * ch + c * sh;
     out[2] = c_m; out[3] = s_m;
@@ -332,6 +336,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         ch_o = cos(0.5 * step * omega * m_o); sh_o = sin(0.5 * step * omega * m_o);
         ch_i = cos(0.5 * step * omega * m_i); sh_i = sin(0.5 * step * omega * m_i);
     }
+    double d[6] = {0.0}, o[6] = {0.0}, w[6] = {0.0};    /* the channels; [4], [5] the last step's end */
     for (int64_t k = 0; k < n_total; k++) {
         if (k == n_steps) {
             step = h_last;
@@ -381,7 +386,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4, fbx, fby, largest;
         double vx2, vy2, vx3, vy3, vx4, vy4;
         if (faulty) {
-            double a0, am, ae, d[6], o[6], w[6];
+            double a0, am, ae;
             if (accelerating) {
                 a0 = omega * tau + 0.5 * alpha * tau * tau;
                 am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh);
@@ -389,15 +394,15 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
             } else {
                 a0 = am = ae = omega * tau;
             }
-            channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, d);
+            channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, k, d);
             if (outer_defect) {
                 double ca = f->cos_angle, sa = f->sin_angle;
                 d[0] = cpsi * ca + spsi * sa; d[1] = spsi * ca - cpsi * sa;
                 d[2] = cpsi_m * ca + spsi_m * sa; d[3] = spsi_m * ca - cpsi_m * sa;
                 d[4] = cpsi_e * ca + spsi_e * sa; d[5] = spsi_e * ca - cpsi_e * sa;
             }
-            channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, o);
-            channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, w);
+            channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, k, o);
+            channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, k, w);
             acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0], d[1],
                                 o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest);
             if (stats) accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau);

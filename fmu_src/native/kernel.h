@@ -8,6 +8,8 @@
 #include <stdint.h>
 
 #define RB_MAX_BALLS 100
+/* kernel.CHANNEL_RESYNC: a fault channel's angle from exact trigonometry every this many steps */
+#define RB_CHANNEL_RESYNC 64
 #define RB_STATE_SIZE 6
 
 /* rb_advance status codes, as kernel.OK, NOT_FINITE, BEYOND_LIMIT */
