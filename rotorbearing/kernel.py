@@ -17,7 +17,9 @@ Speed-ups that keep the paper's equations exact:
   v*sin(beta_j) with (u, v) the displacement in the cage frame: the ball
   tables are computed once, and each force evaluation needs one rotation;
 - within a step the angles at t+h/2 and t+h come from those at t by fixed
-  rotations, so each RK4 step costs two sin/cos pairs, not six;
+  rotations, so each RK4 step costs two sin/cos pairs, not six; the fault
+  channels go on from the last step's end (exact trigonometry every
+  CHANNEL_RESYNC steps), so a fault adds no sin/cos pair a step;
 - angles inside a call are phi0 + omega*t + alpha*t^2/2 with t = k*h
   (integer step counts), never an accumulated sum.
 """

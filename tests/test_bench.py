@@ -1,6 +1,7 @@
 """The benchmark suite runs and writes every figure (no assertion on times)."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -23,3 +24,5 @@ def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
     assert figures["scipy_agreement_rel_p2p"] < 1e-3        # both integrators gave the same trajectory
     robustness = {"robustness_points_per_s_1", "robustness_points_per_s_2", "robustness_scaling_efficiency"}
     assert robustness <= set(figures), robustness - set(figures)
+    if shutil.which("gcc"):          # the plain C host's figure, skipped without a compiler
+        assert figures["native_dostep_ratio_1e-4_to_1e-2"] > 0.0, figures
