@@ -259,7 +259,8 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._model.state[:] = state
         clearance, viscosity = restored_floats([data["clearance"], data["viscosity"]], 2,
                                                "the state's operating clearance or viscosity is not valid")
-        if not viscosity > 0.0:
+        temperatures = [self._spec[name].bounds for name in ("inner_ring_temperature", "outer_ring_temperature")]
+        if not (viscosity > 0.0 and core.clearance.clearance_holds(self._model.params, clearance, *temperatures)):
             raise ValueError("the state's operating clearance or viscosity is not valid")
         self._model.solver_steps = solver_steps
         self._model.extra_time = extra_time

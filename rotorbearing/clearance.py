@@ -24,3 +24,14 @@ def operating_clearance(p, inner_ring_temperature: float, outer_ring_temperature
     dt_b = 0.5 * (dt_i + dt_o)
     diametral = p.thermal_expansion * (d_o * dt_o - d_i * dt_i - 2.0 * p.ball_diameter * dt_b)
     return p.radial_clearance + 0.5 * diametral
+
+
+def clearance_holds(p, clearance: float, inner_range, outer_range) -> bool:
+    """Whether ``clearance`` [m] is one that ring temperatures within ``inner_range`` and
+    ``outer_range`` (lo, hi) [K] give: gamma is linear in both, so its extremes are at the
+    ranges' corners (1e-9 of them of slack for the rounding in between).  A restored state's
+    kept clearance is held to it."""
+    corners = [operating_clearance(p, t_i, t_o) for t_i in inner_range for t_o in outer_range]
+    lo, hi = min(corners), max(corners)
+    slack = 1e-9 * (abs(lo) + abs(hi))
+    return lo - slack <= clearance <= hi + slack

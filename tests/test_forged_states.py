@@ -36,6 +36,7 @@ class NativeState:
         self.time_base, self.n_steps, self.step_size = self.start_time + 8, self.start_time + 16, self.start_time + 24
         self.model = self.start_time + 32             # ModelData: int initialized first
         self.n_balls = self.model + 64                # RotorBearing: RbBearing's 7 doubles, then n_balls
+        self.clearance = self.model + 24              # RbBearing's third double: the kept operating clearance
 
     def put(self, offset, fmt, value):
         struct.pack_into(fmt, self.data, offset, value)
@@ -105,6 +106,9 @@ FORGERIES = {
     "state beyond the displacement limit": (
         lambda st, r: st.value(r["x_start"], 0.0).value(r["y_start"], 0.0).value(r["displacement_limit"], 1e-9),
         "the state vector is not valid"),
+    # a clearance no ring temperature gives (-1 m: every ball's load would overflow)
+    "operating clearance": (lambda st, r: st.put(st.clearance, "<d", -1.0),
+                            "the state's operating clearance or viscosity is not valid"),
 }
 
 
@@ -228,6 +232,7 @@ PYTHON_FORGERIES = {
                                   FORGERIES["input out of bounds"][1]),
     "negative energy": (lambda st: st["model"]["totals"].__setitem__(0, -1.0), "the state's totals are not valid"),
     "step count": (lambda st: st["model"].update(solver_steps=-3), "the state's step count is not valid"),
+    "operating clearance": (lambda st: st["model"].update(clearance=-1.0), FORGERIES["operating clearance"][1]),
     "model data of another type": (lambda st: st["model"].update(state="x"), "the state vector is not valid"),
 }
 

@@ -65,6 +65,22 @@ double rb_operating_clearance(double radial_clearance, double reference_temperat
     return radial_clearance + 0.5 * diametral;
 }
 
+/* clearance.clearance_holds */
+int rb_clearance_holds(double clearance, double radial_clearance, double reference_temperature,
+                       double thermal_expansion, double inner_race_radius, double ball_diameter, const double *inner_range,
+                       const double *outer_range) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < 2; i++)
+        for (int o = 0; o < 2; o++) {
+            double c = rb_operating_clearance(radial_clearance, reference_temperature, thermal_expansion,
+                                              inner_race_radius, ball_diameter, inner_range[i], outer_range[o]);
+            if (c < lo) lo = c;
+            if (c > hi) hi = c;
+        }
+    double slack = 1e-9 * (fabs(lo) + fabs(hi));
+    return lo - slack <= clearance && clearance <= hi + slack;
+}
+
 /* -- viscosity and film (lubrication.py) --------------------------------------------- */
 static double walther(double nu_m2s) {
     double nu = nu_m2s * 1e6;

@@ -20,6 +20,11 @@ double rb_operating_clearance(double radial_clearance, double reference_temperat
                               double inner_race_radius, double ball_diameter, double inner_ring_temperature,
                               double outer_ring_temperature);
 
+/* clearance.clearance_holds: whether ring temperatures within the ranges (lo, hi) [K] give gamma */
+int rb_clearance_holds(double clearance, double radial_clearance, double reference_temperature,
+                       double thermal_expansion, double inner_race_radius, double ball_diameter, const double *inner_range,
+                       const double *outer_range);
+
 /* lubrication.py */
 double rb_walther_viscosity(double temperature, double viscosity_40, double viscosity_100);
 double rb_rated_viscosity(double speed_rpm, double pitch_diameter);

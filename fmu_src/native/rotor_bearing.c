@@ -424,7 +424,11 @@ int model_restored(Instance *inst, char *msg, size_t size) {
         return 1;
     }
     /* the operating conditions of the last step, kept (set_up_bearing put radial_clearance back) */
-    if (!isfinite(clearance) || !isfinite(m->viscosity) || !(m->viscosity > 0.0)) {
+    const VariableInfo *t_in = &VARIABLES[VR_inner_ring_temperature], *t_out = &VARIABLES[VR_outer_ring_temperature];
+    double inner_range[2] = {t_in->lo, t_in->hi}, outer_range[2] = {t_out->lo, t_out->hi};
+    if (!isfinite(clearance) || !isfinite(m->viscosity) || !(m->viscosity > 0.0)
+        || !rb_clearance_holds(clearance, V(radial_clearance), V(reference_temperature), V(thermal_expansion),
+                               V(inner_race_radius), V(ball_diameter), inner_range, outer_range)) {
         snprintf(msg, size, "the state's operating clearance or viscosity is not valid");
         return 1;
     }
