@@ -20,6 +20,11 @@ double rb_operating_clearance(double radial_clearance, double reference_temperat
                               double inner_race_radius, double ball_diameter, double inner_ring_temperature,
                               double outer_ring_temperature);
 
+/* clearance.clearance_holds: whether ring temperatures within the ranges (lo, hi) [K] give gamma */
+int rb_clearance_holds(double clearance, double radial_clearance, double reference_temperature,
+                       double thermal_expansion, double inner_race_radius, double ball_diameter, const double *inner_range,
+                       const double *outer_range);
+
 /* lubrication.py */
 double rb_walther_viscosity(double temperature, double viscosity_40, double viscosity_100);
 double rb_rated_viscosity(double speed_rpm, double pitch_diameter);
@@ -31,10 +36,19 @@ typedef struct {
 void rb_film_constants(RbFilm *film, double ball_diameter, double pitch_diameter, double conformity,
                        double pressure_viscosity, double density);
 double rb_film_thickness(double load, double omega, double viscosity, const RbFilm *film);
+/* the same in two parts: the factor of the speed [rad/s] and viscosity, then the thickness at a load */
+double rb_film_speed_factor(double omega, double viscosity, const RbFilm *film);
+double rb_film_thickness_at(double load, double speed_factor, const RbFilm *film);
 
 /* life.py: a_ISO of radial ball bearings, and L10m [h] from the run's damage sum */
 double rb_life_modification_factor(double kappa, double contamination, double fatigue_load_limit,
                                    double equivalent_load);
-double rb_modified_life_from_history(double dynamic_load_rating, double modified_damage, double duration);
+/* the same in two parts: the lubrication's term of kappa alone, then a_ISO at a load */
+double rb_life_film_term(double kappa);
+double rb_life_modification_factor_at(double film_term, double contamination, double fatigue_load_limit,
+                                      double equivalent_load);
+/* 2 pi 1e6 C^3: the damage sum that L10m divides, a constant of the bearing */
+double rb_damage_capacity(double dynamic_load_rating);
+double rb_modified_life_from_history(double damage_capacity, double modified_damage, double duration);
 
 #endif

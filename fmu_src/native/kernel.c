@@ -60,17 +60,24 @@ void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing
     }
 }
 
-/* eqs. 11a/11b divided by m, and the bearing force they contain */
+/* eqs. 11a/11b divided by m, with the bearing force (fbx, fby) they contain */
+ALWAYS_INLINE void newton(double vx, double vy, double cphi, double sphi, double inv_mass, const RbBearing *b,
+                          double fix_x, double fix_y, double rot_a, double rot_b, double fbx, double fby, double *ax,
+                          double *ay) {
+    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - fbx;
+    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - fby;
+    *ax = fx * inv_mass;
+    *ay = fy * inv_mass;
+}
+
+/* the acceleration and the bearing force it contains */
 ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
                                 double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
                                 double rot_a, double rot_b, double *ax, double *ay, double *fbx, double *fby,
                                 double *largest) {
     int loaded;
     bearing_force(x, y, cpsi, spsi, b, fbx, fby, &loaded, largest);
-    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
-    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
-    *ax = fx * inv_mass;
-    *ay = fy * inv_mass;
+    newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
 /* -- surface faults (rotorbearing/kernel.py fault_force, faults.py) ------------------ */
@@ -143,26 +150,27 @@ ALWAYS_INLINE void acceleration_faulty(double x, double y, double vx, double vy,
                                        double *largest) {
     int loaded;
     fault_force(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fbx, fby, &loaded, largest, NULL);
-    double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
-    double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
-    *ax = fx * inv_mass;
-    *ay = fy * inv_mass;
+    newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
-/* kernel._channel: cos, sin of off + m*a at a step's three stage times */
+/* kernel._channel: cos, sin of off + m*a at step k's three stage times; at constant speed
+ * from the last step's end (out[4], out[5] on entry) but every RB_CHANNEL_RESYNC steps */
 ALWAYS_INLINE void channel(int on, double off, double m, int accelerating, double a0, double am, double ae, double ch,
-                           double sh, double *out) {
+                           double sh, int64_t k, double *out) {
     if (!on) {
         out[0] = 1.0; out[1] = 0.0; out[2] = 1.0; out[3] = 0.0; out[4] = 1.0; out[5] = 0.0;
         return;
     }
-    double c = cos(off + m * a0), s = sin(off + m * a0);
-    out[0] = c; out[1] = s;
     if (accelerating) {
+        out[0] = cos(off + m * a0); out[1] = sin(off + m * a0);
         out[2] = cos(off + m * am); out[3] = sin(off + m * am);
         out[4] = cos(off + m * ae); out[5] = sin(off + m * ae);
         return;
     }
+    double c, s;
+    if (k % RB_CHANNEL_RESYNC == 0) { c = cos(off + m * a0); s = sin(off + m * a0); }
+    else { c = out[4]; s = out[5]; }
+    out[0] = c; out[1] = s;
     double c_m = c * ch - s * sh;
     double s_m = s * ch + c * sh;
     out[2] = c_m; out[3] = s_m;
@@ -228,18 +236,16 @@ void rb_state_outputs(const double *s, double omega, double alpha, const RbBeari
                       double *ax, double *ay) {
     double cpsi = cos(s[5]), spsi = sin(s[5]), cphi = cos(s[4]), sphi = sin(s[4]);
     double ra = rot_a + b->unbalance * omega * omega, rb = rot_b + -b->unbalance * alpha;
-    double inv_mass = 1.0 / b->mass, fbx, fby, largest;
+    double inv_mass = 1.0 / b->mass;
     if (!b->fault.on) {
         bearing_force(s[0], s[1], cpsi, spsi, b, fx, fy, n_loaded, max_load);
-        acceleration(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, ax, ay,
-                     &fbx, &fby, &largest);
-        return;
+    } else {
+        double cd, sd, co, so, ci, si;
+        fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
+        fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
     }
-    double cd, sd, co, so, ci, si;
-    fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
-    fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
-    acceleration_faulty(s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, cd, sd,
-                        co, so, ci, si, ax, ay, &fbx, &fby, &largest);
+    /* the force once: the acceleration's is the same evaluation */
+    newton(s[2], s[3], cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, *fx, *fy, ax, ay);
 }
 
 void rb_state_ball_loads(const double *s, const RbBearing *b, double *loads) {
@@ -302,8 +308,10 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     double rb = rot_b + -unbalance * alpha;
     int rotor_force = ra != 0.0 || rb != 0.0 || (accelerating && unbalance != 0.0);
     double step = h;
+    /* the rotations are computed only where they are used: a short doStep pays for each */
     double c_half_psi = cos(0.5 * step * omega * cage_ratio), s_half_psi = sin(0.5 * step * omega * cage_ratio);
-    double c_half_phi = cos(0.5 * step * omega), s_half_phi = sin(0.5 * step * omega);
+    double c_half_phi = 1.0, s_half_phi = 0.0;
+    if (rotor_force) { c_half_phi = cos(0.5 * step * omega); s_half_phi = sin(0.5 * step * omega); }
     double cphi = 1.0, cphi_m = 1.0, cphi_e = 1.0, sphi = 0.0, sphi_m = 0.0, sphi_e = 0.0;
     double cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e;
     double ra_m = ra, ra_e = ra;
@@ -322,16 +330,19 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         i_on = f->inner_amp != 0.0;
         off_i = f->inner_order * (psi0 - phi0); m_i = f->inner_order * (cage_ratio - 1.0);
     }
-    double ch_d = cos(0.5 * step * omega * m_d), sh_d = sin(0.5 * step * omega * m_d);
-    double ch_o = cos(0.5 * step * omega * m_o), sh_o = sin(0.5 * step * omega * m_o);
-    double ch_i = cos(0.5 * step * omega * m_i), sh_i = sin(0.5 * step * omega * m_i);
+    double ch_d = 1.0, sh_d = 0.0, ch_o = 1.0, sh_o = 0.0, ch_i = 1.0, sh_i = 0.0;
+    if (faulty) {
+        ch_d = cos(0.5 * step * omega * m_d); sh_d = sin(0.5 * step * omega * m_d);
+        ch_o = cos(0.5 * step * omega * m_o); sh_o = sin(0.5 * step * omega * m_o);
+        ch_i = cos(0.5 * step * omega * m_i); sh_i = sin(0.5 * step * omega * m_i);
+    }
+    double d[6] = {0.0}, o[6] = {0.0}, w[6] = {0.0};    /* the channels; [4], [5] the last step's end */
     for (int64_t k = 0; k < n_total; k++) {
         if (k == n_steps) {
             step = h_last;
             c_half_psi = cos(0.5 * step * omega * cage_ratio);
             s_half_psi = sin(0.5 * step * omega * cage_ratio);
-            c_half_phi = cos(0.5 * step * omega);
-            s_half_phi = sin(0.5 * step * omega);
+            if (rotor_force) { c_half_phi = cos(0.5 * step * omega); s_half_phi = sin(0.5 * step * omega); }
             if (faulty) {
                 ch_d = cos(0.5 * step * omega * m_d); sh_d = sin(0.5 * step * omega * m_d);
                 ch_o = cos(0.5 * step * omega * m_o); sh_o = sin(0.5 * step * omega * m_o);
@@ -375,7 +386,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4, fbx, fby, largest;
         double vx2, vy2, vx3, vy3, vx4, vy4;
         if (faulty) {
-            double a0, am, ae, d[6], o[6], w[6];
+            double a0, am, ae;
             if (accelerating) {
                 a0 = omega * tau + 0.5 * alpha * tau * tau;
                 am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh);
@@ -383,15 +394,15 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
             } else {
                 a0 = am = ae = omega * tau;
             }
-            channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, d);
+            channel(d_on, off_d, m_d, accelerating, a0, am, ae, ch_d, sh_d, k, d);
             if (outer_defect) {
                 double ca = f->cos_angle, sa = f->sin_angle;
                 d[0] = cpsi * ca + spsi * sa; d[1] = spsi * ca - cpsi * sa;
                 d[2] = cpsi_m * ca + spsi_m * sa; d[3] = spsi_m * ca - cpsi_m * sa;
                 d[4] = cpsi_e * ca + spsi_e * sa; d[5] = spsi_e * ca - cpsi_e * sa;
             }
-            channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, o);
-            channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, w);
+            channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, k, o);
+            channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, k, w);
             acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0], d[1],
                                 o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest);
             if (stats) accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau);
