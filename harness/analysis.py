@@ -45,9 +45,10 @@ def amplitude_spectrum(time, signal, transient: float = 0.0, pad: int = 1) -> Sp
         raise UserError("the spectrum needs equally spaced samples")
     if pad < 1 or int(pad) != pad:
         raise UserError(f"pad = {pad!r} is not allowed: must be an integer >= 1")
-    window = np.hanning(s.size)
+    from scipy.fft import rfft      # numpy's pocketfft bit for bit, with its plans cached: a run's
+    window = np.hanning(s.size)     # lengths repeat, and 4 x 25001 points needs Bluestein's method
     n = int(pad) * s.size
-    spectrum = np.fft.rfft((s - s.mean()) * window, n=n)
+    spectrum = rfft((s - s.mean()) * window, n=n)
     amplitude = 2.0 * np.abs(spectrum) / window.sum()
     amplitude[0] /= 2.0
     return Spectrum(np.fft.rfftfreq(n, dt[0]), amplitude, 1.0 / (s.size * dt[0]))
@@ -203,6 +204,7 @@ def zero_one_test(phi, n_c: int = 100, seed: int = 1) -> float:
     """Gottwald & Melbourne's 0-1 test for chaos (the modified, regression-free
     version with the correlation method): about 0 for regular (periodic or
     quasi-periodic) dynamics, about 1 for chaotic, from a scalar sequence."""
+    from .analysis_kernels import mean_square_displacements
     phi = np.asarray(phi, float)
     n_total = phi.size
     if n_total < 100:
@@ -211,12 +213,15 @@ def zero_one_test(phi, n_c: int = 100, seed: int = 1) -> float:
     mean = phi.mean()
     j = np.arange(1, n_total + 1)
     n = np.arange(1, n_cut + 1)
-    rng = np.random.default_rng(seed)
+    cs = np.random.default_rng(seed).uniform(math.pi / 5, 4 * math.pi / 5, n_c)
+    # the translation variables of every c at once (row by row the products and sums of one c)
+    angle = cs[:, None] * j
+    p = np.cumsum(phi * np.cos(angle), axis=1)
+    q = np.cumsum(phi * np.sin(angle), axis=1)
+    msd = np.empty((n_c, n_cut))
+    mean_square_displacements(p, q, n_cut, msd)
     values = []
-    for c in rng.uniform(math.pi / 5, 4 * math.pi / 5, n_c):
-        p = np.cumsum(phi * np.cos(j * c))
-        q = np.cumsum(phi * np.sin(j * c))
-        m = np.array([np.mean((p[k:] - p[:-k]) ** 2 + (q[k:] - q[:-k]) ** 2) for k in n])
+    for c, m in zip(cs, msd):
         d = m - mean ** 2 * (1 - np.cos(n * c)) / (1 - math.cos(c))
         if np.std(d) == 0.0:
             values.append(0.0)
@@ -236,24 +241,14 @@ def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_p
     if len(points) < 2:
         raise UserError(f"{len(points)} section points: too few to classify")
     tol = rel_tol * orbit_size if orbit_size > 0 else 1e-30
-    centres, labels = [], []
-    for pt in points:
-        for i, c in enumerate(centres):
-            if np.max(np.abs(pt - c)) <= tol:
-                labels.append(i)
-                break
-        else:
-            if len(centres) > max_period:
-                labels = None
-                break
-            centres.append(pt)
-            labels.append(len(centres) - 1)
-    n_distinct = len(centres) if labels is not None else max_period + 1
-    if labels is not None:
+    from .analysis_kernels import section_labels
+    seq = np.empty(len(points), np.int64)
+    count = section_labels(points, tol, max_period + 1, seq)    # distinct points, up to max_period + 1
+    n_distinct = count if count >= 0 else max_period + 1
+    if count >= 0:
         if n_distinct == 1:
             return MotionClass("synchronous", len(points), 1, tol, lyapunov=lyapunov)
         period = n_distinct
-        seq = np.array(labels)
         if len(seq) > 2 * period and np.all(seq[period:] == seq[:-period]):
             return MotionClass(f"{period}T-periodic", len(points), n_distinct, tol, lyapunov=lyapunov)
     k = zero_one_test(points[:, 0]) if len(points) >= 100 else None

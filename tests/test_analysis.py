@@ -120,3 +120,52 @@ def test_lyapunov_decides_between_quasi_periodic_and_chaotic_when_given():
     c = an.classify(cloud, 1.0, lyapunov=-83.0)
     assert c.decided_by == "lyapunov" and c.k_01 is not None
     assert an.classify(np.zeros((50, 2)), 1.0, lyapunov=-83.0).motion_class == "synchronous"
+
+
+# -- the fast paths give numpy's numbers bit for bit -------------------------------------
+def _zero_one_by_the_book(phi, n_c=100, seed=1):
+    """The 0-1 test as Gottwald & Melbourne write it, one c at a time in numpy."""
+    n_total = phi.size
+    n_cut, mean = n_total // 10, phi.mean()
+    j, n = np.arange(1, n_total + 1), np.arange(1, n_cut + 1)
+    values = []
+    for c in np.random.default_rng(seed).uniform(math.pi / 5, 4 * math.pi / 5, n_c):
+        p, q = np.cumsum(phi * np.cos(j * c)), np.cumsum(phi * np.sin(j * c))
+        m = np.array([np.mean((p[k:] - p[:-k]) ** 2 + (q[k:] - q[:-k]) ** 2) for k in n])
+        d = m - mean ** 2 * (1 - np.cos(n * c)) / (1 - math.cos(c))
+        values.append(0.0 if np.std(d) == 0.0 else np.corrcoef(n, d)[0, 1])
+    return float(np.median(values))
+
+
+def test_pairwise_sum_is_numpys_sum_bit_for_bit():
+    from harness.analysis_kernels import pairwise_sum
+    rng = np.random.default_rng(11)
+    for size in [*range(1, 300), 1000, 1023, 4097, 25001]:
+        a = rng.standard_normal(size) * 10.0 ** rng.uniform(-8, 8, size)
+        assert pairwise_sum(a, 0, size) == np.add.reduce(a), size
+        assert pairwise_sum(a, size // 3, size - size // 3) == np.add.reduce(a[size // 3:]), size
+
+
+def test_zero_one_test_gives_the_books_numbers_bit_for_bit():
+    xh, yh, henon = 0.1, 0.1, []
+    for _ in range(1500):
+        xh, yh = 1 - 1.4 * xh * xh + yh, 0.3 * xh
+        henon.append(xh)
+    t = np.arange(1000) * 0.37
+    rng = np.random.default_rng(4)
+    for phi in (np.array(henon[300:]), np.sin(t) + 0.5 * np.sin(math.sqrt(2) * t), np.cos(t[:100]),
+                2.7e-6 + 1e-7 * rng.standard_normal(229), np.zeros(150)):
+        assert an.zero_one_test(phi) == _zero_one_by_the_book(phi)
+
+
+def test_the_spectrum_is_numpys_fft_bit_for_bit():
+    # 0.5 s left of 3 s at 1e-4 s, padded 4x: 100004 points, Bluestein's method (the paper's case)
+    t = np.arange(30001) * 1e-4
+    s = 1e-7 * np.sin(2 * np.pi * 324.8 * t) + 1e-9 * np.random.default_rng(5).standard_normal(t.size)
+    for pad in (1, 2, 4):
+        got = an.amplitude_spectrum(t, s, 0.5, pad=pad)
+        settled = s[t >= 0.5]
+        window = np.hanning(settled.size)
+        expected = 2.0 * np.abs(np.fft.rfft((settled - settled.mean()) * window, n=pad * settled.size)) / window.sum()
+        expected[0] /= 2.0
+        np.testing.assert_array_equal(got.amplitude, expected)
