@@ -35,6 +35,7 @@ from . import paper
 from .errors import HarnessError, UserError
 from .results import _atomic
 from .sweep import SweepStore, _parse, compute_points, point_parameters
+from .timing import timed
 
 CASES = paper.CASES
 #: the figures of each case, as the paper study reports them, and the Lyapunov exponent
@@ -208,16 +209,37 @@ def model_point(point: dict) -> dict:
     return {k: point[k] for k in keep}
 
 
-def evaluate_case(point: dict, settings: RobustnessSettings):
+#: s of Benettin's method after the transient, as the paper study's exponent (``paper.case_lyapunov``)
+LYAPUNOV_MEASURE = 2.0
+
+
+def case_lyapunov(params, result, settings: RobustnessSettings) -> float:
+    """The case's largest Lyapunov exponent as the paper study computes it, with the run just made
+    as the reference trajectory when it covers the transient and the measure (then only the
+    neighbour is integrated; the same exponent to the rounding of the angles, see
+    ``rotorbearing.lyapunov.rotor_lyapunov``)."""
+    from rotorbearing.lyapunov import rotor_lyapunov, run_states
+    if settings.transient + LYAPUNOV_MEASURE > settings.stop_time:
+        return paper.case_lyapunov(params.n_balls, 0.0, settings.transient, params=params)
+    states, step = run_states(result, "RotorBearing.")
+    return rotor_lyapunov(params, transient=settings.transient, measure=LYAPUNOV_MEASURE, reference=states,
+                          reference_step=step)
+
+
+def evaluate_case(point: dict, settings: RobustnessSettings, timing: dict | None = None):
     """(point, figures, None) or (point, None, error message): the case as the paper study
     computes it, from the core kernel (identical at constant speed; see
-    ``paper.core_case_result``).  Never raises."""
+    ``paper.core_case_result``).  Never raises.  With ``timing``, the seconds of its parts
+    (kernel, lyapunov, analysis) are added to it."""
     try:
         params = point_parameters(model_point(point))
         n = params.n_balls
-        result = paper.core_case_result(params, settings.stop_time, settings.step)
-        lyapunov = paper.case_lyapunov(n, 0.0, settings.transient, params=params)
-        report = paper.analyse_case(result, n, settings.transient, lyapunov=lyapunov).report()
+        with timed(timing, "kernel"):
+            result = paper.core_case_result(params, settings.stop_time, settings.step)
+        with timed(timing, "lyapunov"):
+            lyapunov = case_lyapunov(params, result, settings)
+        with timed(timing, "analysis"):
+            report = paper.analyse_case(result, n, settings.transient, lyapunov=lyapunov).report()
         figures = {k: report[k] for k in NUMERIC}
         figures.update(motion_class=report["motion_class"], lyapunov_per_s=lyapunov)
         return point, figures, None

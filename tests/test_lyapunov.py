@@ -80,3 +80,46 @@ def test_an_unbalance_of_2e_5_is_chaotic_for_every_ball_count(n_balls, exponent)
     motion = an.classify(np.c_[section.x, section.y], size, lyapunov=lam)
     assert motion.motion_class == "chaotic"
     assert motion.k_01 > 0.9, motion.k_01
+
+
+def _run_states(p, stop_time):
+    from rotorbearing.lyapunov import run_states
+    return run_states(rb.simulate(p, stop_time=stop_time, output_interval=1e-4))
+
+
+@pytest.mark.parametrize("n_balls", [9, 10, 11])
+def test_the_run_as_reference_gives_the_integrated_exponent_to_the_angles_rounding(n_balls):
+    # the reference integrated again in steps of tau, or the recorded run (steps of 1e-4 s):
+    # the same RK4 steps, the angles accumulated per tau or per record; regular motion
+    # keeps that rounding (1e-16 of the angle) at about 1e-8 of the exponent
+    p = rb.RotorBearingParameters(n_balls=n_balls)
+    integrated = rotor_lyapunov(p, transient=0.5, measure=2.0)
+    states, step = _run_states(p, 2.5)
+    reused = rotor_lyapunov(p, transient=0.5, measure=2.0, reference=states, reference_step=step)
+    assert reused == pytest.approx(integrated, rel=1e-7)
+    assert reused < -20.0
+
+
+def test_the_run_as_reference_is_chaotic_where_the_integrated_one_is():
+    # chaos: the two references part after about a second, each finite-time exponent is a sample
+    # of the same scatter (59 and 58 /s here), both far above the threshold
+    p = rb.RotorBearingParameters(n_balls=9, unbalance=2e-5)
+    states, step = _run_states(p, 2.5)
+    reused = rotor_lyapunov(p, transient=0.5, measure=2.0, reference=states, reference_step=step)
+    assert reused == pytest.approx(rotor_lyapunov(p, transient=0.5, measure=2.0), rel=0.2)
+    assert reused > 10.0
+
+
+def test_a_reference_that_is_not_the_run_is_refused():
+    from rotorbearing.parameters import ParameterError
+    p = rb.RotorBearingParameters(n_balls=9)
+    states, step = _run_states(p, 0.2)
+    with pytest.raises(ParameterError, match="reference covers 0.2 s; the exponent needs transient"):
+        rotor_lyapunov(p, transient=0.1, measure=0.2, reference=states, reference_step=step)
+    with pytest.raises(ParameterError, match="not a run of these parameters"):
+        rotor_lyapunov(rb.RotorBearingParameters(n_balls=10), transient=0.1, measure=0.05, reference=states,
+                       reference_step=step)
+    with pytest.raises(ParameterError, match="reference_step = 3e-05 is not allowed"):
+        rotor_lyapunov(p, transient=0.1, measure=0.05, reference=states, reference_step=3e-5)
+    with pytest.raises(ParameterError, match="rows of 6 finite numbers"):
+        rotor_lyapunov(p, transient=0.1, measure=0.05, reference=states[:, :4], reference_step=step)
