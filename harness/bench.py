@@ -106,7 +106,8 @@ def bench_fault_off_against_main(quick: bool) -> dict:
 
 def _throughput(evaluate, todo, label: str, error_index: int = 2, **kwargs) -> dict:
     """Tasks per second of ``evaluate`` over ``todo`` on 1 and 2 local Dask workers, each
-    cluster warmed with a task per worker first; a failed task is an error."""
+    cluster warmed with a task per worker first; a failed task is an error.  ``results`` holds
+    what the tasks returned on 1 worker."""
     from dask.distributed import wait
 
     from .sweep import _Cluster
@@ -120,7 +121,30 @@ def _throughput(evaluate, todo, label: str, error_index: int = 2, **kwargs) -> d
             failed = [r for r in results if r[error_index] is not None]
             if failed:
                 raise ArithmeticError(f"{label} failed: {failed[:2]}")
-    return {1: rates[1], 2: rates[2], "efficiency": rates[2] / (2 * rates[1])}
+            if workers == 1:
+                rates["results"] = results
+    return {1: rates[1], 2: rates[2], "efficiency": rates[2] / (2 * rates[1]), "results": rates["results"]}
+
+
+def timed_task(point, evaluate=None, **kwargs):
+    """``evaluate(point, **kwargs, timing=...)``'s result, with the seconds of its parts after it."""
+    timing = {}
+    return (*evaluate(point, timing=timing, **kwargs), timing)
+
+
+PARTS = ("kernel", "lyapunov", "analysis")
+
+
+def shares(rates: dict, label: str) -> dict:
+    """Where a point's time goes on 1 worker: each part's share of the wall time per point (the
+    parts' mean inside the tasks), and the rest, Dask's (scheduling, transfers, the worker's own
+    threads) as ``overhead``."""
+    per_point = 1.0 / rates[1]
+    spent = {part: statistics.fmean(r[-1].get(part, 0.0) for r in rates["results"]) for part in PARTS}
+    out = {f"{label}_share_{part}": spent[part] / per_point for part in PARTS}
+    out[f"{label}_share_overhead"] = 1.0 - sum(spent.values()) / per_point
+    out[f"{label}_point_s_1"] = per_point
+    return out
 
 
 def bench_dataset(quick: bool) -> dict:
@@ -234,9 +258,9 @@ def bench_sweep(quick: bool) -> dict:
     from .sweep import SweepSettings, evaluate_point, grid, parse_vary
     settings = SweepSettings(transient=0.5, window=0.5, revolutions=40, lyapunov=True, lyapunov_time=0.5)
     points = grid([parse_vary(f"speed_rpm=3000:12000:{8 if quick else 24}")], {"n_balls": 10})
-    rates = _throughput(evaluate_point, points, "sweep points", settings=settings)
+    rates = _throughput(timed_task, points, "sweep points", evaluate=evaluate_point, settings=settings)
     return {"sweep_points_per_s_1": rates[1], "sweep_points_per_s_2": rates[2],
-            "sweep_scaling_efficiency": rates["efficiency"], "sweep_points": len(points)}
+            "sweep_scaling_efficiency": rates["efficiency"], "sweep_points": len(points), **shares(rates, "sweep")}
 
 
 _START = """
@@ -352,6 +376,8 @@ def bench_robustness(quick: bool) -> dict:
     inputs = default_inputs()
     rows = design(inputs, 2 if quick else 8, DEFAULT_SEED)
     points = [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
-    rates = _throughput(evaluate_case, points, "robustness points", settings=RobustnessSettings())
+    rates = _throughput(timed_task, points, "robustness points", evaluate=evaluate_case,
+                        settings=RobustnessSettings())
     return {"robustness_points_per_s_1": rates[1], "robustness_points_per_s_2": rates[2],
-            "robustness_scaling_efficiency": rates["efficiency"], "robustness_points": len(points)}
+            "robustness_scaling_efficiency": rates["efficiency"], "robustness_points": len(points),
+            **shares(rates, "robustness")}

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import UserError
+from .timing import timed
 
 METRICS = ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov")
 
@@ -184,33 +185,41 @@ def _run_fmu(params, stop, settings):
     return result
 
 
-def point_metrics(result, params, settings: SweepSettings) -> dict:
+def point_metrics(result, params, settings: SweepSettings, timing: dict | None = None) -> dict:
+    """The point's figures from its run (with ``timing``, the seconds of the lyapunov and the
+    analysis parts added to it)."""
     from . import analysis as an
-    t = result["time"]
-    settled = t >= settings.transient
-    x, y = result["x"][settled], result["y"][settled]
-    spectrum = an.amplitude_spectrum(t, result["x"], settings.transient, pad=2)
-    peaks = an.find_peaks(spectrum, count=1)
-    rate = np.full_like(t, params.omega)
-    section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"], result["rotor_angle"],
-                                  2 * math.pi, rate, settings.transient)
-    size = max(np.ptp(x), np.ptp(y))
+    with timed(timing, "analysis"):
+        t = result["time"]
+        settled = t >= settings.transient
+        x, y = result["x"][settled], result["y"][settled]
+        spectrum = an.amplitude_spectrum(t, result["x"], settings.transient, pad=2)
+        peaks = an.find_peaks(spectrum, count=1)
+        rate = np.full_like(t, params.omega)
+        section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"],
+                                      result["rotor_angle"], 2 * math.pi, rate, settings.transient)
+        size = max(np.ptp(x), np.ptp(y))
     lyapunov = None
     if settings.lyapunov:
         from rotorbearing.lyapunov import rotor_lyapunov
-        lyapunov = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
-    motion = (an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
-              if len(section.x) >= 2 else "undetermined (too few revolutions)")
+        with timed(timing, "lyapunov"):
+            lyapunov = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
+    with timed(timing, "analysis"):
+        motion = (an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
+                  if len(section.x) >= 2 else "undetermined (too few revolutions)")
     return {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
             "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
             "motion_class": motion, "lyapunov": float("nan") if lyapunov is None else lyapunov}
 
 
-def evaluate_point(point: dict, settings: SweepSettings):
-    """(point, metrics, None) or (point, None, error message): never raises."""
+def evaluate_point(point: dict, settings: SweepSettings, timing: dict | None = None):
+    """(point, metrics, None) or (point, None, error message): never raises.  With ``timing``, the
+    seconds of its parts (kernel, lyapunov, analysis) are added to it."""
     try:
         params = point_parameters(point)
-        return point, point_metrics(run_point(params, settings), params, settings), None
+        with timed(timing, "kernel"):
+            result = run_point(params, settings)
+        return point, point_metrics(result, params, settings, timing), None
     except Exception as error:
         return point, None, f"{type(error).__name__}: {error}"
 
@@ -409,10 +418,14 @@ class _Cluster:
             except (OSError, TimeoutError) as error:
                 raise UserError(f"cannot reach the Dask scheduler at {scheduler!r}: {error}") from None
         else:
+            import dask
             n = workers or os.cpu_count() or 1
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, scheduler_kwargs={"dashboard": False},
-                                        silence_logs=logging.ERROR)
+            # no dashboard, so no use for the workers' profiler, which samples the running point's
+            # stack every 10 ms (under the GIL)
+            with dask.config.set({"distributed.worker.profile.enabled": False}):
+                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, scheduler_kwargs={"dashboard": False},
+                                            silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
 
     def __enter__(self):

@@ -23,3 +23,18 @@ def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
     assert figures["scipy_agreement_rel_p2p"] < 1e-3        # both integrators gave the same trajectory
     robustness = {"robustness_points_per_s_1", "robustness_points_per_s_2", "robustness_scaling_efficiency"}
     assert robustness <= set(figures), robustness - set(figures)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("label", ["sweep", "robustness"])
+def test_a_points_time_is_split_into_its_parts_and_dasks(label):
+    # the parts are timed inside the tasks of the 1-worker run; what they do not cover of its wall
+    # time per point is Dask's: every share is a fraction and they add up to 1
+    from harness import bench
+    figures = (bench.bench_sweep if label == "sweep" else bench.bench_robustness)(quick=True)
+    parts = [f"{label}_share_{part}" for part in (*bench.PARTS, "overhead")]
+    assert set(parts) <= set(figures), set(parts) - set(figures)
+    assert sum(figures[k] for k in parts) == pytest.approx(1.0, abs=1e-9)
+    for key in parts[:3]:
+        assert 0.0 < figures[key] < 1.0, (key, figures[key])
+    assert figures[f"{label}_point_s_1"] == pytest.approx(1.0 / figures[f"{label}_points_per_s_1"])
