@@ -222,12 +222,30 @@ def bench_coupled(quick: bool, native: bool = False) -> dict:
             "coupled_per_fmu_s_per_sim_s": {k: v / span for k, v in timing.items() if k != "loop"}}
 
 
-def bench_paper(quick: bool) -> dict:
+def _paper_once(cache: str, *options) -> float:
+    """Wall time of ``python -m harness paper`` in a fresh process, with the result cache ``cache``."""
+    from .result_cache import CACHE_ENV
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "harness", "paper", "--out", out, "--quiet"], check=True,
-                       capture_output=True)
-        return {"paper_study_s": time.perf_counter() - start}
+        subprocess.run([sys.executable, "-m", "harness", "paper", "--out", out, "--quiet", *options], check=True,
+                       capture_output=True, env={**os.environ, CACHE_ENV: cache})
+        return time.perf_counter() - start
+
+
+def bench_paper(quick: bool) -> dict:
+    """The main job as a user runs it: the first time (an empty result cache: cold), the
+    second (warm), and the same work in one process without the cache (the serial
+    baseline), interleaved, medians.  The FMUs are built and numba's cache is filled
+    before (their first-time costs are ``fmu_start_cold_s`` and the build's)."""
+    serial, cold, warm = [], [], []
+    for _ in range(1 if quick else 3):
+        with tempfile.TemporaryDirectory() as cache:
+            serial.append(_paper_once("off", "--workers", "1"))
+            cold.append(_paper_once(cache))
+            warm.append(_paper_once(cache))
+    median = statistics.median
+    return {"paper_study_s": median(cold), "paper_study_warm_s": median(warm),
+            "paper_study_serial_s": median(serial), "paper_study_speedup": median(serial) / median(cold)}
 
 
 def bench_sweep(quick: bool) -> dict:

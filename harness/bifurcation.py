@@ -8,6 +8,7 @@ branches (ball counts x directions) run in parallel on Dask.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import math
 from dataclasses import dataclass
@@ -179,18 +180,76 @@ def coexisting(branches: dict, value: float, tolerance: float = COEXIST_TOLERANC
     return any(abs(up[k] - down[k]) > tolerance * max(up[k], down[k]) for k in (2, 3))
 
 
-def jumps_near(n_balls: int, value: float, span: float, step: float, sets: dict | None = None,
-               name: str = "speed_rpm", settings: BranchSettings | None = None) -> dict:
-    """Continuation up and down over ``value`` ± ``span`` in steps of ``step`` for one ball
-    count (in this process); the jumps found, the nearest one and whether two responses
-    coexist at ``value``."""
-    settings = settings or BranchSettings()
+def continuation_values(value: float, span: float, step: float) -> list:
+    """``value`` ± ``span`` in steps of ``step``, with exactly ``value`` in the middle."""
     count = int(round(2 * span / step)) + 1
     values = [value - span + k * step for k in range(count)]
     values[count // 2] = value            # exactly the value asked about
-    base = {**(sets or {}), "n_balls": n_balls}
-    branches = {"up": run_branch(name, values, base, "up", settings),
-                "down": run_branch(name, values, base, "down", settings)}
+    return values
+
+
+#: the modules whose code, besides the core's, determines a branch (see result_cache)
+BRANCH_MODULES = ("harness.bifurcation", "harness.analysis", "harness.sweep")
+
+
+def branch_key(name: str, values, base: dict, direction: str, settings: BranchSettings) -> str:
+    from . import result_cache
+    inputs = {"name": name, "values": list(values), "base": base, "direction": direction,
+              "settings": dataclasses.asdict(settings)}
+    return result_cache.key("branch", inputs, BRANCH_MODULES)
+
+
+def cached_branch_rows(name: str, values, base: dict, direction: str, settings: BranchSettings):
+    """``run_branch``'s rows from the result cache, or None when they are not there."""
+    from . import result_cache
+    ordered = list(values) if direction == "up" else list(values)[::-1]
+
+    def check(payload):
+        if len(payload) != len(ordered):
+            raise ValueError("another number of values")
+        rows = []
+        for value, row in zip(ordered, payload):
+            stored, section, p2p_x, p2p_y, mean_x = row
+            figures = [float(v) for v in (stored, p2p_x, p2p_y, mean_x)]
+            xs = np.array(section, dtype=float)
+            if figures[0] != value or xs.ndim != 1 or not np.all(np.isfinite(xs)) \
+                    or not all(map(math.isfinite, figures)) or min(figures[1:3]) < 0.0:
+                raise ValueError("a row that run_branch cannot have written")
+            rows.append((value, xs, *figures[1:]))
+        return rows
+    return result_cache.load("branch", branch_key(name, values, base, direction, settings), check)
+
+
+def store_branch_rows(name: str, values, base: dict, direction: str, settings: BranchSettings, rows) -> None:
+    from . import result_cache
+    payload = [[float(r[0]), [float(x) for x in r[1]], r[2], r[3], r[4]] for r in rows]
+    result_cache.store("branch", branch_key(name, values, base, direction, settings), payload)
+
+
+def cached_branch(name: str, values, base: dict, direction: str, settings: BranchSettings):
+    """``run_branch``, from the result cache when it holds these inputs (computed and kept there otherwise)."""
+    rows = cached_branch_rows(name, values, base, direction, settings)
+    if rows is None:
+        rows = run_branch(name, values, base, direction, settings)
+        store_branch_rows(name, values, base, direction, settings, rows)
+    return rows
+
+
+def branch_jumps(branches: dict, value: float, span: float, step: float, name: str = "speed_rpm") -> dict:
+    """The jumps of the ``{"up": rows, "down": rows}`` continuation over ``value`` ± ``span``,
+    the nearest one and whether two responses coexist at ``value``."""
     jumps = sorted(response_jumps(branches), key=lambda j: abs(j.at - value))
     return {"parameter": name, "value": value, "span": span, "step": step, "jumps": jumps,
             "nearest": jumps[0] if jumps else None, "coexisting": coexisting(branches, value)}
+
+
+def jumps_near(n_balls: int, value: float, span: float, step: float, sets: dict | None = None,
+               name: str = "speed_rpm", settings: BranchSettings | None = None) -> dict:
+    """Continuation up and down over ``value`` ± ``span`` in steps of ``step`` for one ball
+    count (in this process, each branch from the result cache when it holds it); the jumps
+    found, the nearest one and whether two responses coexist at ``value``."""
+    settings = settings or BranchSettings()
+    values = continuation_values(value, span, step)
+    base = {**(sets or {}), "n_balls": n_balls}
+    branches = {d: cached_branch(name, values, base, d, settings) for d in ("up", "down")}
+    return branch_jumps(branches, value, span, step, name)

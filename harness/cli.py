@@ -36,7 +36,8 @@ def _simulate(args) -> int:
 def _paper(args) -> int:
     from .paper import CASES, run_paper_study
     doc = run_paper_study(args.out, unbalance=args.unbalance, stop_time=args.stop_time,
-                          transient=args.transient, step=args.step, progress=not args.quiet, native=args.native)
+                          transient=args.transient, step=args.step, progress=not args.quiet, native=args.native,
+                          workers=args.workers)
     print(f"{'balls':>5} {'f_vc [Hz]':>10} {'mean x [µm]':>12} {'p2p x [µm]':>11} {'p2p y [µm]':>11} "
           f"{'amp f_vc x':>11} {'amp f_vc y':>11}  motion (revolution / ball passage)")
     for n in CASES:
@@ -282,6 +283,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"communication step [s] (default {DEFAULT_STEP:g})")
     paper.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     paper.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    paper.add_argument("--workers", dest="workers", type=_integer, default=None,
+                       help="local cluster processes for the cases and continuations (default: one per core; "
+                            "1: in this process)")
     paper.set_defaults(run=_paper)
 
     analyze = commands.add_parser("analyze", help="spectra, Poincaré maps and motion class of a result file")

@@ -15,6 +15,7 @@ import numpy as np
 from . import analysis as an
 from .errors import UserError
 from .results import _atomic
+from .tasks import StudyGraph
 
 CASES = (9, 10, 11)
 SPEED_RPM = 5500.0
@@ -166,8 +167,13 @@ def nearest_jump(n_balls: int, unbalance: float = 0.0, speed_rpm: float = SPEED_
                  step: float = JUMP_STEP_RPM) -> dict:
     """How far ``speed_rpm`` is from the nearest jump of the case's response curve, from a
     continuation up and down (the core at constant speed, as ``harness bifurcation``)."""
-    from .bifurcation import JUMP_FACTOR, jumps_near
-    found = jumps_near(n_balls, speed_rpm, span, step, sets={"unbalance": unbalance})
+    from .bifurcation import jumps_near
+    return jump_entry(jumps_near(n_balls, speed_rpm, span, step, sets={"unbalance": unbalance}), speed_rpm, span, step)
+
+
+def jump_entry(found: dict, speed_rpm: float, span: float, step: float) -> dict:
+    """The report's entry for the continuation ``found`` (as ``bifurcation.jumps_near`` returns it)."""
+    from .bifurcation import JUMP_FACTOR
     jump = found["nearest"]
     entry = {"searched_rpm": [speed_rpm - span, speed_rpm + span], "step_rpm": step, "jump_factor": JUMP_FACTOR,
              "coexisting_responses": found["coexisting"], "jumps_found": len(found["jumps"])}
@@ -178,45 +184,107 @@ def nearest_jump(n_balls: int, unbalance: float = 0.0, speed_rpm: float = SPEED_
             "p2p_x_um": [round(v, 4) for v in jump.p2p_x_um], "p2p_y_um": [round(v, 4) for v in jump.p2p_y_um]}
 
 
+def _case_task(n_balls: int, unbalance: float, stop_time: float, transient: float, step: float,
+               native: bool) -> CaseAnalysis:
+    """One case: its coupled run and its analysis."""
+    result = run_case(n_balls, unbalance, stop_time, step, False, native)
+    return analyse_case(result, n_balls, transient, unbalance=unbalance,
+                        lyapunov=case_lyapunov(n_balls, unbalance, transient))
+
+
+def _figure_task(case: CaseAnalysis, path: Path) -> None:
+    from .figures import case_figure, close, save_figure
+    fig = case_figure(case)
+    save_figure(fig, path)
+    close(fig)
+
+
+def _jump_branch(n_balls: int, unbalance: float, direction: str):
+    """One branch of a case's continuation (from the result cache when it holds it)."""
+    from .bifurcation import cached_branch
+    return cached_branch(*_jump_branch_inputs(n_balls, unbalance, direction))
+
+
+def _jump_branch_inputs(n_balls: int, unbalance: float, direction: str) -> tuple:
+    from .bifurcation import BranchSettings, continuation_values
+    return ("speed_rpm", continuation_values(SPEED_RPM, JUMP_SPAN_RPM, JUMP_STEP_RPM),
+            {"unbalance": unbalance, "n_balls": n_balls}, direction, BranchSettings())
+
+
+def _add_continuations(graph: StudyGraph, unbalance: float) -> dict:
+    """{(n_balls, direction): the branch's rows from the result cache, or None}; a branch
+    not there is added to ``graph`` as ("branch", n_balls, direction)."""
+    from .bifurcation import cached_branch_rows
+    stored = {}
+    for n in CASES:
+        for d in ("up", "down"):
+            stored[n, d] = cached_branch_rows(*_jump_branch_inputs(n, unbalance, d))
+            if stored[n, d] is None:
+                graph.add(("branch", n, d), f"case {n} balls: continuation over {SPEED_RPM - JUMP_SPAN_RPM:g}-"
+                          f"{SPEED_RPM + JUMP_SPAN_RPM:g} rpm, {d}", _jump_branch, n, unbalance, d)
+    return stored
+
+
+def _continuation_jumps(stored: dict, done: dict) -> dict:
+    """{n_balls: ``bifurcation.branch_jumps``} from the stored branches and those ``done``."""
+    from .bifurcation import branch_jumps
+    rows = lambda n, d: stored[n, d] if stored[n, d] is not None else done[("branch", n, d)]
+    return {n: branch_jumps({d: rows(n, d) for d in ("up", "down")}, SPEED_RPM, JUMP_SPAN_RPM, JUMP_STEP_RPM)
+            for n in CASES}
+
+
+def continuation_jumps(unbalance: float = 0.0, workers: int | None = None, progress: bool = False) -> dict:
+    """{n_balls: ``bifurcation.branch_jumps``} of the three cases' continuations, as the study finds them."""
+    graph = StudyGraph(progress)
+    stored = _add_continuations(graph, unbalance)
+    return _continuation_jumps(stored, graph.run(workers))
+
+
 def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, transient: float = TRANSIENT,
                     step: float = 1e-4, progress: bool = True, figures: bool = True, jumps: bool = True,
-                    native: bool = False) -> dict:
+                    native: bool = False, workers: int | None = None) -> dict:
     """Run the three cases, write paper_report.json, paper_report.md and the figures
-    (``jumps``: also find each case's nearest jump of its response curve; ``native``: on the native FMUs)."""
+    (``jumps``: also find each case's nearest jump of its response curve; ``native``: on the native FMUs).
+
+    The cases, their figures and the continuations' branches are independent: they run
+    on a local cluster of ``workers`` processes (default: one per core; 1: in this
+    process).  A branch kept in the result cache (see ``result_cache``) is not run again."""
     if not (isinstance(unbalance, (int, float)) and math.isfinite(unbalance) and 0.0 <= unbalance <= 1.0):
         raise UserError(f"unbalance = {unbalance!r} is not allowed: must be a finite number in [0, 1] [kg.m]")
     if not (math.isfinite(transient) and 0.0 <= transient < stop_time):
         raise UserError(f"transient = {transient!r} is not allowed: must be in [0, stop_time = {stop_time!r}) [s]")
+    if workers is not None and not (isinstance(workers, int) and not isinstance(workers, bool) and 1 <= workers <= 256):
+        raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
     revolutions = (stop_time - transient) * SPEED_RPM / 60.0
     if revolutions < 200:
         raise UserError(f"stop_time - transient = {stop_time - transient:g} s gives {revolutions:.0f} revolutions "
                         f"at {SPEED_RPM:g} rpm: at least 200 Poincaré points are needed")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    report, cases, started = {}, {}, clock.perf_counter()
+    started = clock.perf_counter()
+    from .system import default_ssp
+    default_ssp(native=native)          # built here, once, before the runs that use it start
+    graph = StudyGraph(progress)
     for n in CASES:
-        if progress:
-            print(f"case {n} balls: co-simulating {stop_time:g} s ...", file=sys.stderr, flush=True)
-        result = run_case(n, unbalance, stop_time, step, progress, native)
-        case = analyse_case(result, n, transient, unbalance=unbalance, lyapunov=case_lyapunov(n, unbalance, transient))
-        cases[n] = case
-        report[str(n)] = case.report()
+        graph.add(("case", n), f"case {n} balls: co-simulation of {stop_time:g} s and analysis", _case_task,
+                  n, unbalance, stop_time, transient, step, native)
+    stored = _add_continuations(graph, unbalance) if jumps else None
+    if figures:
+        for n in CASES:
+            graph.add(("figure", n), f"case {n} balls: figure", _figure_task, graph.result_of(("case", n)),
+                      out / f"fig_n{n}.png")
+    done = graph.run(workers)
+    found = _continuation_jumps(stored, done) if jumps else {}
+    report = {}
+    for n in CASES:
+        report[str(n)] = done[("case", n)].report()
         if jumps:
-            if progress:
-                print(f"case {n} balls: continuation over {SPEED_RPM - JUMP_SPAN_RPM:g}-{SPEED_RPM + JUMP_SPAN_RPM:g} "
-                      f"rpm, up and down ...", file=sys.stderr, flush=True)
-            report[str(n)]["nearest_jump"] = nearest_jump(n, unbalance)
+            report[str(n)]["nearest_jump"] = jump_entry(found[n], SPEED_RPM, JUMP_SPAN_RPM, JUMP_STEP_RPM)
     wall = clock.perf_counter() - started
     meta = {"speed_rpm": SPEED_RPM, "unbalance_kg_m": unbalance, "stop_time_s": stop_time,
             "transient_s": transient, "communication_step_s": step, "wall_time_s": round(wall, 2),
             "mapping": "the paper's vertical direction is x here (the radial load's), horizontal is y"}
     document = {"study": meta, **report}
-    if figures:
-        from .figures import close, save_figure, case_figure
-        for n, case in cases.items():
-            fig = case_figure(case)
-            save_figure(fig, out / f"fig_n{n}.png")
-            close(fig)
     _atomic(out / "paper_report.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
     _atomic(out / "paper_report.md", lambda f: f.write(markdown_report(document).encode()))
     return document

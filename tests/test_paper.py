@@ -1,7 +1,9 @@
 """The paper study (the main job): its report, its figures, the paper's claims."""
 import json
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,13 +12,51 @@ KEYS = {"f_vc_hz", "f_rot_hz", "mean_x_um", "p2p_x_um", "p2p_y_um", "amp_fvc_x_u
         "peaks_x", "peaks_y", "motion_class", "motion_class_ball_passage", "indicators"}
 
 
-@pytest.fixture(scope="module")
-def study(fmu_dir, tmp_path_factory):
-    out = tmp_path_factory.mktemp("paper")
+def run_study(fmu_dir, out, cache):
+    env = {**__import__("os").environ, "ROTORBEARING_DIST": str(fmu_dir), "ROTORBEARING_RESULT_CACHE": str(cache)}
     run = subprocess.run([sys.executable, "-m", "harness", "paper", "--out", str(out)], capture_output=True,
-                         text=True, timeout=900, env={**__import__("os").environ, "ROTORBEARING_DIST": str(fmu_dir)})
+                         text=True, timeout=900, env=env)
     assert run.returncode == 0, run.stderr
     return out, json.loads((out / "paper_report.json").read_text()), run.stdout
+
+
+@pytest.fixture(scope="module")
+def study_cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("cache")      # empty: the study runs cold
+
+
+@pytest.fixture(scope="module")
+def study(fmu_dir, tmp_path_factory, study_cache):
+    return run_study(fmu_dir, tmp_path_factory.mktemp("paper"), study_cache)
+
+
+def test_a_second_run_from_the_cache_writes_the_same_report_and_figures(study, fmu_dir, tmp_path, study_cache):
+    out, doc, _ = study
+    assert len(list((study_cache / "branch").glob("*.json"))) == 6        # the continuations' branches
+    again_out, again, _ = run_study(fmu_dir, tmp_path / "again", study_cache)
+    untimed = lambda d: {**d, "study": {k: v for k, v in d["study"].items() if k != "wall_time_s"}}
+    assert untimed(again) == untimed(doc)
+    for n in (9, 10, 11):
+        assert (again_out / f"fig_n{n}.png").read_bytes() == (out / f"fig_n{n}.png").read_bytes(), n
+    md = lambda folder: re.sub(r"Wall time [0-9.]+ s\.", "", (folder / "paper_report.md").read_text())
+    assert md(again_out) == md(out)
+
+
+def test_the_reports_nearest_jumps_are_those_of_the_serial_continuation(study):
+    # tests/data/paper_jumps.json: every jump of the continuations before they ran in parallel
+    _, doc, _ = study
+    golden = json.loads((Path(__file__).parent / "data" / "paper_jumps.json").read_text())["cases"]
+    for n in ("9", "10", "11"):
+        entry, jumps = doc[n]["nearest_jump"], golden[n]["jumps"]
+        assert entry["jumps_found"] == len(jumps) and entry["coexisting_responses"] == golden[n]["coexisting_at_5500_rpm"]
+        if not jumps:
+            assert entry["distance_rpm"] is None
+            continue
+        # the nearest: the first of the equally near ones in the up branch, then the down one
+        nearest = min(jumps, key=lambda j: abs(0.5 * (j["before_rpm"] + j["after_rpm"]) - 5500.0))
+        assert (entry["direction"], entry["between_rpm"]) == (nearest["direction"],
+                                                              [nearest["before_rpm"], nearest["after_rpm"]]), n
+        assert entry["p2p_x_um"] == [round(v, 4) for v in nearest["p2p_x_um"]], n
 
 
 def test_report_keys_and_files(study):
