@@ -24,3 +24,11 @@ def fmu_dir(tmp_path_factory):
 @pytest.fixture(scope="session")
 def rotor_bearing_fmu(fmu_dir):
     return str(fmu_dir / "RotorBearing.fmu")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _result_cache(tmp_path_factory):
+    """Results the studies cache go to a folder of the test session (and of the processes it
+    starts), never to the user's cache."""
+    import os
+    os.environ["ROTORBEARING_RESULT_CACHE"] = str(tmp_path_factory.mktemp("result-cache"))
