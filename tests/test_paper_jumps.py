@@ -3,6 +3,7 @@ cache are those of the serial continuation (tests/data/paper_jumps.json), and th
 cache gives back exactly what was computed, or nothing."""
 import json
 import multiprocessing
+import re
 import sys
 from pathlib import Path
 
@@ -63,6 +64,15 @@ def test_the_study_finds_the_jumps_of_the_serial_continuation_cold_and_warm(cach
     entry = paper.nearest_jump(11)
     assert entry["direction"] == "up" and entry["between_rpm"] == [5500.0, 5525.0] and entry["coexisting_responses"]
     assert entry["jumps_found"] == len(golden["11"]["jumps"])
+
+
+@pytest.mark.parametrize("workers", [0, -1, 257, 1.5, True, "2"])
+def test_a_bad_number_of_workers_is_refused_by_name_before_anything_runs(tmp_path, workers):
+    from harness.errors import UserError
+    with pytest.raises(UserError, match=re.escape(f"workers = {workers!r} is not allowed: must be an "
+                                                   f"integer in [1, 256]")):
+        paper.run_paper_study(tmp_path / "out", workers=workers)
+    assert not (tmp_path / "out").exists()
 
 
 # -- the cache itself: on short branches --------------------------------------------------
