@@ -284,8 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     paper.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     paper.add_argument("--workers", dest="workers", type=_integer, default=None,
-                       help="local cluster processes for the cases and continuations (default: one per core; "
-                            "1: in this process)")
+                       help="processes for the cases and continuations (default: one per core; 1: in this process)")
     paper.set_defaults(run=_paper)
 
     analyze = commands.add_parser("analyze", help="spectra, Poincaré maps and motion class of a result file")

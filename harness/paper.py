@@ -247,8 +247,7 @@ def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, t
     (``jumps``: also find each case's nearest jump of its response curve; ``native``: on the native FMUs).
 
     The cases, their figures and the continuations' branches are independent: they run
-    on a local cluster of ``workers`` processes (default: one per core; 1: in this
-    process).  A branch kept in the result cache (see ``result_cache``) is not run again."""
+    on ``workers`` processes (default: one per core; 1: in this process).  A branch kept in the result cache (see ``result_cache``) is not run again."""
     if not (isinstance(unbalance, (int, float)) and math.isfinite(unbalance) and 0.0 <= unbalance <= 1.0):
         raise UserError(f"unbalance = {unbalance!r} is not allowed: must be a finite number in [0, 1] [kg.m]")
     if not (math.isfinite(transient) and 0.0 <= transient < stop_time):

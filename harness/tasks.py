@@ -1,11 +1,16 @@
 """A study's independent pieces of work, run on the machine's cores.
 
 A ``StudyGraph`` holds named calls; an argument may be ``graph.result_of(name)``,
-the result of an earlier call.  ``run`` computes them all on a local Dask
-cluster (the sweep's), the calls in the order they were added as the
-cluster allows, or in this process when one process is all there is to use
-(a cluster's start costs about a second).  Results are returned by name; a
-call that raises stops the study with its error.
+the result of an earlier call.  ``run`` computes them all on a pool of
+worker processes, each call as soon as the results it takes are there, in
+the order added; or in this process when one process is all there is to use.
+Results are returned by name; a call that raises stops the study with its
+error (what has not started is cancelled).
+
+A plain process pool, not the sweeps' Dask cluster: for a dozen calls of a
+few seconds the cluster's scheduler, nannies and workers' event loops cost
+more than they give (the paper study took 36 and 47 s of CPU on it against 29 s on
+the pool, two runs each on this machine).
 """
 from __future__ import annotations
 
@@ -46,7 +51,7 @@ class StudyGraph:
         started = time.perf_counter()
         if n <= 1:
             return self._run_here(started)
-        return self._run_on_cluster(n, started)
+        return self._run_on_pool(n, started)
 
     def _run_here(self, started: float) -> dict:
         done = {}
@@ -56,20 +61,28 @@ class StudyGraph:
         self._say(f"done in {time.perf_counter() - started:.1f} s")
         return done
 
-    def _run_on_cluster(self, n: int, started: float) -> dict:
-        from dask.distributed import as_completed
-
-        from .sweep import _Cluster
+    def _run_on_pool(self, n: int, started: float) -> dict:
+        import multiprocessing
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         self._say(f"{len(self.calls)} pieces of work on {n} processes ...")
-        with _Cluster(n, None) as client:
-            futures, names = {}, {}
-            for index, (name, (label, function, args)) in enumerate(self.calls.items()):
-                resolved = [futures[a.name] if isinstance(a, _Result) else a for a in args]
-                futures[name] = client.submit(function, *resolved, pure=False, key=f"{function.__name__}-{index}")
-                names[futures[name].key] = name
-            done = {}
-            for future in as_completed(list(futures.values())):
-                name = names[future.key]
-                done[name] = future.result()          # a call's error is raised here
-                self._say(f"{self.calls[name][0]}: done ({time.perf_counter() - started:.1f} s)")
+        done, running, waiting = {}, {}, dict(self.calls)
+
+        def start_ready():      # in the order added, each once the results it takes are there
+            for name, (label, function, args) in list(waiting.items()):
+                if all(a.name in done for a in args if isinstance(a, _Result)):
+                    del waiting[name]
+                    resolved = [done[a.name] if isinstance(a, _Result) else a for a in args]
+                    running[pool.submit(function, *resolved)] = name
+        pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
+        try:
+            start_ready()
+            while running:
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    name = running.pop(future)
+                    done[name] = future.result()          # a call's error is raised here
+                    self._say(f"{self.calls[name][0]}: done ({time.perf_counter() - started:.1f} s)")
+                start_ready()
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
         return done
