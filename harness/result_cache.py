@@ -67,19 +67,24 @@ def code_version(modules: tuple[str, ...]) -> str:
     return digest.hexdigest()
 
 
-def key(kind: str, inputs, modules: tuple[str, ...]) -> str:
-    """The cache key of a ``kind`` of result computed from ``inputs`` (JSON-able) by ``modules``."""
-    text = json.dumps({"format": FORMAT, "kind": kind, "code": code_version(tuple(modules)), "inputs": inputs},
-                      sort_keys=True, allow_nan=False)
+def key(kind: str, inputs, modules: tuple[str, ...]) -> str | None:
+    """The cache key of a ``kind`` of result computed from ``inputs`` (JSON-able) by ``modules``,
+    or None for inputs that JSON cannot hold exactly (a NaN, an infinity: never cached, so
+    the computation itself refuses them by name)."""
+    try:
+        text = json.dumps({"format": FORMAT, "kind": kind, "code": code_version(tuple(modules)), "inputs": inputs},
+                          sort_keys=True, allow_nan=False)
+    except (TypeError, ValueError):
+        return None
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _path(kind: str, name: str) -> Path | None:
+def _path(kind: str, name: str | None) -> Path | None:
     folder = cache_dir()
-    return None if folder is None else folder / kind / f"{name}.json"
+    return None if folder is None or name is None else folder / kind / f"{name}.json"
 
 
-def load(kind: str, name: str, check):
+def load(kind: str, name: str | None, check):
     """``check(payload)`` of the entry ``name`` (a ``key``), or None when it is missing,
     unreadable or refused by ``check`` (which raises ValueError, TypeError or KeyError)."""
     path = _path(kind, name)
@@ -94,7 +99,7 @@ def load(kind: str, name: str, check):
         return None
 
 
-def store(kind: str, name: str, payload) -> None:
+def store(kind: str, name: str | None, payload) -> None:
     """Keep ``payload`` (JSON-able; floats are written exactly) as the entry ``name``.
     A cache that cannot be written is no error: the result was computed anyway."""
     path = _path(kind, name)

@@ -175,6 +175,14 @@ def test_the_cache_off_writes_nothing_and_an_unwritable_one_is_no_error(tmp_path
     assert len(rows) == 3
 
 
+@pytest.mark.parametrize("bad", [float("nan"), float("inf")])
+def test_inputs_the_cache_cannot_key_are_refused_by_the_computation_by_name(cache, bad):
+    from rotorbearing import ParameterError
+    with pytest.raises(ParameterError, match="unbalance"):
+        bifurcation.cached_branch("speed_rpm", VALUES, {**BASE, "unbalance": bad}, "up", SHORT)
+    assert not (cache / "branch").exists()
+
+
 def test_the_default_folder_is_the_users_cache(tmp_path, monkeypatch):
     monkeypatch.delenv(result_cache.CACHE_ENV, raising=False)
     monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
