@@ -8,6 +8,21 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
+def pytest_addoption(parser):
+    parser.addoption("--all", action="store_true", default=False,
+                     help="run every test, the batteries marked slow too (what .ci/run runs)")
+
+
+def pytest_collection_modifyitems(config, items):
+    """The default run leaves the slow batteries out; --all, or a -m of one's own, decides otherwise."""
+    if config.getoption("--all") or config.getoption("markexpr"):
+        return
+    slow = [item for item in items if item.get_closest_marker("slow")]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [item for item in items if not item.get_closest_marker("slow")]
+
+
 @pytest.fixture(scope="session")
 def fmu_dir(tmp_path_factory):
     """The project's FMUs, built once per test session into a temporary folder."""

@@ -91,6 +91,7 @@ def test_classifier_on_a_sine_period_3_and_two_tones():
     assert c.motion_class == "quasi-periodic" and abs(c.k_01) < 0.2
 
 
+@pytest.mark.slow
 def test_classifier_on_chaotic_maps_and_flows():
     xh, yh, pts = 0.1, 0.1, []
     for _ in range(2500):                    # Hénon map at a = 1.4, b = 0.3

@@ -18,6 +18,8 @@ import fmpy
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m pytest --all runs it)
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 HEADERS = Path(fmpy.__file__).parent / "c-code"      # the FMI 2.0 headers fmpy ships

@@ -81,6 +81,7 @@ def names_the_refused_value(message, name, value):
     return re.search(pattern, message, re.IGNORECASE) is not None and "diverged" not in message
 
 
+@pytest.mark.slow
 def test_every_variable_has_all_its_cases(cases):
     name, md, rows = cases
     assert len(rows) == EXPECTED_CASES[name], (name, len(rows))
@@ -162,6 +163,7 @@ def test_values_outside_the_declared_range_are_always_refused(cases):
     assert outside > 0
 
 
+@pytest.mark.slow
 def test_the_harness_refuses_bad_values_for_every_parameter(fmu_dir):
     ssp = fmu_dir / "EVCompressor.ssp"
     tried = 0

@@ -7,13 +7,14 @@ import sys
 
 import pytest
 
+pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m pytest --all runs it)
+
 KEYS = {"kernel_steps_per_s", "scipy_ratio", "fmu_rtf_dostep_1e-05", "fmu_rtf_dostep_0.0001", "fmu_rtf_dostep_0.001",
         "fmu_rtf_simulate_fmu_0.0001", "coupled_rtf", "coupled_fmu_share", "coupled_master_share", "paper_study_s",
         "sweep_points_per_s_1", "sweep_points_per_s_2", "sweep_scaling_efficiency", "fmu_start_cold_s",
         "fmu_start_warm_s", "evcompressor_fmu_rtf", "machine", "native_coupled_rtf", "native_coupled_rtf_0.01"}
 
 
-@pytest.mark.slow
 def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
     out = tmp_path / "bench.json"
     run = subprocess.run([sys.executable, "-m", "harness", "bench", "--quick", "--quiet", "--json", str(out)],
@@ -28,7 +29,6 @@ def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):
         assert figures["native_dostep_ratio_1e-4_to_1e-2"] > 0.0, figures
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("label", ["sweep", "robustness"])
 def test_a_points_time_is_split_into_its_parts_and_dasks(label):
     # the parts are timed inside the tasks of the 1-worker run; what they do not cover of its wall

@@ -8,6 +8,10 @@ import sys
 import zipfile
 from pathlib import Path
 
+import pytest
+
+pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m pytest --all runs it)
+
 ROOT = Path(__file__).resolve().parents[1]
 IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc")
 ENSURE = "from harness.system import default_ssp; print(default_ssp(native=True))"
@@ -36,7 +40,6 @@ def _native_kernel_source(copy: Path) -> bytes:
 
 def test_an_edited_c_source_rebuilds_the_native_fmus(tmp_path, fmu_dir):
     if not (fmu_dir / "native" / "fmi2" / "RotorBearing.fmu").exists():
-        import pytest
         pytest.skip("no C compiler: no native FMUs")
     copy = _copy_of_the_project(tmp_path, fmu_dir)
     built = (copy / "dist" / "native" / "fmi2" / "RotorBearing.fmu").stat().st_mtime_ns

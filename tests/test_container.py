@@ -146,6 +146,7 @@ def test_in_the_c_host_with_no_python_it_exits_0_with_fmpys_results(container, u
     assert np.array_equal(rows[:, 1], reference["x"])
 
 
+@pytest.mark.slow
 def test_the_win64_binary_in_the_windows_c_host_under_wine(container, unzipped, tmp_path):
     if shutil.which(MINGW) is None:
         missing(MINGW, "gcc-mingw-w64-x86-64")

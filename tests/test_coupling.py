@@ -23,6 +23,7 @@ def reference():
                             UnbalanceParameters(unbalance=UNBALANCE), stop_time=STOP, output_interval=4e-4)
 
 
+@pytest.mark.slow
 def test_monolithic_reference_matches_an_independent_dop853_run():
     p, motor, unb = rb.RotorBearingParameters(unbalance=0.0), MotorParameters(**RUN_UP), UnbalanceParameters(unbalance=UNBALANCE)
     ref = simulate_coupled(p, motor, unb, stop_time=0.1, output_interval=4e-4)
@@ -74,6 +75,7 @@ ACCURATE_STEP = {"jacobi": 1e-4, "gauss-seidel": 2.5e-5}
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+@pytest.mark.slow
 def test_coupled_run_up_agrees_with_the_monolithic_reference(reference, algorithm):
     steps = (4e-4, 2e-4, 1e-4)
     errors = [coupling_error(reference, h, algorithm) for h in steps]

@@ -3,6 +3,7 @@ and pyarrow read as it is; resumable; a failed sample reported, the rest going o
 import json
 
 import pyarrow.parquet as pq
+import pytest
 
 from harness import cli
 from harness.dataset import DatasetSettings, run_dataset
@@ -11,6 +12,7 @@ from harness.sweep import parse_vary
 SETTINGS = DatasetSettings(duration=0.1, transient=0.1, seed=3)
 
 
+@pytest.mark.slow
 def test_a_small_dataset_is_written_resumed_and_reports_a_failed_sample(tmp_path):
     out = tmp_path / "ds"
     # a radial load of 1e6 N drives the rotor beyond displacement_limit: those samples fail

@@ -238,6 +238,7 @@ def test_hostile_state_bytes_are_refused(fmu_dir):
         fmu.freeInstance()
 
 
+@pytest.mark.slow
 def test_no_memory_growth_over_cycles_and_10_million_steps(fmu_dir):
     # growth as a slope (least squares over RSS samples), against the cost of the
     # leak it must catch, measured in the same process: a cycle that does not free

@@ -29,6 +29,7 @@ def both(request, fmu_dir):
     return name, battery(fmu_dir / f"{name}.fmu"), battery(fmu_dir / "native" / "fmi2" / f"{name}.fmu")
 
 
+@pytest.mark.slow
 def test_native_fmus_refuse_what_the_pythonfmu_fmus_refuse(both):
     name, python, native = both
     assert len(native) == len(python) > 50

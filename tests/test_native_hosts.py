@@ -12,6 +12,8 @@ import fmpy
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m pytest --all runs it)
+
 HERE = Path(__file__).resolve().parent
 HOST_SOURCE = HERE / "c_host" / "fmu_host.c"
 HEADERS = Path(fmpy.__file__).parent / "c-code"

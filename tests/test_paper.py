@@ -59,6 +59,7 @@ def test_the_reports_nearest_jumps_are_those_of_the_serial_continuation(study):
         assert entry["p2p_x_um"] == [round(v, 4) for v in nearest["p2p_x_um"]], n
 
 
+@pytest.mark.slow
 def test_report_keys_and_files(study):
     out, doc, stdout = study
     for n in ("9", "10", "11"):
@@ -152,6 +153,7 @@ def within_tolerance(diff):
     return all(abs(d) <= (0.02 if k.startswith("amp") else 0.01) for k, d in diff.items())
 
 
+@pytest.mark.slow
 def test_study_matches_an_independent_dop853_solution_of_the_papers_equations(study, paper_reference):
     _, doc, _ = study
     for n in ("9", "10", "11"):

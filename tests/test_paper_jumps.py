@@ -52,6 +52,7 @@ def assert_same_jumps(found: dict, golden: dict):
                                        err_msg=f"{n} balls, {w}")
 
 
+@pytest.mark.slow
 def test_the_study_finds_the_jumps_of_the_serial_continuation_cold_and_warm(cache, golden, monkeypatch):
     cold = paper.continuation_jumps(workers=2)
     assert_same_jumps(cold, golden)

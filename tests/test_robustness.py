@@ -62,6 +62,7 @@ def test_the_papers_conformity_gives_exactly_the_papers_stiffness():
     assert rob.contact_stiffness(0.515) > rob.PAPER_STIFFNESS > rob.contact_stiffness(0.535)   # tighter: stiffer
 
 
+@pytest.mark.slow
 def test_a_degenerate_distribution_reproduces_the_paper_studys_figures_exactly(fmu_dir, tmp_path, monkeypatch):
     monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
     paper = run_paper_study(tmp_path / "paper", stop_time=SHORT.stop_time, transient=SHORT.transient,
@@ -145,6 +146,7 @@ def small_study(tmp_path_factory):
     return out, doc, settings
 
 
+@pytest.mark.slow
 def test_small_study_writes_every_figure_index_and_claim(small_study):
     out, doc, _ = small_study
     assert doc["study"]["input_sets"] == 2 * (6 + 2) and doc["study"]["evaluations"] == 3 + 3 * 16
@@ -177,6 +179,7 @@ def test_small_study_is_resumable_and_refuses_other_settings(small_study):
         rob.run_robustness(out, samples=4, workers=1, settings=settings, progress=False)
 
 
+@pytest.mark.slow
 def test_failed_runs_are_reported_and_the_others_kept(tmp_path):
     # a radial load up to 1e6 N drives some runs beyond the displacement limit (above about 5e4 N)
     inputs = rob.fixed_inputs("all")

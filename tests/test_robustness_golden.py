@@ -19,6 +19,8 @@ import json
 import sys
 from pathlib import Path
 
+import pytest
+
 from harness import robustness as rob
 
 GOLDEN = Path(__file__).parent / "golden" / "robustness_tiny.json"
@@ -60,6 +62,7 @@ def _same(got, expected, path=(), lyapunov=False):
         assert got == expected, (path, got, expected)
 
 
+@pytest.mark.slow
 def test_a_tiny_study_gives_the_recorded_report(tmp_path):
     expected = json.loads(GOLDEN.read_text())
     got = json.loads(json.dumps(tiny_study(tmp_path)))        # as the record holds it

@@ -403,6 +403,7 @@ def test_refusals_on_stderr_unless_quiet(rotor_bearing_fmu):
         assert (said in run.stderr) == shown, (quiet, run.stderr[-2000:])
 
 
+@pytest.mark.slow
 def test_the_core_is_cached_where_the_variables_say(rotor_bearing_fmu, tmp_path, monkeypatch):
     from conftest import ROOT
     sys.path.insert(0, str(ROOT / "fmu_src"))

@@ -19,6 +19,8 @@ from pathlib import Path
 import fmpy
 import pytest
 
+pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m pytest --all runs it)
+
 HERE = Path(__file__).resolve().parent
 FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
 FUZZ_MUTATIONS = 20_000

@@ -81,6 +81,7 @@ def stored_rows(csv_path):
     return len(csv_path.read_text().splitlines()) - 1 if csv_path.exists() else 0
 
 
+@pytest.mark.slow
 def test_interrupted_simulation_leaves_no_half_written_result(fmu_dir, tmp_path):
     out = tmp_path / "out"
     # the readiness signal: the first progress line (a quarter of the run done), so

@@ -47,6 +47,7 @@ def test_point_metrics_match_a_direct_run():
     assert none is None and "rotor_mass = -1.0 is not allowed" in error
 
 
+@pytest.mark.slow
 def test_sweep_stores_each_point_resumes_and_reports_failures(tmp_path):
     out = tmp_path / "sweep"
     varies = [parse_vary("speed_rpm=2000:8000:4"), parse_vary("radial_clearance=-1e-6:2e-6:2")]
@@ -106,6 +107,7 @@ def assert_same_points(out, clean):
         assert r == expected[r["speed_rpm"]]
 
 
+@pytest.mark.slow
 def test_a_cut_short_only_copy_of_a_point_is_recomputed_and_stored_once(tmp_path, clean_sweep, scheduler):
     # the last line is the only copy of its point: cut it at several bytes,
     # as a process killed while writing it would; rerun, twice
