@@ -127,10 +127,14 @@ def _throughput(evaluate, todo, label: str, error_index: int = 2, **kwargs) -> d
     return {1: rates[1], 2: rates[2], "efficiency": rates[2] / (2 * rates[1]), "results": rates["results"]}
 
 
-def timed_task(point, evaluate=None, **kwargs):
-    """``evaluate(point, **kwargs, timing=...)``'s result, with the seconds of its parts after it."""
+def timed_task(point, task=None, **kwargs):
+    """``task(point, **kwargs, timing=...)``'s result, with the seconds of its parts after it (and
+    its processor time, ``cpu``: what a loaded machine does not inflate as it does the wall time)."""
     timing = {}
-    return (*evaluate(point, timing=timing, **kwargs), timing)
+    start = time.thread_time()
+    result = task(point, timing=timing, **kwargs)
+    timing["cpu"] = time.thread_time() - start
+    return (*result, timing)
 
 
 PARTS = ("kernel", "lyapunov", "analysis")
@@ -145,6 +149,7 @@ def shares(rates: dict, label: str) -> dict:
     out = {f"{label}_share_{part}": spent[part] / per_point for part in PARTS}
     out[f"{label}_share_overhead"] = 1.0 - sum(spent.values()) / per_point
     out[f"{label}_point_s_1"] = per_point
+    out[f"{label}_point_cpu_s"] = statistics.median(r[-1]["cpu"] for r in rates["results"])
     return out
 
 
@@ -284,7 +289,7 @@ def bench_sweep(quick: bool) -> dict:
     from .sweep import SweepSettings, evaluate_point, grid, parse_vary
     settings = SweepSettings(transient=0.5, window=0.5, revolutions=40, lyapunov=True, lyapunov_time=0.5)
     points = grid([parse_vary(f"speed_rpm=3000:12000:{8 if quick else 24}")], {"n_balls": 10})
-    rates = _throughput(timed_task, points, "sweep points", evaluate=evaluate_point, settings=settings)
+    rates = _throughput(timed_task, points, "sweep points", task=evaluate_point, settings=settings)
     return {"sweep_points_per_s_1": rates[1], "sweep_points_per_s_2": rates[2],
             "sweep_scaling_efficiency": rates["efficiency"], "sweep_points": len(points), **shares(rates, "sweep")}
 
@@ -483,7 +488,7 @@ def bench_robustness(quick: bool) -> dict:
     inputs = default_inputs()
     rows = design(inputs, 2 if quick else 8, DEFAULT_SEED)
     points = [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
-    rates = _throughput(timed_task, points, "robustness points", evaluate=evaluate_case,
+    rates = _throughput(timed_task, points, "robustness points", task=evaluate_case,
                         settings=RobustnessSettings())
     return {"robustness_points_per_s_1": rates[1], "robustness_points_per_s_2": rates[2],
             "robustness_scaling_efficiency": rates["efficiency"], "robustness_points": len(points),

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import kernel
 from ._jit import njit
-from .model import Inputs, RotorBearingModel
+from .model import DivergenceError, Inputs, RotorBearingModel
 from .parameters import ParameterError, RotorBearingParameters
 from .split import split_duration
 
@@ -76,7 +76,7 @@ def rotor_lyapunov(params: RotorBearingParameters, inputs: Inputs | None = None,
     parameters and inputs) is taken as the reference trajectory instead of
     integrating it again; the neighbour then steps as that run did, record by
     record.  The exponent is the same to the rounding of the angles, which
-    differ between stepping by records and by ``tau``: about 1e-9 of it for
+    differ between stepping by records and by ``tau``: about 1e-8 of it for
     regular motion, the finite-time estimate's own scatter for chaos.
     """
     inputs = inputs if inputs is not None else Inputs(omega=params.omega)
@@ -112,7 +112,8 @@ def _on_run(model, inputs, states, step, tau, d0, n_transient, n_intervals, weig
     """Benettin's exponent with the run ``states`` (every ``step`` s) as the reference trajectory."""
     p = model.params
     if inputs.alpha != 0.0:
-        raise ParameterError(f"inputs.alpha = {inputs.alpha!r}: a recorded reference is a run at constant speed (0)")
+        raise ParameterError(f"inputs.alpha = {inputs.alpha!r} is not allowed with a reference: must be 0 (the "
+                             f"recorded run is at constant speed)")
     if states.ndim != 2 or states.shape[1] != kernel.STATE_SIZE or len(states) < 2 \
             or not np.all(np.isfinite(states)):
         raise ParameterError(f"reference must be rows of {kernel.STATE_SIZE} finite numbers (x, y, vx, vy, rotor "
@@ -143,7 +144,6 @@ def _on_run(model, inputs, states, step, tau, d0, n_transient, n_intervals, weig
     if status == COLLAPSED:
         raise ArithmeticError("the neighbour trajectory collapsed onto the reference or diverged")
     if status != kernel.OK:
-        from .model import DivergenceError
         model.state[:] = neighbour           # its last good state
         raise DivergenceError("the neighbour trajectory: " + model._divergence_message(
             status, (first + (done + 1) * per_interval) * step))

@@ -41,3 +41,4 @@ def test_a_points_time_is_split_into_its_parts_and_dasks(label):
     for key in parts[:3]:
         assert 0.0 < figures[key] < 1.0, (key, figures[key])
     assert figures[f"{label}_point_s_1"] == pytest.approx(1.0 / figures[f"{label}_points_per_s_1"])
+    assert 0.0 < figures[f"{label}_point_cpu_s"] < 10.0
