@@ -219,11 +219,15 @@ def case_lyapunov(params, result, settings: RobustnessSettings) -> float:
     neighbour is integrated; the same exponent to the rounding of the angles, see
     ``rotorbearing.lyapunov.rotor_lyapunov``)."""
     from rotorbearing.lyapunov import rotor_lyapunov, run_states
-    if settings.transient + LYAPUNOV_MEASURE > settings.stop_time:
-        return paper.case_lyapunov(params.n_balls, 0.0, settings.transient, params=params)
-    states, step = run_states(result, "RotorBearing.")
-    return rotor_lyapunov(params, transient=settings.transient, measure=LYAPUNOV_MEASURE, reference=states,
-                          reference_step=step)
+    from rotorbearing.parameters import ParameterError
+    if settings.transient + LYAPUNOV_MEASURE <= settings.stop_time:
+        states, step = run_states(result, "RotorBearing.")
+        try:
+            return rotor_lyapunov(params, transient=settings.transient, measure=LYAPUNOV_MEASURE, reference=states,
+                                  reference_step=step)
+        except ParameterError:      # a step that does not divide the renormalisation interval
+            pass
+    return paper.case_lyapunov(params.n_balls, 0.0, settings.transient, params=params)
 
 
 def evaluate_case(point: dict, settings: RobustnessSettings, timing: dict | None = None):
