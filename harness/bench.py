@@ -105,7 +105,7 @@ def bench_fault_off_against_main(quick: bool) -> dict:
     return {"timing_noise_same_run": abs(statistics.median(ta) / statistics.median(tb) - 1.0)}
 
 
-def _throughput(evaluate, todo, label: str, error_index: int = 2, **kwargs) -> dict:
+def _throughput(evaluate, todo, label: str, **kwargs) -> dict:
     """Tasks per second of ``evaluate`` over ``todo`` on 1 and 2 local Dask workers, each
     cluster warmed with a task per worker first; a failed task is an error.  ``results`` holds
     what the tasks returned on 1 worker."""
@@ -119,7 +119,7 @@ def _throughput(evaluate, todo, label: str, error_index: int = 2, **kwargs) -> d
             start = time.perf_counter()
             results = client.gather(client.map(evaluate, todo, pure=False, **kwargs))
             rates[workers] = len(todo) / (time.perf_counter() - start)
-            failed = [r for r in results if r[error_index] is not None]
+            failed = [r for r in results if r[2] is not None]     # (point, result, error)
             if failed:
                 raise ArithmeticError(f"{label} failed: {failed[:2]}")
             if workers == 1:
@@ -161,7 +161,7 @@ def bench_dataset(quick: bool) -> dict:
     settings = DatasetSettings()
     todo = tasks([parse_vary(f"speed_rpm=4000:7000:{2 if quick else 4}")], {"n_balls": 9},
                  ["none", "outer", "inner", "ball"], settings)
-    rates = _throughput(evaluate_sample, todo, "dataset samples", error_index=3,
+    rates = _throughput(evaluate_sample, todo, "dataset samples",
                         names=["speed_rpm", "n_balls", "fault", "sample"], settings=settings)
     return {"dataset_samples_per_s_1": rates[1], "dataset_samples_per_s_2": rates[2],
             "dataset_scaling_efficiency": rates["efficiency"], "dataset_samples": len(todo)}

@@ -31,7 +31,6 @@ import hashlib
 import json
 import math
 import os
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -117,7 +116,7 @@ def sample_parameters(task: dict, seed: int):
 
 
 def evaluate_sample(task: dict, names, settings: DatasetSettings):
-    """(task, labels, (ax, ay), None) or (task, None, None, error message): never raises."""
+    """(task, (labels, ax, ay), None) or (task, None, error message): never raises."""
     try:
         from rotorbearing.faults import effective_depths
 
@@ -142,9 +141,9 @@ def evaluate_sample(task: dict, names, settings: DatasetSettings):
             "rms_ax": float(np.sqrt(np.mean(centred ** 2))), "rms_ay": float(np.std(ay)),
             "kurtosis_ax": float(np.mean(centred ** 4) / np.mean(centred ** 2) ** 2),
         }
-        return task, labels, (ax, ay), None
+        return task, (labels, ax, ay), None
     except Exception as error:
-        return task, None, None, f"{type(error).__name__}: {error}"
+        return task, None, f"{type(error).__name__}: {error}"
 
 
 def write_sample(path: Path, ax, ay, sample_rate: float, labels: dict) -> None:
@@ -164,8 +163,7 @@ def write_sample(path: Path, ax, ay, sample_rate: float, labels: dict) -> None:
 def run_dataset(varies, sets: dict, faults, out, workers: int | None = None, scheduler: str | None = None,
                 settings: DatasetSettings | None = None, progress: bool = True, figure: bool = True) -> dict:
     """Compute every missing sample; return counts {"samples", "computed", "failed", "skipped"}."""
-    from .progress import Progress
-    from .sweep import SweepStore, _Cluster, point_parameters
+    from .sweep import SweepStore, compute_points, point_parameters
     settings = settings or DatasetSettings()
     settings.check()
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
@@ -186,34 +184,14 @@ def run_dataset(varies, sets: dict, faults, out, workers: int | None = None, sch
         todo = store.missing(todo_all)
         counts = {"samples": len(todo_all), "computed": 0, "failed": 0, "skipped": len(todo_all) - len(todo)}
         if todo:
-            from dask.distributed import as_completed
-            bar = Progress(len(todo), enabled=progress, label="dataset")
-            with _Cluster(workers, scheduler) as client:
-                futures = client.map(evaluate_sample, todo, names=names, settings=settings, pure=False)
-                try:
-                    for done, future in enumerate(as_completed(futures), start=1):
-                        try:
-                            task, labels, signals, error = future.result()
-                        except Exception as crash:        # e.g. a worker killed while computing it
-                            task, labels, signals = todo[futures.index(future)], None, None
-                            error = f"{type(crash).__name__}: {crash}"
-                        if error is None:
-                            file = f"samples/{sample_id(task, names)}.parquet"
-                            write_sample(out / file, *signals, settings.sample_rate,
-                                         {**{n: task[n] for n in names}, **labels})
-                            store.add(task, {"file": file, **labels})
-                            counts["computed"] += 1
-                        else:
-                            store.add_error(task, error)
-                            counts["failed"] += 1
-                            print(f"\nsample {task} failed: {error}", file=sys.stderr)
-                        future.release()
-                        bar.update(done)
-                finally:
-                    pending = [f for f in futures if not f.done()]
-                    if pending:                  # interrupted: what finished is already stored
-                        client.cancel(pending)
-                    bar.close()
+            def store_sample(task, result):        # in the client: the signals to Parquet, their file in the journal
+                labels, ax, ay = result
+                file = f"samples/{sample_id(task, names)}.parquet"
+                write_sample(out / file, ax, ay, settings.sample_rate, {**{n: task[n] for n in names}, **labels})
+                return {"file": file, **labels}
+            counts["computed"], counts["failed"] = compute_points(
+                store, todo, evaluate_sample, workers, scheduler, progress, "dataset", on_result=store_sample,
+                what="sample", names=names, settings=settings)
         index = write_index(store, names)
         write_description(out, definition, names, index, counts)
         if figure and index:

@@ -484,16 +484,8 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
     definition = {"study": "robustness", "samples": samples, "seed": seed, "speed_rpm": speed_rpm,
                   "inputs": [dataclasses.asdict(i) for i in inputs], "settings": dataclasses.asdict(settings)}
     out = Path(out)
-    meta = out / "samples" / "sweep.json"
-    if meta.is_file():
-        try:
-            previous = json.loads(meta.read_text())
-        except ValueError:
-            previous = None
-        if previous != definition:
-            raise UserError(f"{out} holds a robustness study of other settings (samples/sweep.json); give "
-                            f"another --out or remove it")
-    with SweepStore(out / "samples", names, definition, metrics=FIGURES) as store:    # locked while it runs
+    refusal = f"{out} holds a robustness study of other settings (samples/sweep.json); give another --out or remove it"
+    with SweepStore(out / "samples", names, definition, metrics=FIGURES, refusal=refusal) as store:  # locked
         todo = store.missing(points)
         started = clock.perf_counter()
         computed = failed = 0

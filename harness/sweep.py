@@ -246,7 +246,7 @@ class SweepStore:
     """
 
     def __init__(self, out: Path, names: list[str], definition: dict, metrics=METRICS,
-                 text_metrics=("motion_class",), stem: str = "sweep"):
+                 text_metrics=("motion_class",), stem: str = "sweep", refusal: str | None = None):
         # metrics, text_metrics, stem: the figures of each row (those that are text, not numbers) and the
         # files' name (STEM.csv, STEM_errors.csv, STEM.json); the sweep's by default
         self.out, self.names = Path(out), names
@@ -258,9 +258,9 @@ class SweepStore:
                 previous = json.loads(meta.read_text())
             except ValueError:
                 previous = None
-            if previous != definition:
-                raise UserError(f"{self.out} holds a different {stem} ({stem}.json); give another --out "
-                                f"or remove it")
+            if previous != definition:      # refusal: the study's own words for it
+                raise UserError(refusal or f"{self.out} holds a different {stem} ({stem}.json); give another "
+                                           f"--out or remove it")
         else:
             from .results import _atomic
             _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
@@ -463,10 +463,13 @@ def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: st
 
 
 def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int | None, scheduler: str | None,
-                   progress: bool = True, label: str = "sweep", **kwargs) -> tuple[int, int]:
-    """Run ``evaluate(point, **kwargs)`` -> (point, metrics, error) for every point of ``todo`` on
+                   progress: bool = True, label: str = "sweep", on_result=None, what: str = "point",
+                   **kwargs) -> tuple[int, int]:
+    """Run ``evaluate(point, **kwargs)`` -> (point, result, error) for every point of ``todo`` on
     Dask, storing each as it finishes (a failure in the errors file, reported on stderr);
-    return (computed, failed).  An interruption cancels what is pending and keeps what is stored."""
+    return (computed, failed).  The result is the point's metrics, or what ``on_result(point,
+    result)`` makes of it here, in the client (e.g. a file written, its name stored).  An
+    interruption cancels what is pending and keeps what is stored."""
     from dask.distributed import as_completed
 
     from .progress import Progress
@@ -477,16 +480,17 @@ def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int |
         try:
             for done, future in enumerate(as_completed(futures), start=1):
                 try:
-                    point, metrics, error = future.result()
+                    point, result, error = future.result()
                 except Exception as crash:          # e.g. a worker killed while computing it
-                    point, metrics, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
+                    point, result, error = todo[futures.index(future)], None, f"{type(crash).__name__}: {crash}"
                 if error is None:
-                    store.add(point, metrics)
+                    store.add(point, on_result(point, result) if on_result else result)
                     computed += 1
                 else:
                     store.add_error(point, error)
                     failed += 1
-                    print(f"\npoint {point} failed: {error}", file=sys.stderr)
+                    print(f"\n{what} {point} failed: {error}", file=sys.stderr)
+                future.release()                    # a point's result may be large (a dataset's signals)
                 bar.update(done)
         finally:
             pending = [f for f in futures if not f.done()]
