@@ -163,7 +163,7 @@ def build_native_fmus(names, dest: Path) -> int:
                 return 1
             print(f"built {path} ({', '.join(platforms)})")
     if set(names) == set(FMUS):
-        from harness.builtin_system import SSP_NAME
+        from harness.engine.builtin_system import SSP_NAME
         packed = f"{container_build.CONTAINER_NAME}.fmu"
         if not (_built("the native SSP", lambda: build_system(dest / "fmi2", dest / SSP_NAME))
                 and _built(packed, lambda: build_container(dest / "fmi2", dest / packed))):
@@ -184,16 +184,16 @@ def _built(what: str, make) -> bool:
 
 def build_container(fmu_dir: Path, path: Path, starts: dict | None = None) -> Path:
     """The built-in system on the native FMI 2.0 FMUs in ``fmu_dir`` as one FMU (see fmu_src/container_build.py)."""
-    from harness.builtin_system import builtin_system
-    from harness.master import dependency_order
+    from harness.engine.builtin_system import builtin_system
+    from harness.engine.master import dependency_order
     system = builtin_system(fmu_dir)
     return container_build.build_container(system, dependency_order(system), "RotorBearing", path, starts=starts)
 
 
 def build_system(fmu_dir: Path, path: Path | None = None) -> Path:
     """The built-in system on the FMUs in ``fmu_dir`` (default: fmu_dir/EVCompressor.ssp)."""
-    from harness.builtin_system import SSP_NAME, builtin_system
-    from harness.ssp import write_ssp
+    from harness.engine.builtin_system import SSP_NAME, builtin_system
+    from harness.engine.ssp import write_ssp
     return write_ssp(builtin_system(fmu_dir), path or fmu_dir / SSP_NAME)
 
 

@@ -3,7 +3,7 @@
 Every FMU and system in dist/ is made from the core (``rotorbearing/``), the
 FMU sources and the build machinery (all of ``fmu_src/``: Python slaves, C
 models, the launcher, the tables), ``build_fmu.py`` and the system's
-description (``harness/builtin_system.py``, ``harness/ssp.py``).  A build
+description (``harness/engine/builtin_system.py``, ``harness/engine/ssp.py``).  A build
 records the digest of all of them in ``dist/build-inputs.json`` once it has
 written everything; the harness rebuilds when the record is missing or
 differs, so an edit to any of them (a C source, the launcher) is never
@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 RECORD = "build-inputs.json"
 _FOLDERS = ("rotorbearing", "fmu_src")
-_FILES = ("build_fmu.py", "harness/builtin_system.py", "harness/ssp.py")
+_FILES = ("build_fmu.py", "harness/engine/builtin_system.py", "harness/engine/ssp.py")
 
 
 def input_files(root: Path = ROOT) -> list[Path]:

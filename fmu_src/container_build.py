@@ -5,7 +5,7 @@ linux64 and win64 binaries): a tool that imports FMUs but not SSPs drops in
 the whole drivetrain.  The container steps its FMUs at a fixed inner step;
 a communication step is a whole number of inner steps.
 
-The coupling is the harness's Jacobi scheme (harness/master.py), bit for bit.
+The coupling is the harness's Jacobi scheme (harness/engine/master.py), bit for bit.
 The container's parallel mode sets every input from the outputs of the last
 inner step, so the Unbalance force (direct feedthrough, current within the
 step in the harness) would reach RotorBearing one step late.  So the

@@ -1,56 +1,16 @@
-"""Co-simulation harness on fmpy: couples the FMUs, runs studies, post-processes."""
+"""Co-simulation harness on fmpy: couples the FMUs, runs studies, post-processes.
+
+The layout says what may use what: ``engine`` (FMU instances, SSP, the built-in system, the
+master, results) and ``analysis`` (signals, diagnosis, figures) stand on the core and the base
+modules (errors, progress, timing); ``methods`` (what studies share) stands on those; each of
+``studies`` on all of them but no other study; the CLI and the bench on top.
+"""
 from __future__ import annotations
 
-import tempfile
-
-from .errors import FMUCallError, HarnessError, UserError
-from .master import ALGORITHMS, co_simulate
-from .ssp import read_system
-from .builtin_system import FRICTION_INPUT
-from .system import DEFAULT_STEP, DEFAULT_STOP_TIME, default_ssp
+from harness.engine.master import ALGORITHMS, co_simulate  # noqa: F401
+from harness.engine.run import ENGINES, simulate
+from harness.engine.ssp import read_system
+from harness.engine.system import DEFAULT_STEP, DEFAULT_STOP_TIME, default_ssp  # noqa: F401
+from harness.errors import FMUCallError, HarnessError, UserError
 
 __all__ = ["ALGORITHMS", "ENGINES", "FMUCallError", "HarnessError", "UserError", "read_system", "simulate"]
-#: what runs the co-simulation: the harness's own master, or libcosim (C++, through libcosimpy)
-ENGINES = ("harness", "libcosim")
-
-
-def simulate(system=None, stop_time: float | None = None, step: float = DEFAULT_STEP,
-             parameters: dict | None = None, outputs: list[str] | None = None, algorithm: str = "jacobi",
-             out=None, progress: bool = False, timing: dict | None = None, native: bool = False,
-             inputs: dict | None = None, friction_feedback: bool = True, engine: str = "harness"):
-    """Co-simulate ``system`` (an .ssp or .ssd path; None = the built-in
-    EV-compressor system) and return the structured result array.
-
-    ``parameters`` maps ``"Component.variable"`` to a value; ``outputs`` lists
-    the ``"Component.variable"`` columns to record (default: every output).
-    ``native`` runs the built-in system on the native (C) FMUs; ``inputs``
-    drives unconnected inputs by functions of time (see ``co_simulate``);
-    ``friction_feedback=False`` leaves out the connection of the bearing's
-    friction to the drive (``RotorBearing.friction_torque -> MotorLoad.bearing_torque``),
-    so the drive holds its speed as in a model without friction.
-    ``engine`` is one of ENGINES: ``"libcosim"`` runs the whole run in
-    libcosim, which couples a feedthrough output a step later (see
-    ``harness.libcosim_engine``).
-    With ``out`` the result is also written to ``out/result.csv`` and
-    ``out/result.npz``.
-    """
-    from .results import write_results
-    if engine not in ENGINES:
-        raise UserError(f"engine = {engine!r} is not allowed: must be one of {', '.join(ENGINES)}")
-    if engine == "libcosim":
-        from .libcosim_engine import co_simulate as run
-    else:
-        run = co_simulate
-    if system is not None and native:
-        raise UserError("give a system or native, not both (native selects the built-in system's native FMUs)")
-    path = default_ssp(native=native) if system is None else system
-    with tempfile.TemporaryDirectory(prefix="harness-") as work:
-        sys_ = read_system(path, workdir=work)
-        if not friction_feedback:
-            sys_.connections = [c for c in sys_.connections if (c.end_element, c.end_connector) != FRICTION_INPUT]
-        stop = stop_time if stop_time is not None else (sys_.stop_time or DEFAULT_STOP_TIME)
-        result = run(sys_, stop, step, parameters, outputs, algorithm, progress=progress, timing=timing,
-                     inputs=inputs)
-    if out is not None:
-        write_results(result, out)
-    return result

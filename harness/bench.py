@@ -111,10 +111,10 @@ def _throughput(evaluate, todo, label: str, **kwargs) -> dict:
     what the tasks returned on 1 worker."""
     from dask.distributed import wait
 
-    from .sweep import _Cluster
+    from harness.methods.cluster import Cluster
     rates = {}
     for workers in (1, 2):
-        with _Cluster(workers, None) as client:
+        with Cluster(workers, None) as client:
             wait(client.map(evaluate, todo[:workers], pure=False, **kwargs))      # warm the workers
             start = time.perf_counter()
             results = client.gather(client.map(evaluate, todo, pure=False, **kwargs))
@@ -156,8 +156,8 @@ def shares(rates: dict, label: str) -> dict:
 def bench_dataset(quick: bool) -> dict:
     """Samples per second of the dataset generator (0.5 s of signal after 0.3 s, 100 kHz)
     on 1 and 2 workers, the cluster started and warm."""
-    from .dataset import DatasetSettings, evaluate_sample, tasks
-    from .sweep import parse_vary
+    from harness.studies.dataset import DatasetSettings, evaluate_sample, tasks
+    from harness.methods.sweep_store import parse_vary
     settings = DatasetSettings()
     todo = tasks([parse_vary(f"speed_rpm=4000:7000:{2 if quick else 4}")], {"n_balls": 9},
                  ["none", "outer", "inner", "ball"], settings)
@@ -169,7 +169,7 @@ def bench_dataset(quick: bool) -> dict:
 
 def bench_drive_cycle(quick: bool) -> dict:
     """The built-in drive cycle at its 1e-2 s step (the quick run: its first 15 s)."""
-    from .drive_cycle import DEFAULT_PROFILE, run_drive_cycle
+    from harness.studies.drive_cycle import DEFAULT_PROFILE, run_drive_cycle
     profile = np.array(DEFAULT_PROFILE)
     if quick:
         profile = np.array([row for row in DEFAULT_PROFILE if row[0] <= 15.0] + [(15.0, 8000.0)])
@@ -240,7 +240,7 @@ def bench_coupled(quick: bool, native: bool = False, step: float = 1e-4, span: f
     """The built-in system through ``harness.simulate``, the median of 3 runs after a warm one (the
     compiled loop loaded, the FMUs unpacked: what a process that runs more than once pays)."""
     import harness
-    from .compiled_loop import AVAILABLE, warm_up
+    from harness.engine.compiled_loop import AVAILABLE, warm_up
     span = (0.5 if quick else 2.0) if span is None else span
     if AVAILABLE:
         warm_up()
@@ -261,7 +261,7 @@ def bench_coupled(quick: bool, native: bool = False, step: float = 1e-4, span: f
 
 def _paper_once(cache: str, *options) -> float:
     """Wall time of ``python -m harness paper`` in a fresh process, with the result cache ``cache``."""
-    from .result_cache import CACHE_ENV
+    from harness.methods.result_cache import CACHE_ENV
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
         subprocess.run([sys.executable, "-m", "harness", "paper", "--out", out, "--quiet", *options], check=True,
@@ -286,7 +286,8 @@ def bench_paper(quick: bool) -> dict:
 
 
 def bench_sweep(quick: bool) -> dict:
-    from .sweep import SweepSettings, evaluate_point, grid, parse_vary
+    from harness.methods.sweep_store import grid, parse_vary
+    from harness.studies.sweep import SweepSettings, evaluate_point
     settings = SweepSettings(transient=0.5, window=0.5, revolutions=40, lyapunov=True, lyapunov_time=0.5)
     points = grid([parse_vary(f"speed_rpm=3000:12000:{8 if quick else 24}")], {"n_balls": 10})
     rates = _throughput(timed_task, points, "sweep points", task=evaluate_point, settings=settings)
@@ -450,7 +451,7 @@ def bench_native_dostep(path: str) -> dict:
 
 
 def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dict:
-    from .system import default_ssp, dist_dir
+    from harness.engine.system import default_ssp, dist_dir
     default_ssp()                     # the FMUs must exist
     default_ssp(native=True)
     fmu = str(dist_dir() / "RotorBearing.fmu")
@@ -475,8 +476,8 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
             print(f"bench: {name} ...", file=sys.stderr, flush=True)
         figures.update(step())
     if json_path is not None:
-        from .results import _atomic
-        _atomic(Path(json_path), lambda f: f.write(json.dumps(figures, indent=2).encode()))
+        from harness.files import atomic_write
+        atomic_write(Path(json_path), lambda f: f.write(json.dumps(figures, indent=2).encode()))
     return figures
 
 
@@ -484,10 +485,10 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
 def bench_robustness(quick: bool) -> dict:
     """Runs per second of the robustness study (one case at one input set: the paper's 3 s run,
     its analysis and Lyapunov exponent) on 1 and 2 workers, the points of its default design."""
-    from .robustness import CASES, DEFAULT_SEED, RobustnessSettings, _point, default_inputs, design, evaluate_case
+    from harness.studies.robustness import CASES, DEFAULT_SEED, RobustnessSettings, default_inputs, design, design_point, evaluate_case
     inputs = default_inputs()
     rows = design(inputs, 2 if quick else 8, DEFAULT_SEED)
-    points = [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
+    points = [design_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
     rates = _throughput(timed_task, points, "robustness points", task=evaluate_case,
                         settings=RobustnessSettings())
     return {"robustness_points_per_s_1": rates[1], "robustness_points_per_s_2": rates[2],

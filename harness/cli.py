@@ -14,7 +14,7 @@ from pathlib import Path
 
 from rotorbearing.parameters import ParameterError
 
-from .errors import FMUCallError, HarnessError, UserError
+from harness.errors import FMUCallError, HarnessError, UserError
 
 
 NATIVE_HELP = "run the built-in system on the native (C) FMUs, dist/native/EVCompressor.ssp"
@@ -23,8 +23,8 @@ ENGINE_HELP = ("what runs the co-simulation: the harness's master, or libcosim (
 
 
 def _simulate(args) -> int:
-    from . import simulate
-    from .master import parse_assignment
+    from harness.engine.run import simulate
+    from harness.engine.master import parse_assignment
     parameters = dict(parse_assignment(text) for text in args.set)
     outputs = [o for text in args.outputs for o in text.split(",") if o] if args.outputs else None
     result = simulate(args.system, stop_time=args.stop_time, step=args.step, parameters=parameters,
@@ -36,7 +36,8 @@ def _simulate(args) -> int:
 
 
 def _paper(args) -> int:
-    from .paper import CASES, run_paper_study
+    from harness.methods.paper_cases import CASES
+    from harness.studies.paper import run_paper_study
     doc = run_paper_study(args.out, unbalance=args.unbalance, stop_time=args.stop_time,
                           transient=args.transient, step=args.step, progress=not args.quiet, native=args.native,
                           workers=args.workers)
@@ -64,7 +65,7 @@ def _jump_words(jump: dict) -> str:
 
 
 def _analyze(args) -> int:
-    from .analyze import analyze_file
+    from harness.studies.analyze import analyze_file
     report = analyze_file(args.result, args.out, n_balls=args.n_balls, speed_rpm=args.speed_rpm,
                           transient=args.transient)
     print(f"f_vc {report['f_vc_hz']:.2f} Hz, mean x {report['mean_x_um']:.4f} µm, p2p x {report['p2p_x_um']:.4f} µm, "
@@ -76,7 +77,8 @@ def _analyze(args) -> int:
 def _sweep(args) -> int:
     import time
 
-    from .sweep import SweepSettings, parse_set, parse_vary, run_sweep
+    from harness.methods.sweep_store import parse_set, parse_vary
+    from harness.studies.sweep import SweepSettings, run_sweep
     if not args.vary:
         raise UserError("give at least one --vary NAME=START:STOP:COUNT")
     varies = [parse_vary(v) for v in args.vary]
@@ -95,8 +97,9 @@ def _sweep(args) -> int:
 def _bifurcation(args) -> int:
     import time
 
-    from .bifurcation import BranchSettings, run_bifurcation
-    from .sweep import parse_set
+    from harness.methods.continuation import BranchSettings
+    from harness.studies.bifurcation import run_bifurcation
+    from harness.methods.sweep_store import parse_set
     try:
         balls = [int(b) for b in args.n_balls.split(",")]
     except ValueError:
@@ -113,7 +116,7 @@ def _bifurcation(args) -> int:
 
 
 def _drive_cycle(args) -> int:
-    from .drive_cycle import read_profile, run_drive_cycle
+    from harness.studies.drive_cycle import read_profile, run_drive_cycle
     profile = read_profile(args.profile) if args.profile is not None else None
     s = run_drive_cycle(args.out, profile=profile, step=args.step, balance_grade=args.balance_grade,
                         n_balls=args.n_balls, progress=not args.quiet, native=args.native,
@@ -129,7 +132,7 @@ def _drive_cycle(args) -> int:
 
 
 def _robustness(args) -> int:
-    from .robustness import CASES, RobustnessSettings, fixed_inputs, run_robustness
+    from harness.studies.robustness import CASES, RobustnessSettings, fixed_inputs, run_robustness
     inputs = fixed_inputs([n for text in args.fix for n in text.split(",") if n], args.speed_rpm) \
         if args.fix else None
     doc = run_robustness(args.out, samples=args.samples, speed_rpm=args.speed_rpm, workers=args.workers,
@@ -149,7 +152,7 @@ def _robustness(args) -> int:
 
 
 def _runup(args) -> int:
-    from .runup import run_runup
+    from harness.studies.runup import run_runup
     info = run_runup(args.out, start_rpm=args.start_rpm, end_rpm=args.end_rpm, duration=args.duration,
                      n_balls=args.n_balls, unbalance=args.unbalance, step=args.step, window=args.window,
                      progress=not args.quiet, native=args.native)
@@ -172,7 +175,7 @@ def _stiffness(args) -> int:
 
 
 def _faults(args) -> int:
-    from .faults import run_faults_study
+    from harness.studies.faults import run_faults_study
     doc = run_faults_study(args.out, speed_rpm=args.speed_rpm, n_balls=args.n_balls, noise=args.noise,
                            progress=not args.quiet)
     print(f"{'case':16s} {'band [kHz]':>12s}  signature")
@@ -188,8 +191,8 @@ def _faults(args) -> int:
 def _dataset(args) -> int:
     import time
 
-    from .dataset import DatasetSettings, run_dataset
-    from .sweep import parse_set, parse_vary
+    from harness.studies.dataset import DatasetSettings, run_dataset
+    from harness.methods.sweep_store import parse_set, parse_vary
     varies = [parse_vary(v) for v in args.vary]
     sets = dict(parse_set(s) for s in args.set)
     faults = [f.strip() for f in args.faults.split(",") if f.strip()]
@@ -206,7 +209,7 @@ def _dataset(args) -> int:
 
 
 def _bench(args) -> int:
-    from .bench import run_bench
+    from harness.bench import run_bench
     figures = run_bench(args.json, quick=args.quick, progress=not args.quiet)
     for key, value in figures.items():
         if key not in ("machine", "quick"):
@@ -245,9 +248,9 @@ def _one_line_error(command: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import ENGINES
-    from .master import ALGORITHMS
-    from .system import DEFAULT_STEP
+    from harness.engine.run import ENGINES
+    from harness.engine.master import ALGORITHMS
+    from harness.engine.system import DEFAULT_STEP
     parser = argparse.ArgumentParser(prog="python -m harness",
                                      description="Co-simulation and studies of the EV e-compressor rotor-bearing FMUs.")
     parser.add_argument("-v", "--verbose", action="store_true", help="show the FMUs' informational messages")
@@ -274,7 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--engine", dest="engine", choices=ENGINES, default="harness", help=ENGINE_HELP)
     sim.set_defaults(run=_simulate)
 
-    from .paper import SPEED_RPM, STOP_TIME, TRANSIENT
+    from harness.methods.paper_cases import SPEED_RPM, STOP_TIME, TRANSIENT
     paper = commands.add_parser("paper", help="the paper's study: 9, 10, 11 balls at 5500 rpm, report and figures")
     paper.add_argument("--out", dest="out", type=Path, default=Path("out/paper"), help="output folder (default out/paper)")
     paper.add_argument("--unbalance", dest="unbalance", type=float, default=0.0,
@@ -338,7 +341,7 @@ def build_parser() -> argparse.ArgumentParser:
     bif.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     bif.set_defaults(run=_bifurcation)
 
-    from .robustness import DEFAULT_SAMPLES, DEFAULT_SEED
+    from harness.studies.robustness import DEFAULT_SAMPLES, DEFAULT_SEED
     rob = commands.add_parser("robustness", help="sensitivity and uncertainty of the paper's study (Sobol indices, "
                                                  "claim probabilities) on Dask")
     rob.add_argument("--samples", dest="samples", type=_integer, default=DEFAULT_SAMPLES,
@@ -376,7 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
     runup.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     runup.set_defaults(run=_runup)
 
-    from .drive_cycle import CYCLE_OIL, DEFAULT_STEP as CYCLE_STEP
+    from harness.studies.drive_cycle import CYCLE_OIL, DEFAULT_STEP as CYCLE_STEP
     cycle = commands.add_parser("drive-cycle", help="the coupled system through a compressor speed profile: "
                                 "vibration, contact stress, friction losses and rating life over the cycle")
     cycle.add_argument("--profile", dest="profile", type=Path, default=None, metavar="FILE.csv",

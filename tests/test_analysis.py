@@ -6,7 +6,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from harness import analysis as an
+from harness.analysis import signals as an
 
 
 def test_sine_amplitude_and_frequency():
@@ -139,7 +139,7 @@ def _zero_one_by_the_book(phi, n_c=100, seed=1):
 
 
 def test_pairwise_sum_is_numpys_sum_bit_for_bit():
-    from harness.analysis_kernels import pairwise_sum
+    from harness.analysis.kernels import pairwise_sum
     rng = np.random.default_rng(11)
     for size in [*range(1, 300), 1000, 1023, 4097, 25001]:
         a = rng.standard_normal(size) * 10.0 ** rng.uniform(-8, 8, size)

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m p
 
 ROOT = Path(__file__).resolve().parents[1]
 IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc")
-ENSURE = "from harness.system import default_ssp; print(default_ssp(native=True))"
+ENSURE = "from harness.engine.system import default_ssp; print(default_ssp(native=True))"
 
 
 def _copy_of_the_project(tmp_path: Path, fmu_dir: Path) -> Path:

@@ -6,8 +6,8 @@ import pyarrow.parquet as pq
 import pytest
 
 from harness import cli
-from harness.dataset import DatasetSettings, run_dataset
-from harness.sweep import parse_vary
+from harness.studies.dataset import DatasetSettings, run_dataset
+from harness.methods.sweep_store import parse_vary
 
 SETTINGS = DatasetSettings(duration=0.1, transient=0.1, seed=3)
 

@@ -9,15 +9,15 @@ import numpy as np
 import pytest
 
 import harness
-from harness import fmu_cache
+from harness.engine import fmu_cache
 from harness.errors import FMUCallError, UserError
-from harness.fmu_instance import FMUInstance
-from harness.master import co_simulate
-from harness.ssp import read_system
+from harness.engine.fmu_instance import FMUInstance
+from harness.engine.master import co_simulate
+from harness.engine.ssp import read_system
 from test_coupling import SETTLED
 from test_interop import RUN_UP, UNBALANCE, run_up_reference, settled_rms  # noqa: F401  (a fixture)
 
-pytestmark = pytest.mark.skipif(not harness.compiled_loop.AVAILABLE, reason="numba is off: no compiled loop")
+pytestmark = pytest.mark.skipif(not harness.engine.compiled_loop.AVAILABLE, reason="numba is off: no compiled loop")
 RUN = {**RUN_UP, "Unbalance.unbalance": UNBALANCE}
 
 
@@ -96,7 +96,7 @@ def test_libcosim_agrees_with_the_monolithic_reference_and_the_harness(native_ss
 
 
 def test_the_drive_cycle_runs_on_every_engine(tmp_path, fmu_dir, monkeypatch):
-    from harness.drive_cycle import run_drive_cycle
+    from harness.studies.drive_cycle import run_drive_cycle
     monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
     profile = np.array([(0.0, 0.0), (1.0, 6000.0), (1.5, 6000.0)])
     summaries = {engine: run_drive_cycle(tmp_path / engine, profile=profile, native=True, figure=False,

@@ -11,8 +11,8 @@ import pytest
 from numba import njit
 
 import rotorbearing as rb
-from harness import analysis as an
-from harness import faults as hf
+from harness.analysis import signals as an
+from harness.studies import faults as hf
 from rotorbearing import kernel
 from rotorbearing.faults import F_BALL_INNER_DEPTH, F_DEPTH, fault_array
 
@@ -407,7 +407,7 @@ def re_escape(text):
 
 
 def test_analyze_reports_envelope_peaks_and_fault_lines(tmp_path):
-    from harness.analyze import analyze_file
+    from harness.studies.analyze import analyze_file
     r = rb.simulate(params(defect_location=1, **DEFECT), stop_time=0.8, output_interval=1e-5)
     names = ["time", "x", "y", "vx", "vy", "rotor_angle", "ax"]
     np.savetxt(tmp_path / "result.csv", np.c_[[r[n] for n in names]].T, delimiter=",", header=",".join(names),

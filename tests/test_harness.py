@@ -9,8 +9,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import harness
-from harness.master import dependency_order
-from harness.ssp import read_system
+from harness.engine.master import dependency_order
+from harness.engine.ssp import read_system
 
 
 @pytest.fixture(scope="session")
@@ -146,13 +146,13 @@ def test_bad_system_files_are_refused_clearly(tmp_path, content, message):
 
 def test_a_system_built_from_other_sources_is_seen_as_stale(fmu_dir, tmp_path):
     import json
-    from harness.system import _stale
-    assert not _stale(fmu_dir)
+    from harness.engine.system import is_stale
+    assert not is_stale(fmu_dir)
     record = json.loads((fmu_dir / "build-inputs.json").read_text())
     old = tmp_path / "old"
     old.mkdir()
-    assert _stale(old)                             # no record: built by something else
+    assert is_stale(old)                             # no record: built by something else
     (old / "build-inputs.json").write_text(json.dumps({**record, "inputs_sha256": "0" * 64}))
-    assert _stale(old)
+    assert is_stale(old)
     (old / "build-inputs.json").write_text(json.dumps(record))
-    assert not _stale(old)
+    assert not is_stale(old)

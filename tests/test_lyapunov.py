@@ -65,8 +65,8 @@ def test_an_unbalance_of_2e_5_is_chaotic_for_every_ball_count(n_balls, exponent)
     # study's own function) and the 0-1 test on the once-per-revolution section of
     # the same 3 s run (the core: at constant speed the coupled system gives the same
     # numbers, see test_coupling), 0.5 s left out
-    from harness import analysis as an
-    from harness.paper import case_lyapunov
+    from harness.analysis import signals as an
+    from harness.methods.paper_cases import case_lyapunov
     lam = case_lyapunov(n_balls, 2e-5, 0.5)
     print(f"{n_balls} balls: largest exponent {lam:.1f} /s")
     assert lam > 10 * an.LYAPUNOV_CHAOS

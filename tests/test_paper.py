@@ -182,9 +182,9 @@ def test_balanced_rotor_is_periodic_at_the_ball_passage(study):
 @pytest.mark.slow
 def test_analyze_reproduces_the_study_post_processing(tmp_path, fmu_dir):
     import harness
-    from harness.analyze import analyze_file
+    from harness.studies.analyze import analyze_file
     result = harness.simulate(fmu_dir / "EVCompressor.ssp", stop_time=3.0, parameters={"RotorBearing.n_balls": 10})
-    from harness.results import write_csv
+    from harness.engine.results import write_csv
     # a foreign tool's file: plain names, no velocities, no angles
     names = ["time", "x", "y"]
     plain = np.empty(len(result), dtype=[(n, "f8") for n in names])
@@ -204,5 +204,5 @@ def test_analyze_reproduces_the_study_post_processing(tmp_path, fmu_dir):
 
 
 def _npz(result, tmp_path):
-    from harness.results import write_npz
+    from harness.engine.results import write_npz
     return write_npz(result, tmp_path / "result.npz")

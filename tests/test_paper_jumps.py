@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import bifurcation, paper, result_cache
+from harness.methods import continuation as bifurcation, result_cache
+from harness.studies import paper
 
 GOLDEN = Path(__file__).parent / "data" / "paper_jumps.json"
 
@@ -113,7 +114,7 @@ def test_other_code_misses_the_cache(cache, tmp_path, monkeypatch):
     module.write_text("A = 2\n")
     result_cache.code_version.cache_clear()
     assert result_cache.key("branch", {"a": 1}, ("cache_probe_module",)) != first
-    assert result_cache.key("branch", {"a": 1}, ("harness.analysis",)) != first
+    assert result_cache.key("branch", {"a": 1}, ("harness.analysis.signals",)) != first
     # and so does an edit of the core (here a copy of it, in place of the installed one)
     import shutil
 

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 import harness
-from harness import robustness as rob
-from harness.paper import CASE_COLUMNS, CASES, core_case_result, nearest_jump, run_paper_study
-from harness.sweep import point_parameters
+from harness.studies import robustness as rob
+from harness.methods.paper_cases import CASES, CASE_COLUMNS, core_case_result
+from harness.studies.paper import nearest_jump, run_paper_study
+from harness.methods.sweep_store import point_parameters
 
 #: short runs where a test's claim does not need the paper's 3 s: still >= 200 revolutions
 #: after the transient, as the paper study requires

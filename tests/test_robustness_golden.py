@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from harness import robustness as rob
+from harness.studies import robustness as rob
 
 GOLDEN = Path(__file__).parent / "golden" / "robustness_tiny.json"
 #: held at the paper's values: the three inputs that move the figures least

@@ -11,7 +11,7 @@ import pytest
 
 import harness
 from harness.errors import UserError
-from harness.results import read_result
+from harness.engine.results import read_result
 
 
 def test_result_files_are_never_unpickled(tmp_path):
@@ -39,7 +39,7 @@ def test_path_traversal_inside_an_fmu_writes_nothing_outside(fmu_dir, tmp_path):
         for item in src.infolist():
             dst.writestr(item, src.read(item.filename))
         dst.writestr("../../escaped.txt", "out")
-    from harness.fmu_instance import FMUInstance
+    from harness.engine.fmu_instance import FMUInstance
     with FMUInstance(hostile, "RotorBearing") as fmu:
         assert "x" in fmu.variables
     assert not (tmp_path / "escaped.txt").exists() and not (hostile.parent.parent.parent / "escaped.txt").exists()

@@ -10,7 +10,8 @@ from numpy.testing import assert_allclose
 
 import rotorbearing as rb
 from harness.errors import UserError
-from harness.sweep import SweepSettings, evaluate_point, grid, parse_set, parse_vary, run_sweep
+from harness.methods.sweep_store import grid, parse_set, parse_vary
+from harness.studies.sweep import SweepSettings, evaluate_point, run_sweep
 from rotorbearing.hertz import _ellipse, bearing_stiffness, stribeck_ratio
 
 FAST = SweepSettings(transient=0.3, window=0.3, revolutions=20, lyapunov=False)
@@ -148,7 +149,8 @@ def write(fd, data):
             os.kill(os.getpid(), signal.SIGKILL)
     return real_write(fd, data)
 os.write = write
-from harness.sweep import SweepSettings, parse_vary, run_sweep
+from harness.methods.sweep_store import parse_vary
+from harness.studies.sweep import SweepSettings, run_sweep
 run_sweep([parse_vary({varies!r})], {{"n_balls": 9}}, {out!r}, scheduler={scheduler!r},
           settings=SweepSettings(transient=0.3, window=0.3, revolutions=20, lyapunov=False), progress=False)
 """
@@ -168,7 +170,7 @@ def test_a_sweep_killed_while_writing_a_row_loses_no_point(tmp_path, clean_sweep
 
 
 def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path):
-    from harness.sweep import SweepStore
+    from harness.methods.sweep_store import SweepStore
     with SweepStore(tmp_path, ["speed_rpm"], {"vary": {}}):
         with pytest.raises(UserError, match="in use by another sweep"):
             SweepStore(tmp_path, ["speed_rpm"], {"vary": {}})
@@ -224,7 +226,7 @@ def test_bifurcation_continuation_shows_the_jumps_and_hysteresis_near_8900_rpm(t
 def test_the_response_falls_steeply_near_13400_rpm_the_same_both_ways():
     # 9 balls: the resonance band ends in a fall of the peak-to-peak by 4x within
     # 100 rpm, without hysteresis (up and down agree once settled for 1 s)
-    from harness.bifurcation import BranchSettings, run_branch
+    from harness.methods.continuation import BranchSettings, run_branch
     values = [13200.0, 13300.0, 13400.0, 13500.0]
     settings = BranchSettings(settle=1.0, revolutions=60)
     up, down = (run_branch("speed_rpm", values, {"n_balls": 9}, d, settings) for d in ("up", "down"))
@@ -304,7 +306,7 @@ def test_a_rotor_turning_backwards_is_the_mirror_image():
     assert forward["motion_class"] == backward["motion_class"] != "undetermined (too few revolutions)"
     for key in ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz"):
         assert_allclose(backward[key], forward[key], rtol=1e-9)
-    from harness import analysis as an
+    from harness.analysis import signals as an
     runs = [rb.simulate(rb.RotorBearingParameters(n_balls=9, omega=sign * 5500 * rb.RPM, y_start=sign * 1e-6),
                         stop_time=0.5, output_interval=1e-4) for sign in (1, -1)]
     a, b = (an.poincare_section(r["time"], r["x"], r["y"], r["vx"], r["vy"], r["rotor_angle"], 2 * math.pi,
@@ -330,7 +332,7 @@ def test_a_standing_rotor_in_a_sweep_is_sized_in_time_and_settles_statically(tmp
 
 
 def test_a_bifurcation_diagram_refuses_a_standing_rotor(tmp_path):
-    from harness.bifurcation import run_bifurcation
+    from harness.studies.bifurcation import run_bifurcation
     with pytest.raises(UserError, match="speed_rpm = 0.0 is not allowed in a bifurcation diagram"):
         run_bifurcation("speed_rpm=0:1000:2", [9], {}, tmp_path, progress=False)
     with pytest.raises(UserError, match="more than 1e\\+07"):

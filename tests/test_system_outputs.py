@@ -174,7 +174,7 @@ def test_friction_does_not_move_the_radial_motion_of_the_paper_case(fmu_dir, mon
 
 
 def test_drive_cycle_writes_its_files_and_its_summary_is_the_tables(fmu_dir, tmp_path, monkeypatch):
-    from harness.drive_cycle import run_drive_cycle
+    from harness.studies.drive_cycle import run_drive_cycle
     monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
     profile = np.array([[0.0, 0.0], [0.5, 6000.0], [1.0, 6000.0], [1.5, 4000.0]])
     summary = run_drive_cycle(tmp_path, profile=profile, progress=False)
@@ -198,7 +198,7 @@ def test_drive_cycle_writes_its_files_and_its_summary_is_the_tables(fmu_dir, tmp
 
 
 def test_drive_cycle_conditions_reach_the_bearing(fmu_dir, tmp_path, monkeypatch):
-    from harness.drive_cycle import read_profile, run_drive_cycle
+    from harness.studies.drive_cycle import read_profile, run_drive_cycle
     from rotorbearing import clearance, lubrication
     monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
     path = tmp_path / "p.csv"     # the temperatures in degC, the dilution; linearly interpolated
@@ -220,7 +220,7 @@ def test_drive_cycle_conditions_reach_the_bearing(fmu_dir, tmp_path, monkeypatch
 
 
 def test_a_bad_profile_is_refused_naming_what_is_wrong(tmp_path):
-    from harness.drive_cycle import read_profile
+    from harness.studies.drive_cycle import read_profile
     cases = {"time_s,speed\n0,0\n1,100\n": "needs the columns time_s and speed_rpm",
              "time_s,speed_rpm\n0,0\n1,abc\n": "line 3",
              "time_s,speed_rpm\n0,0\n1,100\n1,200\n": "must increase",

@@ -27,18 +27,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import compiled_loop
-from .errors import UserError
-from .fmu_instance import FMUInstance
-from .progress import Progress
-from .ssp import System
+from harness.engine import compiled_loop
+from harness.errors import UserError
+from harness.engine.fmu_instance import FMUInstance
+from harness.progress import Progress
+from harness.engine.ssp import System
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
 #: how the step loop runs: compiled by numba (where it pays, see compiled_loop.worth) or in Python
 LOOPS = ("compiled", "python")
 
 
-class _DeferredInterrupt:
+class DeferredInterrupt:
     """Ctrl-C during a run is taken between FMU calls, not inside one: Python
     would raise it in the FMU's own Python code, and pythonfmu would turn it
     into an FMU failure.  The master checks ``pending`` after each
@@ -219,7 +219,7 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
     quiet_before = os.environ.get("ROTORBEARING_FMU_QUIET")
     os.environ["ROTORBEARING_FMU_QUIET"] = "1"   # messages reach the user through the master
     try:
-        with _DeferredInterrupt() as interrupt, ExitStack() as stack:
+        with DeferredInterrupt() as interrupt, ExitStack() as stack:
             instances = {}
             for comp in system.components:
                 instances[comp.name] = stack.enter_context(FMUInstance(comp.fmu_path, comp.name))

@@ -7,8 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .results import _atomic, write_results
+from harness.errors import UserError
+from harness.files import atomic_write
+from harness.engine.results import write_results
 
 
 def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: float = 4.0, n_balls: int = 11,
@@ -16,7 +17,7 @@ def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: f
               native: bool = False) -> dict:
     from scipy.signal import spectrogram
 
-    from . import simulate
+    from harness.engine.run import simulate
     if not (math.isfinite(duration) and duration > 0):
         raise UserError(f"duration = {duration!r} is not allowed: must be > 0 [s]")
     if not (math.isfinite(window) and 20 * step <= window <= duration / 4):
@@ -36,9 +37,9 @@ def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: f
                                     noverlap=per * 3 // 4, scaling="spectrum", mode="magnitude")
     amplitude = 2.0 * power                   # one-sided amplitude of a sine, Hann-corrected by scipy
     speed_rpm = np.interp(centres + t[0], t, omega) * 60 / (2 * math.pi)
-    _atomic(out / "runup.npz", lambda fh: np.savez(fh, frequency_hz=f, speed_rpm=speed_rpm, time_s=centres + t[0],
+    atomic_write(out / "runup.npz", lambda fh: np.savez(fh, frequency_hz=f, speed_rpm=speed_rpm, time_s=centres + t[0],
                                                    amplitude_m=amplitude))
-    from .figures import close, runup_figure, save_figure
+    from harness.analysis.figures import close, runup_figure, save_figure
     fig = runup_figure(f, speed_rpm, amplitude, n_balls)
     save_figure(fig, out / "runup.png")
     close(fig)

@@ -9,7 +9,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .errors import UserError
+from harness.errors import UserError
 
 
 def settled_mask(time: np.ndarray, transient: float) -> np.ndarray:
@@ -204,7 +204,7 @@ def zero_one_test(phi, n_c: int = 100, seed: int = 1) -> float:
     """Gottwald & Melbourne's 0-1 test for chaos (the modified, regression-free
     version with the correlation method): about 0 for regular (periodic or
     quasi-periodic) dynamics, about 1 for chaotic, from a scalar sequence."""
-    from .analysis_kernels import mean_square_displacements
+    from harness.analysis.kernels import mean_square_displacements
     phi = np.asarray(phi, float)
     n_total = phi.size
     if n_total < 100:
@@ -241,7 +241,7 @@ def classify(points: np.ndarray, orbit_size: float, rel_tol: float = 1e-3, max_p
     if len(points) < 2:
         raise UserError(f"{len(points)} section points: too few to classify")
     tol = rel_tol * orbit_size if orbit_size > 0 else 1e-30
-    from .analysis_kernels import section_labels
+    from harness.analysis.kernels import section_labels
     seq = np.empty(len(points), np.int64)
     count = section_labels(points, tol, max_period + 1, seq)    # distinct points, up to max_period + 1
     n_distinct = count if count >= 0 else max_period + 1

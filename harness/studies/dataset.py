@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
+from harness.errors import UserError
 
 CLASSES = ("none", "outer", "inner", "ball")
 #: the journal's figures of each sample (the labels derived from the point, and a few features)
@@ -70,7 +70,7 @@ class DatasetSettings:
 
 def tasks(varies, sets: dict, faults, settings: DatasetSettings) -> list[dict]:
     """Every sample of the grid: the point's values, its class and its index."""
-    from .sweep import grid
+    from harness.methods.sweep_store import grid
     unknown = [f for f in faults if f not in CLASSES]
     if unknown or not faults:
         raise UserError(f"--faults {','.join(faults)!r}: each must be one of {', '.join(CLASSES)}")
@@ -97,7 +97,7 @@ def sample_parameters(task: dict, seed: int):
     the point's or DEFAULT_DEFECT), the defect's position drawn from the seed."""
     from rotorbearing.faults import LOCATIONS
 
-    from .sweep import point_parameters
+    from harness.methods.sweep_store import point_parameters
     point = {k: v for k, v in task.items() if k not in ("fault", "sample")}
     location = LOCATIONS[task["fault"]]
     rng = np.random.default_rng(seed)
@@ -120,7 +120,7 @@ def evaluate_sample(task: dict, names, settings: DatasetSettings):
     try:
         from rotorbearing.faults import effective_depths
 
-        from .faults import acceleration_signal
+        from harness.methods.fault_signals import acceleration_signal
         seed = sample_seed(task, names, settings.seed)
         params, rng = sample_parameters(task, seed)
         t, ax, ay = acceleration_signal(params, settings.transient + settings.duration, settings.sample_rate,
@@ -163,7 +163,7 @@ def write_sample(path: Path, ax, ay, sample_rate: float, labels: dict) -> None:
 def run_dataset(varies, sets: dict, faults, out, workers: int | None = None, scheduler: str | None = None,
                 settings: DatasetSettings | None = None, progress: bool = True, figure: bool = True) -> dict:
     """Compute every missing sample; return counts {"samples", "computed", "failed", "skipped"}."""
-    from .sweep import SweepStore, compute_points, point_parameters
+    from harness.methods.sweep_store import SweepStore, compute_points, point_parameters
     settings = settings or DatasetSettings()
     settings.check()
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
@@ -171,7 +171,7 @@ def run_dataset(varies, sets: dict, faults, out, workers: int | None = None, sch
     todo_all = tasks(varies, sets, list(faults), settings)
     names = [n for n, _ in varies] + sorted(sets) + ["fault", "sample"]
     point_parameters(dict(sets))        # a bad constant fails here, before any cluster starts
-    from .faults import acceleration_signal  # noqa: F401  (and a bad sample rate before the cluster)
+    from harness.methods.fault_signals import acceleration_signal  # noqa: F401  (and a bad sample rate before the cluster)
     interval = 1.0 / settings.sample_rate
     solver_step = point_parameters(dict(sets)).solver_step
     if not math.isclose(round(interval / solver_step) * solver_step, interval, rel_tol=1e-9):
@@ -206,11 +206,11 @@ def write_index(store, names) -> list[dict]:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from .sweep import _parse
+    from harness.methods.sweep_store import parse_cell
     if not store.path.is_file():
         return []
     with open(store.path, newline="") as f:
-        rows = [{k: (v if k in TEXT_METRICS else _parse(v)) for k, v in r.items()} for r in csv.DictReader(f)]
+        rows = [{k: (v if k in TEXT_METRICS else parse_cell(v)) for k, v in r.items()} for r in csv.DictReader(f)]
     if not rows:
         return []
     columns = {k: [r[k] for r in rows] for k in rows[0]}
@@ -221,7 +221,7 @@ def write_index(store, names) -> list[dict]:
 
 
 def write_description(out: Path, definition, names, index, counts) -> None:
-    from .results import _atomic
+    from harness.files import atomic_write
     doc = {
         "description": "Labelled vibration of a rotor on an NSK 6002 deep-groove ball bearing (EV air-conditioning "
                        "compressor motor), healthy and with a localized defect on the outer race, the inner race or "
@@ -250,7 +250,7 @@ def write_description(out: Path, definition, names, index, counts) -> None:
         "load": "import pandas as pd; index = pd.read_parquet('index.parquet'); "
                 "signal = pd.read_parquet(index.file[0])",
     }
-    _atomic(out / "dataset.json", lambda f: f.write(json.dumps(doc, indent=2).encode()))
+    atomic_write(out / "dataset.json", lambda f: f.write(json.dumps(doc, indent=2).encode()))
 
 
 def dataset_figure(out: Path, index, settings: DatasetSettings) -> None:
@@ -259,8 +259,8 @@ def dataset_figure(out: Path, index, settings: DatasetSettings) -> None:
 
     import rotorbearing as rb
 
-    from .faults import diagnose, kinematic_frequencies
-    from .figures import close, faults_figure
+    from harness.analysis.diagnosis import diagnose, kinematic_frequencies
+    from harness.analysis.figures import close, faults_figure
     signals = {}
     for fault in CLASSES:
         row = next((r for r in index if r["fault_type"] == fault), None)

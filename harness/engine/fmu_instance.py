@@ -20,8 +20,8 @@ from fmpy.fmi1 import FMICallException, calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
-from . import fmu_cache
-from .errors import FMUCallError, UserError
+from harness.engine import fmu_cache
+from harness.errors import FMUCallError, UserError
 
 log = logging.getLogger("harness.fmu")
 STATUS = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]

@@ -105,9 +105,9 @@ def store(kind: str, name: str | None, payload) -> None:
     path = _path(kind, name)
     if path is None:
         return
-    from .results import _atomic
+    from harness.files import atomic_write
     try:
         data = json.dumps({"format": FORMAT, "key": name, "payload": payload}, allow_nan=False).encode()
-        _atomic(path, lambda f: f.write(data))
+        atomic_write(path, lambda f: f.write(data))
     except (OSError, ValueError):       # not writable, or a figure that JSON cannot hold exactly
         pass

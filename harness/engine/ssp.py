@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 from xml.etree import ElementTree as ET
 
-from .errors import UserError
+from harness.errors import UserError
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .results import _atomic, read_result
+from harness.errors import UserError
+from harness.files import atomic_write
+from harness.engine.results import read_result
 
 DEFAULT_RADII = (9.37e-3, 14.43e-3)   # the NSK 6002's race radii [m]
 
@@ -69,7 +70,7 @@ def envelope_report(raw, data, n_balls: int, transient: float) -> dict:
     the kinematic frequencies of the 6002 at the file's mean speed."""
     from rotorbearing.faults import model_frequencies
 
-    from .faults import diagnose
+    from harness.analysis.diagnosis import diagnose
     t = data["time"]
     signal = _column(raw, "ax", False)
     source = "ax"
@@ -92,7 +93,7 @@ def envelope_report(raw, data, n_balls: int, transient: float) -> dict:
 
 def analyze_file(path, out, n_balls: int = 11, speed_rpm: float | None = None, transient: float = 0.5,
                  figure: bool = True) -> dict:
-    from .paper import analyse_case
+    from harness.methods.paper_cases import analyse_case
     if not (isinstance(n_balls, int) and 1 <= n_balls <= 100):
         raise UserError(f"n_balls = {n_balls!r} is not allowed: must be an integer in [1, 100]")
     data = normalise(read_result(path), n_balls, speed_rpm)
@@ -102,8 +103,8 @@ def analyze_file(path, out, n_balls: int = 11, speed_rpm: float | None = None, t
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if figure:
-        from .figures import case_figure, close
+        from harness.analysis.figures import case_figure, close
         fig = case_figure(case, out / "analysis.png")
         close(fig)
-    _atomic(out / "analysis_report.json", lambda f: f.write(json.dumps(report, indent=2).encode()))
+    atomic_write(out / "analysis_report.json", lambda f: f.write(json.dumps(report, indent=2).encode()))
     return report

@@ -33,7 +33,7 @@ def case_figure(case, filename=None, f_max: float = 1500.0, zoom: float = 0.025,
     """The paper's Figs. 3-5 layout for one case (x and y rows: time response,
     Poincaré map, spectrum), plus the orbit and a close-up of the settled motion.
 
-    ``case`` is a ``harness.paper.CaseAnalysis``."""
+    ``case`` is a ``harness.methods.paper_cases.CaseAnalysis``."""
     fig, axes = plt.subplots(2, 4, figsize=(17, 7.6), constrained_layout=True)
     t = case.time
     settled = t >= t[0] + case.transient
@@ -93,8 +93,8 @@ def save_figure(fig, filename, dpi: int = 110):
     """PNG, written atomically."""
     from pathlib import Path
 
-    from .results import _atomic
-    _atomic(Path(filename), lambda f: fig.savefig(f, format="png", dpi=dpi))
+    from harness.files import atomic_write
+    atomic_write(Path(filename), lambda f: fig.savefig(f, format="png", dpi=dpi))
 
 
 def close(fig):
@@ -288,39 +288,39 @@ SHORT_FIGURE = {"mean_x_um": "mean x", "p2p_x_um": "peak-to-peak x", "p2p_y_um":
                 "lyapunov_per_s": "Lyapunov exponent"}
 
 
-def robustness_figure(doc, values, short, filename=None):
+def robustness_figure(doc, values, short, labels, numeric, cases, filename=None):
     """The robustness study: the distribution of each figure per case (top), the inputs'
     total and first-order Sobol indices per figure (middle) and for the paper's claims (bottom).
 
     ``values[n][figure]`` are the sampled figures of n balls; ``short`` maps input names to
-    short labels; ``doc`` is the study's document (robustness.json)."""
-    from .robustness import CASES, LABELS, NUMERIC
+    short labels, ``labels`` the figures to their axis labels, ``numeric`` the figures drawn,
+    ``cases`` the ball counts; ``doc`` is the study's document (robustness.json)."""
     names = [i["name"] for i in doc["study"]["inputs"] if i["distribution"] != "fixed"]
     fig = plt.figure(figsize=(19, 12.5), constrained_layout=True)
-    grid = fig.add_gridspec(3, len(NUMERIC) + 1)
+    grid = fig.add_gridspec(3, len(numeric) + 1)
     study = doc["study"]
     fig.suptitle(f"How robust are the paper's figures? {study['input_sets']} input sets (SALib, N = {study['samples']}) "
                  f"around {study['speed_rpm']:g} rpm; black bar: the paper's inputs", fontsize=12)
-    for col, key in enumerate(NUMERIC + ("lyapunov_per_s",)):
+    for col, key in enumerate(numeric + ("lyapunov_per_s",)):
         ax = fig.add_subplot(grid[0, col])
-        data = [np.asarray(values[n][key], float) for n in CASES]
-        parts = ax.violinplot(data, positions=range(len(CASES)), showextrema=False, widths=0.85)
-        for body, n in zip(parts["bodies"], CASES):
+        data = [np.asarray(values[n][key], float) for n in cases]
+        parts = ax.violinplot(data, positions=range(len(cases)), showextrema=False, widths=0.85)
+        for body, n in zip(parts["bodies"], cases):
             body.set_facecolor(CASE_COLOURS[n])
             body.set_alpha(0.45)
-        for i, (n, d) in enumerate(zip(CASES, data)):
+        for i, (n, d) in enumerate(zip(cases, data)):
             q05, q50, q95 = np.quantile(d, [0.05, 0.5, 0.95])
             ax.vlines(i, q05, q95, color=CASE_COLOURS[n], lw=2)
             ax.plot(i, q50, "o", color="white", mec=CASE_COLOURS[n], ms=5)
             ax.plot(i, doc["cases"][str(n)]["nominal"][key], "_", color="k", ms=18, mew=2)
-        ax.set_xticks(range(len(CASES)), [f"{n} balls" for n in CASES])
-        ax.set_title(LABELS[key] + ("\n(motion class's proxy)" if key == "lyapunov_per_s" else ""), fontsize=9.5)
+        ax.set_xticks(range(len(cases)), [f"{n} balls" for n in cases])
+        ax.set_title(labels[key] + ("\n(motion class's proxy)" if key == "lyapunov_per_s" else ""), fontsize=9.5)
         if key.startswith(("p2p", "amp")):
             ax.set_yscale("log")
         if col == 0:
             ax.set_ylabel("distribution: 5–95 % bar, median dot")
         ax = fig.add_subplot(grid[1, col])
-        groups = [(f"{n} balls", CASE_COLOURS[n], doc["cases"][str(n)]["figures"][key]["sobol"]) for n in CASES]
+        groups = [(f"{n} balls", CASE_COLOURS[n], doc["cases"][str(n)]["figures"][key]["sobol"]) for n in cases]
         _index_bars(ax, names, short, groups)
         ax.set_title(f"inputs deciding the {SHORT_FIGURE[key]}", fontsize=9)
         if col == 0 and ax.get_legend_handles_labels()[0]:
@@ -337,11 +337,11 @@ def robustness_figure(doc, values, short, filename=None):
         ax = fig.add_subplot(grid[2, 3 * j + 2])
         key = claim["figure"]
         diffs = [np.asarray(values[a][key], float) - np.asarray(values[b][key], float)
-                 for a, b in zip(CASES, CASES[1:])]
+                 for a, b in zip(cases, cases[1:])]
         lo, hi = np.quantile(np.concatenate(diffs), [0.01, 0.99]) if len(diffs[0]) > 1 else (-1.0, 1.0)
         pad = 0.1 * (hi - lo) if hi > lo else 1e-3
         bins = np.linspace(min(lo, 0.0) - pad, max(hi, 0.0) + pad, 41)
-        for (a, b), d, colour in zip(zip(CASES, CASES[1:]), diffs, ("tab:red", "tab:brown")):
+        for (a, b), d, colour in zip(zip(cases, cases[1:]), diffs, ("tab:red", "tab:brown")):
             ax.hist(np.clip(d, bins[0], bins[-1]), bins=bins, color=colour, alpha=0.5, label=f"{a} − {b} balls")
         ax.axvline(0.0, color="k", lw=0.8)
         ax.set_xlabel(f"difference of {SHORT_FIGURE[key]} [µm]")
@@ -371,7 +371,7 @@ def faults_figure(signals, filename=None, f_max: float = 1200.0, show: float = 0
     """One row per case: the acceleration signal (a close-up of the settled run), its
     spectrum and its envelope spectrum, the kinematic fault lines marked.
 
-    ``signals``: name -> (time, signal, harness.faults.Diagnosis)."""
+    ``signals``: name -> (time, signal, harness.analysis.diagnosis.Diagnosis)."""
     fig, axes = plt.subplots(len(signals), 3, figsize=(16, 2.3 * len(signals)), constrained_layout=True,
                              squeeze=False)
     for row, (name, (t, signal, d)) in enumerate(signals.items()):

@@ -19,10 +19,10 @@ import time
 
 import numpy as np
 
-from .errors import FMUCallError, UserError
-from .fmu_instance import FMUDescription
-from .master import _DeferredInterrupt, Grid, check_algorithm, plan_run
-from .progress import Progress
+from harness.errors import FMUCallError, UserError
+from harness.engine.fmu_instance import FMUDescription
+from harness.engine.master import DeferredInterrupt, Grid, check_algorithm, plan_run
+from harness.progress import Progress
 
 NS = 1_000_000_000
 #: a chunk of steps lasts about this long [s]: the latency of Ctrl-C and of the progress bar
@@ -109,7 +109,7 @@ def co_simulate(system, stop_time: float, step: float, parameters: dict | None =
 
     bar = Progress(grid.n_rows - 1, enabled=progress)
     start = time.perf_counter()
-    with _DeferredInterrupt() as interrupt:
+    with DeferredInterrupt() as interrupt:
         n, chunk = 0, 1 if run.profiles else 16
         while n < grid.n_rows - 1:
             if interrupt.pending:

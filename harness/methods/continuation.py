@@ -7,18 +7,14 @@ branches (ball counts x directions) run in parallel on Dask.
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .results import _atomic
-from .sweep import _Cluster, check_samples, parse_vary, point_parameters
+from harness.errors import UserError
+from harness.methods.sweep_store import check_samples, point_parameters
 
 
 @dataclass(frozen=True)
@@ -33,7 +29,7 @@ class BranchSettings:
 def run_branch(name: str, values, base: dict, direction: str, settings: BranchSettings):
     """[(value, poincare_x [m] array, p2p_x, p2p_y, mean_x)] along ``values`` (continuation)."""
     import rotorbearing as rb
-    from . import analysis as an
+    from harness.analysis import signals as an
     ordered = list(values) if direction == "up" else list(values)[::-1]
     state, rows = None, []
     for i, value in enumerate(ordered):
@@ -68,74 +64,6 @@ def branch_stop_time(params, settle: float, settings: BranchSettings) -> float:
     check_samples(n, f"speed_rpm = {params.speed_rpm!r}: settling + {settings.revolutions} revolutions",
                   settings.output_interval)
     return n * settings.output_interval
-
-
-def _branch_task(args):
-    name, values, base, direction, settings, label = args
-    try:
-        return label, direction, run_branch(name, values, base, direction, settings), None
-    except Exception as error:
-        return label, direction, None, f"{type(error).__name__}: {error}"
-
-
-def run_bifurcation(vary: str, n_balls, sets: dict, out, workers=None, scheduler=None,
-                    settings: BranchSettings | None = None, progress: bool = True) -> dict:
-    """Up and down branches for each ball count; writes bifurcation.csv,
-    response.csv and bifurcation.png into ``out``."""
-    settings = settings or BranchSettings()
-    if settings.section not in ("revolution", "ball-passage"):
-        raise UserError(f"section = {settings.section!r} is not allowed: must be revolution or ball-passage")
-    name, values = parse_vary(vary)
-    if name == "n_balls":
-        raise UserError("n_balls is the branch variable here: vary speed_rpm, radial_clearance, ...")
-    if len(values) < 2:
-        raise UserError("a bifurcation diagram needs at least two values")
-    balls = list(n_balls)
-    for n in balls:                 # bad input fails before the cluster starts
-        for value in values:
-            params = point_parameters({**sets, "n_balls": n, name: value})
-            branch_stop_time(params, max(settings.settle, settings.first_settle), settings)
-    tasks = [(name, values, {**sets, "n_balls": n}, d, settings, n) for n in balls for d in ("up", "down")]
-    from dask.distributed import as_completed
-
-    from .progress import Progress
-    branches, errors = {}, []
-    bar = Progress(len(tasks), enabled=progress, label="branches")
-    with _Cluster(workers, scheduler) as client:
-        futures = client.map(_branch_task, tasks, pure=False)
-        for done, future in enumerate(as_completed(futures), start=1):
-            label, direction, rows, error = future.result()
-            if error:
-                errors.append(f"{label} balls, {direction}: {error}")
-            else:
-                branches[(label, direction)] = rows
-            bar.update(done)
-    bar.close()
-    if errors:
-        raise UserError("; ".join(errors))
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    _write_csvs(out, name, balls, branches)
-    from .figures import bifurcation_figure, close, save_figure
-    fig = bifurcation_figure(name, balls, branches, section=settings.section)
-    save_figure(fig, out / "bifurcation.png")
-    close(fig)
-    return {"parameter": name, "values": len(values), "branches": len(branches)}
-
-
-def _write_csvs(out, name, balls, branches):
-    samples, response = io.StringIO(), io.StringIO()
-    ws, wr = csv.writer(samples, lineterminator="\n"), csv.writer(response, lineterminator="\n")
-    ws.writerow(["n_balls", "direction", name, "sample", "poincare_x_um"])
-    wr.writerow(["n_balls", "direction", name, "mean_x_um", "p2p_x_um", "p2p_y_um"])
-    for n in balls:
-        for d in ("up", "down"):
-            for value, xs, p2p_x, p2p_y, mean_x in branches[(n, d)]:
-                for k, x in enumerate(xs):
-                    ws.writerow([n, d, repr(float(value)), k, repr(float(x) * 1e6)])
-                wr.writerow([n, d, repr(float(value)), repr(mean_x * 1e6), repr(p2p_x * 1e6), repr(p2p_y * 1e6)])
-    _atomic(out / "bifurcation.csv", lambda f: f.write(samples.getvalue().encode()))
-    _atomic(out / "response.csv", lambda f: f.write(response.getvalue().encode()))
 
 
 # -- jumps of a response curve ---------------------------------------------------------
@@ -189,11 +117,12 @@ def continuation_values(value: float, span: float, step: float) -> list:
 
 
 #: the modules whose code, besides the core's, determines a branch (see result_cache)
-BRANCH_MODULES = ("harness.bifurcation", "harness.analysis", "harness.sweep")
+BRANCH_MODULES = ("harness.methods.continuation", "harness.analysis.signals", "harness.analysis.kernels",
+                  "harness.methods.sweep_store")
 
 
 def branch_key(name: str, values, base: dict, direction: str, settings: BranchSettings) -> str:
-    from . import result_cache
+    from harness.methods import result_cache
     inputs = {"name": name, "values": list(values), "base": base, "direction": direction,
               "settings": dataclasses.asdict(settings)}
     return result_cache.key("branch", inputs, BRANCH_MODULES)
@@ -201,7 +130,7 @@ def branch_key(name: str, values, base: dict, direction: str, settings: BranchSe
 
 def cached_branch_rows(name: str, values, base: dict, direction: str, settings: BranchSettings):
     """``run_branch``'s rows from the result cache, or None when they are not there."""
-    from . import result_cache
+    from harness.methods import result_cache
     ordered = list(values) if direction == "up" else list(values)[::-1]
 
     def check(payload):
@@ -221,7 +150,7 @@ def cached_branch_rows(name: str, values, base: dict, direction: str, settings: 
 
 
 def store_branch_rows(name: str, values, base: dict, direction: str, settings: BranchSettings, rows) -> None:
-    from . import result_cache
+    from harness.methods import result_cache
     payload = [[float(r[0]), [float(x) for x in r[1]], r[2], r[3], r[4]] for r in rows]
     result_cache.store("branch", branch_key(name, values, base, direction, settings), payload)
 

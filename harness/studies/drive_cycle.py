@@ -31,8 +31,8 @@ from rotorbearing import RPM
 from rotorbearing.interval import ENVELOPE_OUTPUTS, OUTPUTS
 from rotorbearing.parameters import TEMPERATURE_RANGE, VISCOSITY_FACTOR_RANGE
 
-from .errors import UserError
-from .results import _atomic
+from harness.errors import UserError
+from harness.files import atomic_write
 
 #: (time [s], speed [rpm]) of the built-in cycle
 DEFAULT_PROFILE = ((0.0, 0.0), (4.0, 8000.0), (25.0, 8000.0), (28.0, 5000.0), (33.0, 6000.0), (38.0, 4000.0),
@@ -146,7 +146,7 @@ def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade
     The oil's viscosity follows its curve through ``viscosity_40`` and ``viscosity_100`` [m^2/s]
     at the profile's oil temperature (both 0: RotorBearing's lubricant_viscosity holds).
     ``engine`` is one of ``harness.ENGINES``."""
-    from . import simulate
+    from harness.engine.run import simulate
     profile = check_profile(default_profile() if profile is None else profile)
     if not (math.isfinite(step) and 1e-5 <= step <= 0.1):
         raise UserError(f"step = {step!r} is not allowed: must be in [1e-05, 0.1] [s]")
@@ -167,7 +167,7 @@ def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade
     parameters = {"MotorLoad.use_speed_command": 1, "RotorBearing.n_balls": n_balls,
                   "Unbalance.balance_grade": balance_grade, "Unbalance.service_speed_rpm": top,
                   "RotorBearing.viscosity_40": viscosity_40, "RotorBearing.viscosity_100": viscosity_100}
-    from .system import default_ssp
+    from harness.engine.system import default_ssp
     default_ssp(native=native)        # built before the clock starts
     start = time.perf_counter()
     result = simulate(stop_time=duration, step=step, parameters=parameters, outputs=RECORDED,
@@ -180,9 +180,9 @@ def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     _write_csv(table, out / "drive_cycle.csv")
-    _atomic(out / "drive_cycle.json", lambda f: f.write(json.dumps(summary, indent=2).encode()))
+    atomic_write(out / "drive_cycle.json", lambda f: f.write(json.dumps(summary, indent=2).encode()))
     if figure:
-        from .figures import close, drive_cycle_figure
+        from harness.analysis.figures import close, drive_cycle_figure
         close(drive_cycle_figure(table, profile, out / "drive_cycle.png"))
     return summary
 
@@ -209,7 +209,7 @@ def _write_csv(table, path):
         text.write(",".join(names) + "\n")
         np.savetxt(text, rows, delimiter=",", fmt="%.10g")
         f.write(text.getvalue().encode())
-    _atomic(path, write)
+    atomic_write(path, write)
 
 
 def _summary(table, duration, step, wall, balance_grade, n_balls, native) -> dict:

@@ -15,9 +15,9 @@ import importlib
 import sys
 from pathlib import Path
 
-from .ssp import Component, Connection, Connector, System
+from harness.engine.ssp import Component, Connection, Connector, System
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 FMU_SRC = ROOT / "fmu_src"
 SSP_NAME = "EVCompressor.ssp"
 COMPONENTS = ("MotorLoad", "Unbalance", "RotorBearing")

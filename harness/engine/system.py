@@ -8,11 +8,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-from .errors import HarnessError
-from .builtin_system import COMPONENTS, CONNECTIONS, DEFAULT_STOP_TIME, FMU_SRC, PARAMETERS, SSP_NAME  # noqa: F401
-from .builtin_system import builtin_system  # noqa: F401  (part of the harness's interface)
+from harness.errors import HarnessError
+from harness.engine.builtin_system import COMPONENTS, CONNECTIONS, DEFAULT_STOP_TIME, FMU_SRC, PARAMETERS, SSP_NAME  # noqa: F401
+from harness.engine.builtin_system import builtin_system  # noqa: F401  (part of the harness's interface)
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_STEP = 1e-4
 
 
@@ -20,7 +20,7 @@ def dist_dir() -> Path:
     return Path(os.environ.get("ROTORBEARING_DIST", ROOT / "dist"))
 
 
-def _stale(dist: Path) -> bool:
+def is_stale(dist: Path) -> bool:
     """Whether ``dist`` was built from other sources than these (any file that goes into an
     FMU: the core, the C sources, the launcher, the build machinery; see fmu_src/build_inputs.py)."""
     sys.path.insert(0, str(FMU_SRC))
@@ -40,7 +40,7 @@ def default_ssp(build_if_missing: bool = True, native: bool = False) -> Path:
     missing or was built from other sources than these."""
     python_ssp = dist_dir() / SSP_NAME
     path = dist_dir() / "native" / SSP_NAME if native else python_ssp
-    stale = not path.is_file() or _stale(dist_dir())
+    stale = not path.is_file() or is_stale(dist_dir())
     if build_if_missing and stale:
         run = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dist_dir())],
                              capture_output=True, text=True)

@@ -13,19 +13,17 @@ others.
 from __future__ import annotations
 
 import csv
-import dataclasses
 import io
 import json
 import math
 import os
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .timing import timed
+from harness.errors import UserError
+from harness.methods.cluster import Cluster
 
 METRICS = ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov")
 
@@ -33,28 +31,6 @@ METRICS = ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class",
 def parameter_names() -> list[str]:
     from rotorbearing.parameters import field_names
     return ["speed_rpm"] + [n for n in field_names() if n != "omega"]
-
-
-@dataclass(frozen=True)
-class SweepSettings:
-    transient: float = 1.0        # s left out before the analysis
-    window: float = 1.0           # s analysed (at least ``revolutions`` revolutions)
-    revolutions: int = 120
-    output_interval: float = 1e-4
-    lyapunov: bool = True
-    lyapunov_time: float = 1.0    # s of Benettin renormalisation
-    via_fmu: bool = False
-    fmu_path: str | None = None
-
-    def stop_time(self, speed_rpm: float) -> float:
-        """transient + window, the window long enough for ``revolutions`` when the
-        rotor turns (a standing rotor has none: the window is then ``window``)."""
-        f_rot = abs(speed_rpm) / 60.0
-        window = max(self.window, self.revolutions / f_rot) if f_rot > 0.0 else self.window
-        n = math.ceil((self.transient + window) / self.output_interval)
-        check_samples(n, f"speed_rpm = {speed_rpm!r}: transient + {self.revolutions} revolutions",
-                      self.output_interval)
-        return n * self.output_interval
 
 
 #: the most output samples one run may record (1000 s at 1e-4 s, 56 MB per column set)
@@ -148,82 +124,6 @@ def point_parameters(point: dict):
 
 
 # -- one point -----------------------------------------------------------------------
-def run_point(params, settings: SweepSettings, state0=None):
-    """The recorded run of one point (core or FMU), from the start values or ``state0``."""
-    import rotorbearing as rb
-    stop = settings.stop_time(params.speed_rpm)
-    if not settings.via_fmu:
-        return rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state0)
-    return _run_fmu(params, stop, settings)
-
-
-def _run_fmu(params, stop, settings):
-    from .fmu_instance import FMUInstance
-    from .system import default_ssp, dist_dir
-    path = settings.fmu_path or str(dist_dir() / "RotorBearing.fmu")
-    if not Path(path).is_file():
-        default_ssp()      # builds the FMUs
-    names = ["x", "y", "vx", "vy", "rotor_angle", "cage_angle"]
-    with FMUInstance(path, "RotorBearing") as fmu:
-        fmu.setup(0.0, stop)
-        for f in dataclasses.fields(params):
-            if f.name != "omega":
-                fmu.set_value(f.name, getattr(params, f.name))
-        fmu.set_value("omega", params.omega)
-        fmu.exit_initialization()
-        batch = fmu.batch(names, "Real")
-        n = int(round(stop / settings.output_interval))
-        table = np.empty((n + 1, len(names)))
-        table[0] = batch.read()
-        for k in range(n):
-            fmu.do_step(k * settings.output_interval, settings.output_interval)
-            table[k + 1] = batch.read()
-    result = np.empty(n + 1, dtype=[("time", "f8")] + [(c, "f8") for c in names])
-    result["time"] = np.arange(n + 1) * settings.output_interval
-    for j, c in enumerate(names):
-        result[c] = table[:, j]
-    return result
-
-
-def point_metrics(result, params, settings: SweepSettings, timing: dict | None = None) -> dict:
-    """The point's figures from its run (with ``timing``, the seconds of the lyapunov and the
-    analysis parts added to it)."""
-    from . import analysis as an
-    with timed(timing, "analysis"):
-        t = result["time"]
-        settled = t >= settings.transient
-        x, y = result["x"][settled], result["y"][settled]
-        spectrum = an.amplitude_spectrum(t, result["x"], settings.transient, pad=2)
-        peaks = an.find_peaks(spectrum, count=1)
-        rate = np.full_like(t, params.omega)
-        section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"],
-                                      result["rotor_angle"], 2 * math.pi, rate, settings.transient)
-        size = max(np.ptp(x), np.ptp(y))
-    lyapunov = None
-    if settings.lyapunov:
-        from rotorbearing.lyapunov import rotor_lyapunov
-        with timed(timing, "lyapunov"):
-            lyapunov = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
-    with timed(timing, "analysis"):
-        motion = (an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
-                  if len(section.x) >= 2 else "undetermined (too few revolutions)")
-    return {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
-            "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
-            "motion_class": motion, "lyapunov": float("nan") if lyapunov is None else lyapunov}
-
-
-def evaluate_point(point: dict, settings: SweepSettings, timing: dict | None = None):
-    """(point, metrics, None) or (point, None, error message): never raises.  With ``timing``, the
-    seconds of its parts (kernel, lyapunov, analysis) are added to it."""
-    try:
-        params = point_parameters(point)
-        with timed(timing, "kernel"):
-            result = run_point(params, settings)
-        return point, point_metrics(result, params, settings, timing), None
-    except Exception as error:
-        return point, None, f"{type(error).__name__}: {error}"
-
-
 # -- the store ---------------------------------------------------------------------
 def _key(point: dict, names) -> tuple:
     return tuple(repr(point[n]) for n in names)
@@ -262,8 +162,8 @@ class SweepStore:
                 raise UserError(refusal or f"{self.out} holds a different {stem} ({stem}.json); give another "
                                            f"--out or remove it")
         else:
-            from .results import _atomic
-            _atomic(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
+            from harness.files import atomic_write
+            atomic_write(meta, lambda f: f.write(json.dumps(definition, indent=2).encode()))
         self._lock = _lock(meta)
         self.path = self.out / f"{stem}.csv"
         self.errors = self.out / f"{stem}_errors.csv"
@@ -302,7 +202,7 @@ class SweepStore:
     def _load(self):
         rows = _repair(self.path, self.header, self._valid, unique=len(self.names))
         for row in rows:
-            point = {n: _parse(v) for n, v in zip(self.names, row)}
+            point = {n: parse_cell(v) for n, v in zip(self.names, row)}
             self.done[_key(point, self.names)] = row
 
     def _append(self, path, header, row):
@@ -380,10 +280,10 @@ def _repair(path: Path, header, valid, unique: int | None = None) -> list[list[s
                 seen.add(key)
             rows.append(row)
     if tail or len(lines) != (len(rows) + 1 if lines else 0):
-        from .results import _atomic
+        from harness.files import atomic_write
         buffer = io.StringIO()
         csv.writer(buffer, lineterminator="\n").writerows([header] + rows if lines else [])
-        _atomic(path, lambda f: f.write(buffer.getvalue().encode()))
+        atomic_write(path, lambda f: f.write(buffer.getvalue().encode()))
     return rows
 
 
@@ -393,7 +293,7 @@ def _format(value):
     return str(value)
 
 
-def _parse(text):
+def parse_cell(text):
     try:
         number = float(text)
     except ValueError:
@@ -402,66 +302,6 @@ def _parse(text):
 
 
 # -- running -------------------------------------------------------------------------
-class _Cluster:
-    """A client on ``scheduler``, or on a LocalCluster of ``workers`` processes."""
-
-    def __init__(self, workers: int | None, scheduler: str | None):
-        import logging
-
-        from dask.distributed import Client, LocalCluster
-        if not logging.getLogger().isEnabledFor(logging.INFO):
-            logging.getLogger("distributed").setLevel(logging.ERROR)   # the cluster's chatter
-        self.cluster = None
-        if scheduler:
-            try:
-                self.client = Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError) as error:
-                raise UserError(f"cannot reach the Dask scheduler at {scheduler!r}: {error}") from None
-        else:
-            import dask
-            n = workers or os.cpu_count() or 1
-            # no dashboard, so no use for the workers' profiler, which samples the running point's
-            # stack every 10 ms (under the GIL)
-            with dask.config.set({"distributed.worker.profile.enabled": False}):
-                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                            dashboard_address=None, scheduler_kwargs={"dashboard": False},
-                                            silence_logs=logging.ERROR)
-            self.client = Client(self.cluster)
-
-    def __enter__(self):
-        return self.client
-
-    def __exit__(self, *exc):
-        self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
-
-
-def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
-              settings: SweepSettings | None = None, progress: bool = True) -> dict:
-    """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
-    settings = settings or SweepSettings()
-    if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
-        raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
-    points = grid(varies, sets)
-    names = [n for n, _ in varies] + sorted(sets)
-    definition = {"vary": {n: v for n, v in varies}, "set": sets,
-                  "settings": dataclasses.asdict(settings)}
-    point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
-    for point in points:           # and so does a run too long to record
-        settings.stop_time(point.get("speed_rpm", 5500.0))
-    with SweepStore(out, names, definition) as store:
-        todo = store.missing(points)
-        counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
-        if not todo:
-            _figure(store, [n for n, _ in varies])
-            return counts
-        counts["computed"], counts["failed"] = compute_points(store, todo, evaluate_point, workers, scheduler,
-                                                              progress, "sweep", settings=settings)
-        _figure(store, [n for n, _ in varies])
-        return counts
-
-
 def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int | None, scheduler: str | None,
                    progress: bool = True, label: str = "sweep", on_result=None, what: str = "point",
                    **kwargs) -> tuple[int, int]:
@@ -472,10 +312,10 @@ def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int |
     interruption cancels what is pending and keeps what is stored."""
     from dask.distributed import as_completed
 
-    from .progress import Progress
+    from harness.progress import Progress
     computed = failed = 0
     bar = Progress(len(todo), enabled=progress, label=label)
-    with _Cluster(workers, scheduler) as client:
+    with Cluster(workers, scheduler) as client:
         futures = client.map(evaluate, todo, pure=False, **kwargs)
         try:
             for done, future in enumerate(as_completed(futures), start=1):
@@ -499,16 +339,3 @@ def compute_points(store: SweepStore, todo: list[dict], evaluate, workers: int |
             bar.close()
     return computed, failed
 
-
-def _figure(store: SweepStore, varied):
-    """DIR/sweep.png from every point in the store."""
-    if not store.path.is_file():
-        return
-    with open(store.path, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if None not in r.values()]
-    if len(rows) < 2:
-        return
-    from .figures import close, save_figure, sweep_figure
-    fig = sweep_figure(rows, varied)
-    save_figure(fig, store.out / "sweep.png")
-    close(fig)

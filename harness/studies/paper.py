@@ -5,23 +5,14 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time as clock
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
+from harness.methods.paper_cases import CASES, SPEED_RPM, STOP_TIME, TRANSIENT, CaseAnalysis, analyse_case, case_lyapunov
+from harness.errors import UserError
+from harness.files import atomic_write
+from harness.methods.tasks import StudyGraph
 
-from . import analysis as an
-from .errors import UserError
-from .results import _atomic
-from .tasks import StudyGraph
-
-CASES = (9, 10, 11)
-SPEED_RPM = 5500.0
-#: settled window of 2.5 s: 229 revolutions, 0.4 Hz resolution
-STOP_TIME = 3.0
-TRANSIENT = 0.5
 
 #: what the paper reports (section 3); its "vertical" is taken as x, the load direction
 PAPER = {
@@ -36,118 +27,11 @@ PAPER = {
 }
 
 
-@dataclass
-class CaseAnalysis:
-    n_balls: int
-    speed_rpm: float
-    unbalance: float
-    transient: float
-    time: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    f_rot: float
-    f_vc: float
-    spectrum_x: an.Spectrum
-    spectrum_y: an.Spectrum
-    peaks_x: list
-    peaks_y: list
-    section_rev: an.Section
-    section_vc: an.Section
-    motion_rev: an.MotionClass
-    motion_vc: an.MotionClass
-
-    def report(self) -> dict:
-        settled = self.time >= self.time[0] + self.transient
-        x, y = self.x[settled], self.y[settled]
-        peak = lambda p: {"f_hz": round(p.f_hz, 3), "amp_um": round(p.amp * 1e6, 6), "label": p.label}
-        return {
-            "n_balls": self.n_balls, "speed_rpm": self.speed_rpm, "unbalance_kg_m": self.unbalance,
-            "f_vc_hz": round(self.f_vc, 4), "f_rot_hz": round(self.f_rot, 4),
-            "mean_x_um": round(float(x.mean()) * 1e6, 6), "mean_y_um": round(float(y.mean()) * 1e6, 6),
-            "p2p_x_um": round(float(np.ptp(x)) * 1e6, 6), "p2p_y_um": round(float(np.ptp(y)) * 1e6, 6),
-            "amp_fvc_x_um": round(an.amplitude_at(self.spectrum_x, self.f_vc) * 1e6, 6),
-            "amp_fvc_y_um": round(an.amplitude_at(self.spectrum_y, self.f_vc) * 1e6, 6),
-            "peaks_x": [peak(p) for p in self.peaks_x], "peaks_y": [peak(p) for p in self.peaks_y],
-            "motion_class": self.motion_rev.motion_class,
-            "motion_class_ball_passage": self.motion_vc.motion_class,
-            "indicators": {"revolution": _indicators(self.motion_rev), "ball_passage": _indicators(self.motion_vc)},
-            "settled_window_s": [round(float(self.time[settled][0]), 6), round(float(self.time[-1]), 6)],
-        }
-
-
-def _indicators(m: an.MotionClass) -> dict:
-    return {"section_points": m.n_points, "distinct_points": m.n_distinct,
-            "tolerance_um": m.tolerance * 1e6, "k_01": None if m.k_01 is None else round(m.k_01, 4),
-            "lyapunov_per_s": None if m.lyapunov is None else round(m.lyapunov, 3), "decided_by": m.decided_by}
-
-
-def analyse_case(result: np.ndarray, n_balls: int, transient: float, prefix: str = "RotorBearing.",
-                 speed_column: str = "MotorLoad.omega", unbalance: float = 0.0,
-                 lyapunov: float | None = None) -> CaseAnalysis:
-    """Everything the report and the figure need, from one coupled result
-    (``lyapunov``, when known, decides between quasi-periodic and chaotic)."""
-    col = lambda name: result[prefix + name]
-    t = result["time"]
-    omega = result[speed_column]
-    settled = t >= t[0] + transient
-    f_rot = float(np.mean(omega[settled])) / (2 * math.pi)
-    f_vc = float(np.mean(col("f_vc")[settled]))
-    x, y, vx, vy = col("x"), col("y"), col("vx"), col("vy")
-    spec_x, spec_y = (an.amplitude_spectrum(t, s, transient, pad=4) for s in (x, y))
-    rev = an.poincare_section(t, x, y, vx, vy, col("rotor_angle"), 2 * math.pi, omega, transient)
-    cage_rate = 2 * math.pi * col("f_vc") / n_balls     # f_vc = N * cage speed / 2 pi
-    vc = an.poincare_section(t, x, y, vx, vy, col("cage_angle"), 2 * math.pi / n_balls, cage_rate, transient)
-    size = max(np.ptp(x[settled]), np.ptp(y[settled]))
-    return CaseAnalysis(
-        n_balls, f_rot * 60.0, unbalance, transient, t, x, y, vx, vy, f_rot, f_vc, spec_x, spec_y,
-        an.find_peaks(spec_x, f_rot, f_vc), an.find_peaks(spec_y, f_rot, f_vc), rev, vc,
-        an.classify(np.c_[rev.x, rev.y], size, lyapunov=lyapunov),
-        an.classify(np.c_[vc.x, vc.y], size, lyapunov=lyapunov))
-
-
-def case_lyapunov(n_balls: int, unbalance: float, transient: float, params=None) -> float:
-    """The case's largest Lyapunov exponent [1/s]: at constant speed the coupled
-    system is the RotorBearing with the same unbalance inside (shown by the
-    coupling tests), so the core computes it (with ``params``, when given, in
-    place of the paper's)."""
-    import rotorbearing as rb
-    from rotorbearing.lyapunov import rotor_lyapunov
-    if params is None:
-        params = rb.RotorBearingParameters(n_balls=n_balls, unbalance=unbalance, omega=SPEED_RPM * rb.RPM)
-    return rotor_lyapunov(params, transient=transient, measure=2.0)
-
-
 #: the columns ``analyse_case`` reads from a run
-CASE_COLUMNS = tuple(f"RotorBearing.{v}" for v in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle", "f_vc")) \
-    + ("MotorLoad.omega",)
-
-
-def core_case_result(params, stop_time: float = STOP_TIME, step: float = 1e-4) -> np.ndarray:
-    """A case run by the core kernel, laid out as the coupled system's result.
-
-    With a balanced rotor at constant speed the coupled system (MotorLoad
-    holding its speed, Unbalance giving no force) is the RotorBearing alone:
-    the RotorBearing FMU steps the same kernel with the same inputs, so x, y,
-    their velocities and the angles agree bit for bit (a test checks it), and
-    its f_vc output is ``varying_compliance_frequency`` at the speed."""
-    import rotorbearing as rb
-    if params.unbalance != 0.0:
-        raise UserError("core_case_result is for a balanced rotor (unbalance = 0)")
-    run = rb.simulate(params, stop_time=stop_time, output_interval=step)
-    result = np.empty(len(run), dtype=[("time", "f8")] + [(c, "f8") for c in CASE_COLUMNS])
-    result["time"] = run["time"]
-    for name in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle"):
-        result[f"RotorBearing.{name}"] = run[name]
-    result["RotorBearing.f_vc"] = rb.varying_compliance_frequency(params.omega, params.n_balls,
-                                                                   params.inner_race_radius, params.outer_race_radius)
-    result["MotorLoad.omega"] = params.omega
-    return result
 
 
 def run_case(n_balls: int, unbalance: float, stop_time: float, step: float, progress: bool, native: bool = False):
-    from . import simulate
+    from harness.engine.run import simulate
     parameters = {"RotorBearing.n_balls": n_balls, "Unbalance.unbalance": unbalance,
                   "MotorLoad.speed_rpm": SPEED_RPM}
     outputs = [f"RotorBearing.{v}" for v in ("x", "y", "vx", "vy", "rotor_angle", "cage_angle", "f_vc")]
@@ -167,13 +51,13 @@ def nearest_jump(n_balls: int, unbalance: float = 0.0, speed_rpm: float = SPEED_
                  step: float = JUMP_STEP_RPM) -> dict:
     """How far ``speed_rpm`` is from the nearest jump of the case's response curve, from a
     continuation up and down (the core at constant speed, as ``harness bifurcation``)."""
-    from .bifurcation import jumps_near
+    from harness.methods.continuation import jumps_near
     return jump_entry(jumps_near(n_balls, speed_rpm, span, step, sets={"unbalance": unbalance}), speed_rpm, span, step)
 
 
 def jump_entry(found: dict, speed_rpm: float, span: float, step: float) -> dict:
     """The report's entry for the continuation ``found`` (as ``bifurcation.jumps_near`` returns it)."""
-    from .bifurcation import JUMP_FACTOR
+    from harness.methods.continuation import JUMP_FACTOR
     jump = found["nearest"]
     entry = {"searched_rpm": [speed_rpm - span, speed_rpm + span], "step_rpm": step, "jump_factor": JUMP_FACTOR,
              "coexisting_responses": found["coexisting"], "jumps_found": len(found["jumps"])}
@@ -193,7 +77,7 @@ def _case_task(n_balls: int, unbalance: float, stop_time: float, transient: floa
 
 
 def _figure_task(case: CaseAnalysis, path: Path) -> None:
-    from .figures import case_figure, close, save_figure
+    from harness.analysis.figures import case_figure, close, save_figure
     fig = case_figure(case)
     save_figure(fig, path)
     close(fig)
@@ -201,12 +85,12 @@ def _figure_task(case: CaseAnalysis, path: Path) -> None:
 
 def _jump_branch(n_balls: int, unbalance: float, direction: str):
     """One branch of a case's continuation (from the result cache when it holds it)."""
-    from .bifurcation import cached_branch
+    from harness.methods.continuation import cached_branch
     return cached_branch(*_jump_branch_inputs(n_balls, unbalance, direction))
 
 
 def _jump_branch_inputs(n_balls: int, unbalance: float, direction: str) -> tuple:
-    from .bifurcation import BranchSettings, continuation_values
+    from harness.methods.continuation import BranchSettings, continuation_values
     return ("speed_rpm", continuation_values(SPEED_RPM, JUMP_SPAN_RPM, JUMP_STEP_RPM),
             {"unbalance": unbalance, "n_balls": n_balls}, direction, BranchSettings())
 
@@ -214,7 +98,7 @@ def _jump_branch_inputs(n_balls: int, unbalance: float, direction: str) -> tuple
 def _add_continuations(graph: StudyGraph, unbalance: float) -> dict:
     """{(n_balls, direction): the branch's rows from the result cache, or None}; a branch
     not there is added to ``graph`` as ("branch", n_balls, direction)."""
-    from .bifurcation import cached_branch_rows
+    from harness.methods.continuation import cached_branch_rows
     stored = {}
     for n in CASES:
         for d in ("up", "down"):
@@ -227,7 +111,7 @@ def _add_continuations(graph: StudyGraph, unbalance: float) -> dict:
 
 def _continuation_jumps(stored: dict, done: dict) -> dict:
     """{n_balls: ``bifurcation.branch_jumps``} from the stored branches and those ``done``."""
-    from .bifurcation import branch_jumps
+    from harness.methods.continuation import branch_jumps
     rows = lambda n, d: stored[n, d] if stored[n, d] is not None else done[("branch", n, d)]
     return {n: branch_jumps({d: rows(n, d) for d in ("up", "down")}, SPEED_RPM, JUMP_SPAN_RPM, JUMP_STEP_RPM)
             for n in CASES}
@@ -261,7 +145,7 @@ def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, t
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = clock.perf_counter()
-    from .system import default_ssp
+    from harness.engine.system import default_ssp
     default_ssp(native=native)          # built here, once, before the runs that use it start
     graph = StudyGraph(progress)
     for n in CASES:
@@ -284,8 +168,8 @@ def run_paper_study(out, unbalance: float = 0.0, stop_time: float = STOP_TIME, t
             "transient_s": transient, "communication_step_s": step, "wall_time_s": round(wall, 2),
             "mapping": "the paper's vertical direction is x here (the radial load's), horizontal is y"}
     document = {"study": meta, **report}
-    _atomic(out / "paper_report.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
-    _atomic(out / "paper_report.md", lambda f: f.write(markdown_report(document).encode()))
+    atomic_write(out / "paper_report.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
+    atomic_write(out / "paper_report.md", lambda f: f.write(markdown_report(document).encode()))
     return document
 
 

@@ -2,26 +2,12 @@
 atomically, so an error never leaves a half-written file behind."""
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-
-
-def _atomic(path: Path, write):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.replace(temp, path)
-    except BaseException:
-        if os.path.exists(temp):
-            os.unlink(temp)
-        raise
+from harness.errors import UserError
+from harness.files import atomic_write
 
 
 def write_csv(result: np.ndarray, path) -> Path:
@@ -35,13 +21,13 @@ def write_csv(result: np.ndarray, path) -> Path:
         f.write((",".join(f'"{n}"' for n in names) + "\n").encode())
         for row in zip(*columns):
             f.write((",".join(fmt % v for fmt, v in zip(formats, row)) + "\n").encode())
-    _atomic(path, write)
+    atomic_write(path, write)
     return path
 
 
 def write_npz(result: np.ndarray, path) -> Path:
     path = Path(path)
-    _atomic(path, lambda f: np.savez(f, result=result))
+    atomic_write(path, lambda f: np.savez(f, result=result))
     return path
 
 

@@ -31,13 +31,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import paper
-from .errors import HarnessError, UserError
-from .results import _atomic
-from .sweep import SweepStore, _parse, compute_points, point_parameters
-from .timing import timed
+from harness.methods import paper_cases
+from harness.errors import HarnessError, UserError
+from harness.files import atomic_write
+from harness.methods.sweep_store import SweepStore, compute_points, parse_cell, point_parameters
+from harness.timing import timed
 
-CASES = paper.CASES
+CASES = paper_cases.CASES
 #: the figures of each case, as the paper study reports them, and the Lyapunov exponent
 NUMERIC = ("mean_x_um", "p2p_x_um", "p2p_y_um", "amp_fvc_x_um", "amp_fvc_y_um")
 FIGURES = NUMERIC + ("motion_class", "lyapunov_per_s")
@@ -109,7 +109,7 @@ def contact_stiffness(conformity: float) -> float:
     return PAPER_STIFFNESS if conformity == nominal else PAPER_STIFFNESS * (_hertz(conformity) / _hertz(nominal))
 
 
-def default_inputs(speed_rpm: float = paper.SPEED_RPM) -> list[Input]:
+def default_inputs(speed_rpm: float = paper_cases.SPEED_RPM) -> list[Input]:
     """The input distributions of the study, each with the reason for it."""
     return [
         Input("conformity", "groove conformity r/D (sets the contact stiffness)", "–", paper_conformity(),
@@ -138,7 +138,7 @@ def default_inputs(speed_rpm: float = paper.SPEED_RPM) -> list[Input]:
     ]
 
 
-def fixed_inputs(names, speed_rpm: float = paper.SPEED_RPM) -> list[Input]:
+def fixed_inputs(names, speed_rpm: float = paper_cases.SPEED_RPM) -> list[Input]:
     """The default inputs with ``names`` (or every one, for "all") held at the paper's values."""
     inputs = default_inputs(speed_rpm)
     known = [i.name for i in inputs]
@@ -151,8 +151,8 @@ def fixed_inputs(names, speed_rpm: float = paper.SPEED_RPM) -> list[Input]:
 
 @dataclass(frozen=True)
 class RobustnessSettings:
-    stop_time: float = paper.STOP_TIME     # s of each run, as the paper study
-    transient: float = paper.TRANSIENT     # s left out before the analysis
+    stop_time: float = paper_cases.STOP_TIME     # s of each run, as the paper study
+    transient: float = paper_cases.TRANSIENT     # s left out before the analysis
     step: float = 1e-4                     # s between recorded samples (the paper's communication step)
 
 
@@ -196,7 +196,7 @@ def design_balance(samples: int, seed: int, dimensions: int) -> dict:
             "linear_s1_max_error": round(float(np.max(np.abs(r["S1"] - c ** 2 / np.sum(c ** 2)))), 4)}
 
 
-def _point(sample: int, n_balls: int, inputs: list[Input], values) -> dict:
+def design_point(sample: int, n_balls: int, inputs: list[Input], values) -> dict:
     point = {"sample": sample, "n_balls": n_balls}
     point.update({spec.name: float(v) for spec, v in zip(inputs, values)})
     point["contact_stiffness"] = contact_stiffness(point["conformity"])
@@ -209,7 +209,7 @@ def model_point(point: dict) -> dict:
     return {k: point[k] for k in keep}
 
 
-#: s of Benettin's method after the transient, as the paper study's exponent (``paper.case_lyapunov``)
+#: s of Benettin's method after the transient, as the paper study's exponent (``paper_cases.case_lyapunov``)
 LYAPUNOV_MEASURE = 2.0
 
 
@@ -227,23 +227,23 @@ def case_lyapunov(params, result, settings: RobustnessSettings) -> float:
                                   reference_step=step)
         except ParameterError:      # a step that does not divide the renormalisation interval
             pass
-    return paper.case_lyapunov(params.n_balls, 0.0, settings.transient, params=params)
+    return paper_cases.case_lyapunov(params.n_balls, 0.0, settings.transient, params=params)
 
 
 def evaluate_case(point: dict, settings: RobustnessSettings, timing: dict | None = None):
     """(point, figures, None) or (point, None, error message): the case as the paper study
     computes it, from the core kernel (identical at constant speed; see
-    ``paper.core_case_result``).  Never raises.  With ``timing``, the seconds of its parts
+    ``paper_cases.core_case_result``).  Never raises.  With ``timing``, the seconds of its parts
     (kernel, lyapunov, analysis) are added to it."""
     try:
         params = point_parameters(model_point(point))
         n = params.n_balls
         with timed(timing, "kernel"):
-            result = paper.core_case_result(params, settings.stop_time, settings.step)
+            result = paper_cases.core_case_result(params, settings.stop_time, settings.step)
         with timed(timing, "lyapunov"):
             lyapunov = case_lyapunov(params, result, settings)
         with timed(timing, "analysis"):
-            report = paper.analyse_case(result, n, settings.transient, lyapunov=lyapunov).report()
+            report = paper_cases.analyse_case(result, n, settings.transient, lyapunov=lyapunov).report()
         figures = {k: report[k] for k in NUMERIC}
         figures.update(motion_class=report["motion_class"], lyapunov_per_s=lyapunov)
         return point, figures, None
@@ -448,7 +448,7 @@ def check_speed(speed_rpm) -> float:
     return float(speed_rpm)
 
 
-def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper.SPEED_RPM,
+def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper_cases.SPEED_RPM,
                    workers: int | None = None, scheduler: str | None = None, inputs: list[Input] | None = None,
                    seed: int = DEFAULT_SEED, settings: RobustnessSettings | None = None,
                    progress: bool = True, figure: bool = True) -> dict:
@@ -477,8 +477,8 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
               f"--samples or another --seed", file=sys.stderr)
     names = ["sample", "n_balls"] + [i.name for i in inputs] + ["contact_stiffness"]
     nominal_values = [i.nominal for i in inputs]
-    points = [_point(-1, n, inputs, nominal_values) for n in CASES]
-    points += [_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
+    points = [design_point(-1, n, inputs, nominal_values) for n in CASES]
+    points += [design_point(k, n, inputs, row) for k, row in enumerate(rows) for n in CASES]
     for p in points[:len(CASES)]:
         point_parameters(model_point(p))       # a bad value fails here, before any cluster starts
     definition = {"study": "robustness", "samples": samples, "seed": seed, "speed_rpm": speed_rpm,
@@ -496,7 +496,7 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
         header, stored = store.header, list(store.done.values())
     table = {}
     for row in stored:
-        values = {h: _parse(v) for h, v in zip(header, row)}
+        values = {h: parse_cell(v) for h, v in zip(header, row)}
         table[(values["sample"], values["n_balls"])] = values
     missing_nominal = [n for n in CASES if (-1, n) not in table]
     if missing_nominal:
@@ -521,12 +521,12 @@ def run_robustness(out, samples: int = DEFAULT_SAMPLES, speed_rpm: float = paper
         "verification": {"ishigami": ishigami_check(samples, seed), "design": balance} if varied else {},
     }
     out.mkdir(parents=True, exist_ok=True)
-    _atomic(out / "robustness.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
-    _atomic(out / "robustness.md", lambda f: f.write(markdown_report(document).encode()))
+    atomic_write(out / "robustness.json", lambda f: f.write(json.dumps(document, indent=2).encode()))
+    atomic_write(out / "robustness.md", lambda f: f.write(markdown_report(document).encode()))
     drawable = all(any(f is not None for f in figures[n]) for n in CASES) or not varied
     if figure and drawable:
-        from .figures import close, robustness_figure, save_figure
-        fig = robustness_figure(document, figure_values(figures, nominal, bool(varied)), SHORT)
+        from harness.analysis.figures import close, robustness_figure, save_figure
+        fig = robustness_figure(document, figure_values(figures, nominal, bool(varied)), SHORT, LABELS, NUMERIC, CASES)
         save_figure(fig, out / "robustness.png")
         close(fig)
     if progress and failed:

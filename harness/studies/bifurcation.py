@@ -1,0 +1,85 @@
+"""Bifurcation diagrams and response curves: ``python -m harness bifurcation``.
+
+The branches (ball counts x directions) of the continuation
+(harness/methods/continuation.py) run in parallel on Dask; the Poincaré
+samples and the response curves are written as CSV, with the figure.
+"""
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+from harness.files import atomic_write
+from harness.errors import UserError
+from harness.methods.cluster import Cluster
+from harness.methods.continuation import BranchSettings, branch_stop_time, run_branch
+from harness.methods.sweep_store import parse_vary, point_parameters
+
+
+def run_bifurcation(vary: str, n_balls, sets: dict, out, workers=None, scheduler=None,
+                    settings: BranchSettings | None = None, progress: bool = True) -> dict:
+    """Up and down branches for each ball count; writes bifurcation.csv,
+    response.csv and bifurcation.png into ``out``."""
+    settings = settings or BranchSettings()
+    if settings.section not in ("revolution", "ball-passage"):
+        raise UserError(f"section = {settings.section!r} is not allowed: must be revolution or ball-passage")
+    name, values = parse_vary(vary)
+    if name == "n_balls":
+        raise UserError("n_balls is the branch variable here: vary speed_rpm, radial_clearance, ...")
+    if len(values) < 2:
+        raise UserError("a bifurcation diagram needs at least two values")
+    balls = list(n_balls)
+    for n in balls:                 # bad input fails before the cluster starts
+        for value in values:
+            params = point_parameters({**sets, "n_balls": n, name: value})
+            branch_stop_time(params, max(settings.settle, settings.first_settle), settings)
+    tasks = [(name, values, {**sets, "n_balls": n}, d, settings, n) for n in balls for d in ("up", "down")]
+    from dask.distributed import as_completed
+
+    from harness.progress import Progress
+    branches, errors = {}, []
+    bar = Progress(len(tasks), enabled=progress, label="branches")
+    with Cluster(workers, scheduler) as client:
+        futures = client.map(_branch_task, tasks, pure=False)
+        for done, future in enumerate(as_completed(futures), start=1):
+            label, direction, rows, error = future.result()
+            if error:
+                errors.append(f"{label} balls, {direction}: {error}")
+            else:
+                branches[(label, direction)] = rows
+            bar.update(done)
+    bar.close()
+    if errors:
+        raise UserError("; ".join(errors))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    _write_csvs(out, name, balls, branches)
+    from harness.analysis.figures import bifurcation_figure, close, save_figure
+    fig = bifurcation_figure(name, balls, branches, section=settings.section)
+    save_figure(fig, out / "bifurcation.png")
+    close(fig)
+    return {"parameter": name, "values": len(values), "branches": len(branches)}
+
+
+def _write_csvs(out, name, balls, branches):
+    samples, response = io.StringIO(), io.StringIO()
+    ws, wr = csv.writer(samples, lineterminator="\n"), csv.writer(response, lineterminator="\n")
+    ws.writerow(["n_balls", "direction", name, "sample", "poincare_x_um"])
+    wr.writerow(["n_balls", "direction", name, "mean_x_um", "p2p_x_um", "p2p_y_um"])
+    for n in balls:
+        for d in ("up", "down"):
+            for value, xs, p2p_x, p2p_y, mean_x in branches[(n, d)]:
+                for k, x in enumerate(xs):
+                    ws.writerow([n, d, repr(float(value)), k, repr(float(x) * 1e6)])
+                wr.writerow([n, d, repr(float(value)), repr(mean_x * 1e6), repr(p2p_x * 1e6), repr(p2p_y * 1e6)])
+    atomic_write(out / "bifurcation.csv", lambda f: f.write(samples.getvalue().encode()))
+    atomic_write(out / "response.csv", lambda f: f.write(response.getvalue().encode()))
+
+
+def _branch_task(args):
+    name, values, base, direction, settings, label = args
+    try:
+        return label, direction, run_branch(name, values, base, direction, settings), None
+    except Exception as error:
+        return label, direction, None, f"{type(error).__name__}: {error}"

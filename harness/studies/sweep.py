@@ -1,0 +1,159 @@
+"""Parameter sweeps on dask.distributed: ``python -m harness sweep``.
+
+Each point is one constant-speed run of the rotor on its bearing (the core
+kernel, or the RotorBearing FMU with ``via_fmu``), reduced to a row of
+figures.  Points run on a local cluster (the machine's cores) or on an
+existing scheduler, and go into a sweep store (harness/methods/sweep_store.py)
+as they finish: an interrupted sweep loses nothing finished, stores nothing
+twice, and a rerun computes only the missing points.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from harness.errors import UserError
+from harness.methods.sweep_store import SweepStore, check_samples, compute_points, grid, point_parameters
+from harness.timing import timed
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    transient: float = 1.0        # s left out before the analysis
+    window: float = 1.0           # s analysed (at least ``revolutions`` revolutions)
+    revolutions: int = 120
+    output_interval: float = 1e-4
+    lyapunov: bool = True
+    lyapunov_time: float = 1.0    # s of Benettin renormalisation
+    via_fmu: bool = False
+    fmu_path: str | None = None
+
+    def stop_time(self, speed_rpm: float) -> float:
+        """transient + window, the window long enough for ``revolutions`` when the
+        rotor turns (a standing rotor has none: the window is then ``window``)."""
+        f_rot = abs(speed_rpm) / 60.0
+        window = max(self.window, self.revolutions / f_rot) if f_rot > 0.0 else self.window
+        n = math.ceil((self.transient + window) / self.output_interval)
+        check_samples(n, f"speed_rpm = {speed_rpm!r}: transient + {self.revolutions} revolutions",
+                      self.output_interval)
+        return n * self.output_interval
+
+
+def run_point(params, settings: SweepSettings, state0=None):
+    """The recorded run of one point (core or FMU), from the start values or ``state0``."""
+    import rotorbearing as rb
+    stop = settings.stop_time(params.speed_rpm)
+    if not settings.via_fmu:
+        return rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state0)
+    return _run_fmu(params, stop, settings)
+
+
+def _run_fmu(params, stop, settings):
+    from harness.engine.fmu_instance import FMUInstance
+    from harness.engine.system import default_ssp, dist_dir
+    path = settings.fmu_path or str(dist_dir() / "RotorBearing.fmu")
+    if not Path(path).is_file():
+        default_ssp()      # builds the FMUs
+    names = ["x", "y", "vx", "vy", "rotor_angle", "cage_angle"]
+    with FMUInstance(path, "RotorBearing") as fmu:
+        fmu.setup(0.0, stop)
+        for f in dataclasses.fields(params):
+            if f.name != "omega":
+                fmu.set_value(f.name, getattr(params, f.name))
+        fmu.set_value("omega", params.omega)
+        fmu.exit_initialization()
+        batch = fmu.batch(names, "Real")
+        n = int(round(stop / settings.output_interval))
+        table = np.empty((n + 1, len(names)))
+        table[0] = batch.read()
+        for k in range(n):
+            fmu.do_step(k * settings.output_interval, settings.output_interval)
+            table[k + 1] = batch.read()
+    result = np.empty(n + 1, dtype=[("time", "f8")] + [(c, "f8") for c in names])
+    result["time"] = np.arange(n + 1) * settings.output_interval
+    for j, c in enumerate(names):
+        result[c] = table[:, j]
+    return result
+
+
+def point_metrics(result, params, settings: SweepSettings, timing: dict | None = None) -> dict:
+    """The point's figures from its run (with ``timing``, the seconds of the lyapunov and the
+    analysis parts added to it)."""
+    from harness.analysis import signals as an
+    with timed(timing, "analysis"):
+        t = result["time"]
+        settled = t >= settings.transient
+        x, y = result["x"][settled], result["y"][settled]
+        spectrum = an.amplitude_spectrum(t, result["x"], settings.transient, pad=2)
+        peaks = an.find_peaks(spectrum, count=1)
+        rate = np.full_like(t, params.omega)
+        section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"],
+                                      result["rotor_angle"], 2 * math.pi, rate, settings.transient)
+        size = max(np.ptp(x), np.ptp(y))
+    lyapunov = None
+    if settings.lyapunov:
+        from rotorbearing.lyapunov import rotor_lyapunov
+        with timed(timing, "lyapunov"):
+            lyapunov = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
+    with timed(timing, "analysis"):
+        motion = (an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
+                  if len(section.x) >= 2 else "undetermined (too few revolutions)")
+    return {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
+            "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
+            "motion_class": motion, "lyapunov": float("nan") if lyapunov is None else lyapunov}
+
+
+def evaluate_point(point: dict, settings: SweepSettings, timing: dict | None = None):
+    """(point, metrics, None) or (point, None, error message): never raises.  With ``timing``, the
+    seconds of its parts (kernel, lyapunov, analysis) are added to it."""
+    try:
+        params = point_parameters(point)
+        with timed(timing, "kernel"):
+            result = run_point(params, settings)
+        return point, point_metrics(result, params, settings, timing), None
+    except Exception as error:
+        return point, None, f"{type(error).__name__}: {error}"
+
+
+def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
+              settings: SweepSettings | None = None, progress: bool = True) -> dict:
+    """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
+    settings = settings or SweepSettings()
+    if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
+        raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
+    points = grid(varies, sets)
+    names = [n for n, _ in varies] + sorted(sets)
+    definition = {"vary": {n: v for n, v in varies}, "set": sets,
+                  "settings": dataclasses.asdict(settings)}
+    point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
+    for point in points:           # and so does a run too long to record
+        settings.stop_time(point.get("speed_rpm", 5500.0))
+    with SweepStore(out, names, definition) as store:
+        todo = store.missing(points)
+        counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
+        if not todo:
+            _figure(store, [n for n, _ in varies])
+            return counts
+        counts["computed"], counts["failed"] = compute_points(store, todo, evaluate_point, workers, scheduler,
+                                                              progress, "sweep", settings=settings)
+        _figure(store, [n for n, _ in varies])
+        return counts
+
+
+def _figure(store: SweepStore, varied):
+    """DIR/sweep.png from every point in the store."""
+    if not store.path.is_file():
+        return
+    with open(store.path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if None not in r.values()]
+    if len(rows) < 2:
+        return
+    from harness.analysis.figures import close, save_figure, sweep_figure
+    fig = sweep_figure(rows, varied)
+    save_figure(fig, store.out / "sweep.png")
+    close(fig)
