@@ -5,7 +5,7 @@
 Each FMU carries the model core under a name unique to its content, plus
 the small loader that imports it (see fmu_src/rotorbearing_fmu_loader.py).
 Its binary is the project's launcher, which starts the Python recorded at
-build time in a host that has none (see fmu_src/launcher_build.py).
+build time in a host that has none (see fmu_src/build_machinery/launcher_build.py).
 pythonfmu writes a bare modelDescription.xml; this script completes it from
 the slave's variable table: units and their definitions, min/max of the
 parameters, and a full ModelStructure (Outputs, InitialUnknowns).
@@ -24,7 +24,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
-sys.path.insert(0, str(FMU_SRC))
+sys.path.insert(0, str(FMU_SRC))                       # the slaves and their FMI layer
+sys.path.insert(0, str(FMU_SRC / "build_machinery"))   # how an FMU is made of them
 from build_inputs import inputs_digest, write_record  # noqa: E402  (fmu_src/ is not a package)
 import container_build  # noqa: E402
 from fmu_bundle import core_module_name, stage_bundle  # noqa: E402
@@ -183,7 +184,7 @@ def _built(what: str, make) -> bool:
 
 
 def build_container(fmu_dir: Path, path: Path, starts: dict | None = None) -> Path:
-    """The built-in system on the native FMI 2.0 FMUs in ``fmu_dir`` as one FMU (see fmu_src/container_build.py)."""
+    """The built-in system on the native FMI 2.0 FMUs in ``fmu_dir`` as one FMU (see fmu_src/build_machinery/container_build.py)."""
     from harness.engine.builtin_system import builtin_system
     from harness.engine.master import dependency_order
     system = builtin_system(fmu_dir)

@@ -22,15 +22,15 @@ def dist_dir() -> Path:
 
 def is_stale(dist: Path) -> bool:
     """Whether ``dist`` was built from other sources than these (any file that goes into an
-    FMU: the core, the C sources, the launcher, the build machinery; see fmu_src/build_inputs.py)."""
-    sys.path.insert(0, str(FMU_SRC))
+    FMU: the core, the C sources, the launcher, the build machinery; see fmu_src/build_machinery/build_inputs.py)."""
+    sys.path.insert(0, str(FMU_SRC / "build_machinery"))
     try:
         import build_inputs
         expected = build_inputs.inputs_digest()
     except Exception:
         return False            # no sources beside the package (an installed copy): nothing to compare
     finally:
-        sys.path.remove(str(FMU_SRC))
+        sys.path.remove(str(FMU_SRC / "build_machinery"))
     return build_inputs.recorded_digest(dist) != expected
 
 

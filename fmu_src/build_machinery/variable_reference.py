@@ -1,6 +1,6 @@
 """docs/variables.md: every FMU's variables, from the tables the modelDescriptions are written from.
 
-    python fmu_src/variable_reference.py docs/variables.md
+    python fmu_src/build_machinery/variable_reference.py docs/variables.md
 
 tests/test_docs.py checks that the file in the repository is what this writes.
 """
@@ -11,8 +11,9 @@ import sys
 from pathlib import Path
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+    for folder in (Path(__file__).resolve().parents[2], Path(__file__).resolve().parents[1],
+                   Path(__file__).resolve().parent):     # the core, the slaves' scripts, this folder
+        sys.path.insert(0, str(folder))
 
 from fmu_documentation import NOTES, range_text  # noqa: E402
 from model_description import CALCULATED_PARAMETER, OUTPUT  # noqa: E402
@@ -54,7 +55,7 @@ def variable_reference() -> str:
              "Every variable of every FMU, as its modelDescription declares it. The pythonfmu and the "
              "native FMUs, FMI 2.0 and 3.0, declare the same variables, in the same order, with the same "
              "value references (FMI 3.0 adds the arrays, then `time`, after them). Written by "
-             "`python fmu_src/variable_reference.py docs/variables.md` from the variable tables the "
+             "`python fmu_src/build_machinery/variable_reference.py docs/variables.md` from the variable tables the "
              "modelDescriptions are written from; a test checks that this page is current.", ""]
     for name in MODELS:
         lines += model_section(name)

@@ -21,7 +21,7 @@ from pathlib import Path
 import model_description as md
 from fmu_documentation import extra_files
 
-NATIVE = Path(__file__).resolve().parent / "native"
+NATIVE = Path(__file__).resolve().parents[1] / "native"
 MODEL_SOURCE = {"RotorBearing": "rotor_bearing", "MotorLoad": "motor_load", "Unbalance": "unbalance"}
 COMMON = ["kernel.c", "envelope.c", "instance.c", "kernel.h", "envelope.h", "variables.h", "model.h", "instance.h"]
 API = {2: "fmi2_functions.c", 3: "fmi3_functions.c"}

@@ -26,7 +26,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1]    # fmu_src/
 SOURCE = HERE / "launcher" / "fmu_launcher.c"
 PROBE = HERE / "launcher" / "python_probe.py"
 RECORD = "resources/python.txt"

@@ -13,7 +13,7 @@ import json
 import shutil
 from pathlib import Path
 
-FMU_SRC = Path(__file__).resolve().parent
+FMU_SRC = Path(__file__).resolve().parents[1]
 ROOT = FMU_SRC.parent
 CORE = ROOT / "rotorbearing"
 FMI_LAYER = FMU_SRC / "rotorbearing_fmi"

@@ -16,7 +16,7 @@ import json
 import os
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 RECORD = "build-inputs.json"
 _FOLDERS = ("rotorbearing", "fmu_src")
 _FILES = ("build_fmu.py", "harness/engine/builtin_system.py", "harness/engine/ssp.py")
