@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import harness
-from harness.engine import fmu_cache
+from harness.engine import compiled_loop, fmu_cache
 from harness.errors import FMUCallError, UserError
 from harness.engine.fmu_instance import FMUInstance
 from harness.engine.master import co_simulate
@@ -17,7 +17,7 @@ from harness.engine.ssp import read_system
 from test_coupling import SETTLED
 from test_interop import RUN_UP, UNBALANCE, run_up_reference, settled_rms  # noqa: F401  (a fixture)
 
-pytestmark = pytest.mark.skipif(not harness.engine.compiled_loop.AVAILABLE, reason="numba is off: no compiled loop")
+pytestmark = pytest.mark.skipif(not compiled_loop.AVAILABLE, reason="numba is off: no compiled loop")
 RUN = {**RUN_UP, "Unbalance.unbalance": UNBALANCE}
 
 

@@ -126,6 +126,11 @@ def range_text(ranges, name) -> tuple[str, str]:
     return low, high
 
 
+def start_text(v):
+    """A variable's start as documented: none for what the FMU computes (outputs, calculated parameters)."""
+    return "" if v.causality in ("output", "calculatedParameter") else v.start
+
+
 def _row(cells) -> str:
     return "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>"
 
@@ -152,8 +157,8 @@ def documentation_html(interface, fmi_version: int, flavour: str) -> bytes:
     ]
     for v in interface.variables:
         low, high = range_text(interface.ranges, v.name)
-        start_value = "" if v.causality in ("output", "calculatedParameter") else v.start
-        parts.append(_row((v.name, causality_of(v, interface, fmi_version), v.unit or "1", start_value, low, high, v.description)))
+        parts.append(_row((v.name, causality_of(v, interface, fmi_version), v.unit or "1", start_text(v), low, high,
+                           v.description)))
     if fmi_version == 3:
         for a in interface.arrays:
             parts.append(_row((f"{a.name}[{a.dimension}]", a.causality, a.unit or "1", "", "", "",

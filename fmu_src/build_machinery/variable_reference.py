@@ -15,8 +15,7 @@ if __name__ == "__main__":
                    Path(__file__).resolve().parent):     # the core, the slaves' scripts, this folder
         sys.path.insert(0, str(folder))
 
-from fmu_documentation import NOTES, range_text  # noqa: E402
-from model_description import CALCULATED_PARAMETER, OUTPUT  # noqa: E402
+from fmu_documentation import NOTES, range_text, start_text  # noqa: E402
 from native_build import interface_of  # noqa: E402
 
 MODELS = ("RotorBearing", "MotorLoad", "Unbalance")
@@ -35,9 +34,8 @@ def model_section(name: str) -> list[str]:
              "|---|---|---|---|---|---|---|---|"]
     for v in interface.variables:
         low, high = range_text(interface.ranges, v.name)
-        start_value = "" if v.causality in (OUTPUT, CALCULATED_PARAMETER) else v.start
         lines.append("| " + " | ".join(_cell(c) for c in (
-            f"`{v.name}`", v.causality, "Integer" if v.integer else "Real", v.unit or "–", start_value, low, high,
+            f"`{v.name}`", v.causality, "Integer" if v.integer else "Real", v.unit or "–", start_text(v), low, high,
             v.description)) + " |")
     for a in interface.arrays:
         lines.append("| " + " | ".join(_cell(c) for c in (

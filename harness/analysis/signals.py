@@ -21,6 +21,18 @@ def settled_mask(time: np.ndarray, transient: float) -> np.ndarray:
     return mask
 
 
+def settled_samples(time, signal, transient: float, what: str):
+    """(t, signal, sample interval) of the samples after the transient cut, which must be
+    equally spaced (``what`` names the analysis in the refusal)."""
+    time, signal = np.asarray(time, float), np.asarray(signal, float)
+    mask = settled_mask(time, transient)
+    t, s = time[mask], signal[mask]
+    dt = np.diff(t)
+    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
+        raise UserError(f"{what} needs equally spaced samples")
+    return t, s, dt[0]
+
+
 # -- spectrum ---------------------------------------------------------------------
 @dataclass
 class Spectrum:
@@ -37,12 +49,7 @@ def amplitude_spectrum(time, signal, transient: float = 0.0, pad: int = 1) -> Sp
     A.  ``pad`` > 1 zero-pads to pad times the length (finer frequency grid,
     same resolution).
     """
-    time, signal = np.asarray(time, float), np.asarray(signal, float)
-    mask = settled_mask(time, transient)
-    t, s = time[mask], signal[mask]
-    dt = np.diff(t)
-    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
-        raise UserError("the spectrum needs equally spaced samples")
+    _, s, dt = settled_samples(time, signal, transient, "the spectrum")
     if pad < 1 or int(pad) != pad:
         raise UserError(f"pad = {pad!r} is not allowed: must be an integer >= 1")
     from scipy.fft import rfft      # numpy's pocketfft bit for bit, with its plans cached: a run's
@@ -51,7 +58,7 @@ def amplitude_spectrum(time, signal, transient: float = 0.0, pad: int = 1) -> Sp
     spectrum = rfft((s - s.mean()) * window, n=n)
     amplitude = 2.0 * np.abs(spectrum) / window.sum()
     amplitude[0] /= 2.0
-    return Spectrum(np.fft.rfftfreq(n, dt[0]), amplitude, 1.0 / (s.size * dt[0]))
+    return Spectrum(np.fft.rfftfreq(n, dt), amplitude, 1.0 / (s.size * dt))
 
 
 # -- peaks and their names --------------------------------------------------------
@@ -321,13 +328,8 @@ def envelope_spectrum(time, signal, band: tuple[float, float] | None = None, tra
     None: the band of largest spectral kurtosis above ``min_frequency``.  The
     spectrum is returned up to ``max_frequency`` (None: all of it)."""
     from scipy.signal import butter, hilbert, sosfiltfilt
-    time, signal = np.asarray(time, float), np.asarray(signal, float)
-    mask = settled_mask(time, transient)
-    t, s = time[mask], signal[mask]
-    dt = np.diff(t)
-    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
-        raise UserError("the envelope spectrum needs equally spaced samples")
-    fs = 1.0 / dt[0]
+    t, s, dt = settled_samples(time, signal, transient, "the envelope spectrum")
+    fs = 1.0 / dt
     if band is None:
         chosen = spectral_kurtosis_band(s, fs, min_frequency)
     else:

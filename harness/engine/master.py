@@ -27,7 +27,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from harness.engine import compiled_loop
 from harness.errors import UserError
 from harness.engine.fmu_instance import FMUInstance
 from harness.progress import Progress
@@ -203,6 +202,8 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
     ``compiled_loop.worth``): both make the same FMI calls on the same
     values, and so the same results."""
     check_algorithm(algorithm)
+    # imported here: it starts numba (0.3-1 s), which ``import harness`` and a run's refusals need not pay
+    from harness.engine import compiled_loop
     grid = Grid.of(system.start_time if start_time is None else float(start_time), stop_time, step)
     if loop is None:
         loop = "compiled" if compiled_loop.worth(grid.n_rows - 1) else "python"
@@ -354,6 +355,7 @@ def _run(system, instances, plans, n_signals, run, order, algorithm, progress, t
     stateful = [plans[name] for name in order if not plans[name].feedthrough]
     steps = (grid.t0, grid.step, grid.n_full, grid.last, grid.n_rows)
     if loop == "compiled":
+        from harness.engine import compiled_loop
         program = compiled_loop.Program(plans, order, stateful, algorithm, external)
         in_calls = compiled_loop.run(program, values, table, columns, *steps, bar, interrupt, external,
                                      timed=timing is not None)
