@@ -35,7 +35,7 @@ from launcher_build import with_launcher  # noqa: E402
 from model_description import complete_model_description, declared_ranges  # noqa: E402
 
 #: FMU name -> slave script; the class in the script has the FMU's name
-FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "Unbalance")}
+FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")}
 
 
 class BuildError(Exception):
@@ -153,7 +153,7 @@ def build_native_fmus(names, dest: Path) -> int:
     if not toolchains["windows"]:
         print(f"build_fmu: {native_build.WINDOWS_CC} not found (Debian package gcc-mingw-w64-x86-64): the native "
               f"FMUs get no Windows binary", file=sys.stderr)
-    for name in names:
+    for name in [n for n in names if n in native_build.MODEL_SOURCE]:
         slave_class = getattr(_load_slave_module(FMUS[name]), name)
         for version in (2, 3):
             try:

@@ -34,8 +34,13 @@ def declared_ranges(name: str, variables) -> dict[str, tuple[float, bool, float,
     from rotorbearing import parameters
     from rotorbearing.motor import MOTOR_RANGES
     from rotorbearing.unbalance import UNBALANCE_RANGES
-    ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES}[name]
-    integer_ranges = {**parameters.INTEGER_RANGES, "use_speed_command": (0, 1)}
+    from rotorbearing import two_bearing_parameters as two
+    ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES,
+              "TwoBearingRotor": {**two.RANGES, **{f"{b}.{n}": r for b in two.BEARINGS
+                                                   for n, r in parameters.RANGES.items() if n in two.BEARING_FIELDS}}}[name]
+    integer_ranges = {**parameters.INTEGER_RANGES, "use_speed_command": (0, 1),
+                      **{f"{b}.{n}": r for b in two.BEARINGS for n, r in parameters.INTEGER_RANGES.items()
+                         if n in two.BEARING_FIELDS}}
     declared = {}
     for v in variables:
         if v.bounds is not None:

@@ -1,0 +1,186 @@
+"""The rotor on two bearings as a steppable object, and a recorded run (see two_bearing.py's kernel).
+
+``TwoBearingRotorModel`` owns the state and advances it by any duration with the inputs held (an
+FMU's doStep); ``simulate`` records a run at constant speed (tests, sweeps, studies).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernel, two_bearing
+from .faults import fault_array
+from .kinematics import cage_ratio, varying_compliance_frequency
+from .model import DivergenceError
+from .parameters import ParameterError, RotorBearingParameters
+from .split import checked_split, split_duration
+from .two_bearing_parameters import BEARINGS, TwoBearingRotorParameters, default_omega
+
+
+@dataclass
+class TwoBearingInputs:
+    """What drives the rotor over a step (held constant during it)."""
+    omega: float = default_omega()   # rad/s, at the start of the step
+    alpha: float = 0.0        # rad/s2: the speed is omega + alpha*t over the step
+    F_ext_x: float = 0.0      # N, fixed in space, at load_position
+    F_ext_y: float = 0.0      # N
+    F_rot: float = 0.0        # N, fixed in the rotor, at unbalance_position
+    F_rot_phase: float = 0.0  # rad, relative to the rotor angle
+    M_rot: float = 0.0        # N.m, moment fixed in the rotor (a couple unbalance's)
+    M_rot_phase: float = 0.0  # rad, relative to the rotor angle
+
+
+def rotor_array(p: TwoBearingRotorParameters) -> np.ndarray:
+    """The rotor's constants as the kernel takes them (two_bearing.R_*)."""
+    values = (p.rotor_mass, p.transverse_inertia, p.polar_inertia, p.load_position, p.unbalance_position,
+              p.static_unbalance, p.couple_unbalance, math.cos(p.couple_unbalance_phase),
+              math.sin(p.couple_unbalance_phase), p.displacement_limit)
+    assert len(values) == two_bearing.R_SIZE
+    return np.array(values, dtype=np.float64)
+
+
+def bearing_array(b: RotorBearingParameters, position: float) -> np.ndarray:
+    """A bearing's constants at axial ``position`` [m] as the kernel takes them (two_bearing.B_*)."""
+    ball_cos, ball_sin = kernel.ball_tables(b.n_balls)
+    values = (position, b.damping, b.radial_clearance, b.contact_stiffness,
+              cage_ratio(b.inner_race_radius, b.outer_race_radius), float(b.n_balls))
+    assert len(values) == two_bearing.B_BALLS
+    return np.concatenate((np.array(values), ball_cos, ball_sin))
+
+
+def start_state(p: TwoBearingRotorParameters) -> np.ndarray:
+    return np.array([p.x_start, p.y_start, p.vx_start, p.vy_start, p.tilt_x_start, p.tilt_y_start,
+                     p.tilt_rate_x_start, p.tilt_rate_y_start, 0.0, 0.0, 0.0])
+
+
+def external_loads(p: TwoBearingRotorParameters, inputs: TwoBearingInputs):
+    """(fix_x, fix_y, rot_a, rot_b, mom_a, mom_b): the kernel's load arguments of ``inputs``."""
+    return (p.radial_load + inputs.F_ext_x, inputs.F_ext_y, inputs.F_rot * math.cos(inputs.F_rot_phase),
+            inputs.F_rot * math.sin(inputs.F_rot_phase), inputs.M_rot * math.cos(inputs.M_rot_phase),
+            inputs.M_rot * math.sin(inputs.M_rot_phase))
+
+
+class TwoBearingRotorModel:
+    """State and stepping of the rotor on its two bearings."""
+
+    def __init__(self, params: TwoBearingRotorParameters | None = None):
+        self.params = p = params if params is not None else TwoBearingRotorParameters()
+        self.rotor = rotor_array(p)
+        self.bearings = (bearing_array(p.bearing_a, p.bearing_a_position),
+                         bearing_array(p.bearing_b, p.bearing_b_position))
+        self.faults = (fault_array(p.bearing_a), fault_array(p.bearing_b))
+        self.state = start_state(p)
+        self.solver_steps = 0
+        self.extra_time = 0.0
+        self.stats = (kernel.new_stats(), kernel.new_stats())
+        self._splits = {}
+
+    def bearing_params(self, i: int) -> RotorBearingParameters:
+        return getattr(self.params, BEARINGS[i])
+
+    def clearance(self, i: int) -> float:
+        """Bearing i's clearance [m] the contact uses: its radial_clearance, or the operating one set."""
+        return float(self.bearings[i][two_bearing.B_CLEARANCE])
+
+    def set_clearance(self, i: int, clearance: float) -> None:
+        """Bearing i uses the operating clearance ``clearance`` [m] from now on (negative: a preload)."""
+        self.bearings[i][two_bearing.B_CLEARANCE] = clearance
+
+    @property
+    def time_since_start(self) -> float:
+        return self.solver_steps * self.params.solver_step + self.extra_time
+
+    def advance(self, duration: float, inputs: TwoBearingInputs, collect: bool = False) -> None:
+        """Advance by ``duration`` [s]; DivergenceError if the run leaves the physical range (the state
+        then stays at the last good step).  With ``collect`` each bearing's interval statistics go to
+        ``self.stats``."""
+        n_steps, h_last = self.split(duration)
+        if collect:
+            for stats in self.stats:
+                kernel.reset_stats(stats)
+        stats = self.stats if collect else (kernel.NO_STATS, kernel.NO_STATS)
+        status, done = two_bearing.advance(self.state, n_steps, self.params.solver_step, h_last, inputs.omega,
+                                           inputs.alpha, self.rotor, *self.bearings, *self.faults,
+                                           *external_loads(self.params, inputs), *stats)
+        self.count(status, done, n_steps, h_last)
+
+    def split(self, duration: float) -> tuple[int, float]:
+        """(whole solver steps, a last shortened one) of ``duration``, checked."""
+        split = self._splits.get(duration)
+        if split is None:
+            if not (duration > 0.0 and math.isfinite(duration)):
+                raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
+            p = self.params
+            split = self._splits[duration] = checked_split(duration, p.solver_step, p.max_solver_steps_per_step)
+        return split
+
+    def count(self, status: int, done: int, n_steps: int, h_last: float) -> None:
+        """Count the steps the kernel took; DivergenceError if it stopped at a fault."""
+        if status != kernel.OK:
+            t_fail = self.time_since_start + min(done, n_steps) * self.params.solver_step
+            self.solver_steps += min(done, n_steps)
+            raise DivergenceError(self.divergence_message(status, t_fail))
+        self.solver_steps += n_steps
+        self.extra_time += h_last
+
+    def divergence_message(self, status: int, t_fail: float) -> str:
+        p = self.params
+        s = self.state
+        why = ("the state became non-finite" if status == kernel.NOT_FINITE else
+               f"a displacement (of the centre or a bearing station) exceeded displacement_limit = "
+               f"{p.displacement_limit:.6g} m")
+        return (f"the run diverged {t_fail:.9g} s after the start: {why} (last good state x = {s[0]:.6g} m, "
+                f"y = {s[1]:.6g} m, tilt_x = {s[4]:.6g} rad, tilt_y = {s[5]:.6g} rad; operating clearances "
+                f"{self.clearance(0):.6g} m and {self.clearance(1):.6g} m). A larger solver_step than the dynamics "
+                f"allow, or an excessive load or unbalance, causes this.")
+
+    def record(self, inputs: TwoBearingInputs, speed: float | None = None) -> dict:
+        """RECORD_COLUMNS at the current state, the loads of ``inputs`` at ``speed`` (default inputs.omega)."""
+        row = np.empty(len(two_bearing.RECORD_COLUMNS))
+        two_bearing.write_record(self.state, inputs.omega if speed is None else speed, inputs.alpha, self.rotor,
+                                 *self.bearings, *self.faults, *external_loads(self.params, inputs), row)
+        return dict(zip(two_bearing.RECORD_COLUMNS, row.tolist()))
+
+    def f_vc(self, i: int, omega: float) -> float:
+        b = self.bearing_params(i)
+        return varying_compliance_frequency(omega, b.n_balls, b.inner_race_radius, b.outer_race_radius)
+
+
+def simulate(params: TwoBearingRotorParameters | None = None, stop_time: float = 1.0,
+             output_interval: float = 1e-4, inputs: TwoBearingInputs | None = None, state0=None) -> np.ndarray:
+    """Run at constant speed and loads; a structured array with ``time`` then two_bearing.RECORD_COLUMNS,
+    one row per output point, t = 0 first.  ``state0`` (two_bearing.STATE_NAMES) continues from a state."""
+    params = params if params is not None else TwoBearingRotorParameters()
+    inputs = inputs if inputs is not None else TwoBearingInputs()
+    if inputs.alpha != 0.0:
+        raise ParameterError("simulate runs at constant speed: inputs.alpha must be 0 (step a "
+                             "TwoBearingRotorModel for a varying speed)")
+    model = TwoBearingRotorModel(params)
+    if state0 is not None:
+        state0 = np.asarray(state0, dtype=float)
+        if state0.shape != (two_bearing.STATE_SIZE,) or not np.all(np.isfinite(state0)):
+            raise ParameterError(f"state0 must be {two_bearing.STATE_SIZE} finite numbers, got {state0!r}")
+        model.state[:] = state0
+    steps_per_record, rest = split_duration(output_interval, params.solver_step)
+    if rest != 0.0 or steps_per_record < 1:
+        raise ParameterError(f"output_interval = {output_interval!r} is not allowed: must be a whole multiple of "
+                             f"solver_step = {params.solver_step!r} [s]")
+    n_records = int(round(stop_time / output_interval))
+    if n_records < 1 or not math.isclose(n_records * output_interval, stop_time, rel_tol=1e-9):
+        raise ParameterError(f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
+                             f"output_interval = {output_interval!r} [s]")
+    loads = external_loads(params, inputs)
+    record = np.empty((n_records + 1, len(two_bearing.RECORD_COLUMNS)))
+    two_bearing.write_record(model.state, inputs.omega, 0.0, model.rotor, *model.bearings, *model.faults, *loads,
+                             record[0])
+    status, rows = two_bearing.integrate(model.state, n_records, steps_per_record, params.solver_step, inputs.omega,
+                                         model.rotor, *model.bearings, *model.faults, *loads, record[1:])
+    if status != kernel.OK:
+        raise DivergenceError(model.divergence_message(status, rows * output_interval))
+    result = np.empty(n_records + 1, dtype=[("time", "f8")] + [(n, "f8") for n in two_bearing.RECORD_COLUMNS])
+    result["time"] = np.arange(n_records + 1) * (steps_per_record * params.solver_step)
+    for j, name in enumerate(two_bearing.RECORD_COLUMNS):
+        result[name] = record[:, j]
+    return result
