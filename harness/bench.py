@@ -34,6 +34,18 @@ def bench_kernel(quick: bool) -> dict:
     return {"kernel_steps_per_s": span / p.solver_step / t, "kernel_span_s": span}
 
 
+def bench_two_bearing(quick: bool, steps_per_s: float) -> dict:
+    """The rotor on two bearings (11 balls each, the default case) against RotorBearing's kernel
+    (``steps_per_s``, measured in the same run): one RK4 step evaluates both bearings at every stage."""
+    from rotorbearing import two_bearing_model
+    p = two_bearing_model.TwoBearingRotorParameters()
+    span = 0.5 if quick else 2.0
+    two_bearing_model.simulate(p, stop_time=0.01)     # compile or load the cache outside the timing
+    t = _median_time(lambda: two_bearing_model.simulate(p, stop_time=span, output_interval=1e-4), 3 if quick else 7)
+    rate = span / p.solver_step / t
+    return {"two_bearing_kernel_steps_per_s": rate, "two_bearing_kernel_ratio_to_rotorbearing": rate / steps_per_s}
+
+
 def bench_interval_statistics(quick: bool) -> dict:
     """What collecting the interval statistics costs the kernel: the same
     advance with and without them, interleaved, medians."""
@@ -458,6 +470,7 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
     native_fmu = str(dist_dir() / "native" / "fmi2" / "RotorBearing.fmu")
     figures = {"quick": quick, "machine": machine()}
     steps = [("kernel", lambda: bench_kernel(quick)),
+             ("two-bearing kernel", lambda: bench_two_bearing(quick, figures["kernel_steps_per_s"])),
              ("interval statistics", lambda: bench_interval_statistics(quick)),
              ("scipy", lambda: bench_scipy(quick, figures["kernel_steps_per_s"])),
              ("fmu", lambda: bench_fmu(fmu, quick)), ("coupled", lambda: bench_coupled(quick)),
