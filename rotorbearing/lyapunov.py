@@ -145,7 +145,7 @@ def _on_run(model, inputs, states, step, tau, d0, n_transient, n_intervals, weig
         raise ArithmeticError("the neighbour trajectory collapsed onto the reference or diverged")
     if status != kernel.OK:
         model.state[:] = neighbour           # its last good state
-        raise DivergenceError("the neighbour trajectory: " + model._divergence_message(
+        raise DivergenceError("the neighbour trajectory: " + model.divergence_message(
             status, (first + (done + 1) * per_interval) * step))
     return total / (n_intervals * tau)
 

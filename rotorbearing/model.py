@@ -16,12 +16,8 @@ from . import communication, kernel
 from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
 from .parameters import ParameterError, RotorBearingParameters
-from .split import checked_split, split_duration
-
-
-class DivergenceError(ArithmeticError):
-    """The state left the physical range (or became non-finite) during a step.
-    An ArithmeticError, so the FMU records it as a fault that sticks until reset."""
+from .split import split_duration
+from .stepping import DivergenceError, SteppedModel
 
 
 @dataclass
@@ -35,22 +31,20 @@ class Inputs:
     F_rot_phase: float = 0.0  # rad, relative to the rotor angle
 
 
-class RotorBearingModel:
+class RotorBearingModel(SteppedModel):
     """State and stepping of the rotor on its bearing."""
 
     def __init__(self, params: RotorBearingParameters | None = None):
+        super().__init__()
         self.params = params if params is not None else RotorBearingParameters()
         p = self.params
         self._ball_cos, self._ball_sin = kernel.ball_tables(p.n_balls)
         self._cage_ratio = cage_ratio(p.inner_race_radius, p.outer_race_radius)
         self.state = np.array([p.x_start, p.y_start, p.vx_start, p.vy_start, 0.0, 0.0])
-        self._splits = {}           # communication step -> (steps, last step), usually one entry
         # the kernel's constant arguments, packed once (this is on every doStep's path)
         self._bearing = (p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness)
         self._tables = (p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
         self._fault = fault_array(p)   # empty without a defect or waviness: the defect-free kernel path
-        self.solver_steps = 0       # whole RK4 steps done
-        self.extra_time = 0.0       # s, sum of shortened last steps (usually 0)
         self.stats = kernel.new_stats()   # the last advance's interval statistics (when collected)
 
     @property
@@ -64,10 +58,6 @@ class RotorBearingModel:
             mass, damping, _, stiffness = self._bearing
             self._bearing = (mass, damping, clearance, stiffness)
 
-    @property
-    def time_since_start(self) -> float:
-        return self.solver_steps * self.params.solver_step + self.extra_time
-
     def _forces(self, inputs: Inputs):
         """Forces fixed in space and (external part) fixed in the rotor."""
         rot_a = inputs.F_rot * math.cos(inputs.F_rot_phase)
@@ -78,14 +68,14 @@ class RotorBearingModel:
         """Advance by ``duration`` [s]; raise DivergenceError if the run leaves
         the physical range (the state then stays at the last good step).
         With ``collect`` the interval's statistics go to ``self.stats``."""
-        n_steps, h_last = self._split(duration)
+        n_steps, h_last = self.split(duration)
         if collect:
             kernel.reset_stats(self.stats)
         p = self.params
         status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
                                       self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,
                                       self.stats if collect else kernel.NO_STATS, self._fault)
-        self._count(status, done, n_steps, h_last)
+        self.count(status, done, n_steps, h_last)
 
     def advance_with_outputs(self, duration: float, omega: float, alpha: float, F_ext_x: float, F_ext_y: float,
                              F_rot: float, F_rot_phase: float, viscosity: float, packed, work) -> bool:
@@ -93,11 +83,11 @@ class RotorBearingModel:
         end and of the interval into ``work`` (see ``communication``: ``packed`` holds this model's
         constants), in one compiled call; the speed-dependent ones at the speed the step ends at,
         ``viscosity`` [m^2/s] the oil's.  Returns whether the minimum-load warning is due now."""
-        n_steps, h_last = self._split(duration)
+        n_steps, h_last = self.split(duration)
         status, done, warn = communication.step(self.state, self._fault, packed, work, n_steps, h_last, duration,
                                                 omega, alpha, F_ext_x, F_ext_y, F_rot, F_rot_phase, self._bearing[2],
                                                 viscosity)
-        self._count(status, done, n_steps, h_last)
+        self.count(status, done, n_steps, h_last)
         return warn
 
     def outputs_at_state(self, inputs: Inputs, speed: float, packed, work) -> dict:
@@ -105,26 +95,7 @@ class RotorBearingModel:
         n_loaded_balls), at the current state, as a dict (and into ``work``)."""
         return communication.state_outputs(self.state, self._fault, packed, work, speed, inputs, self._bearing[2])
 
-    def _split(self, duration: float) -> tuple[int, float]:
-        """(whole solver steps, a last shortened one) of ``duration``, checked."""
-        split = self._splits.get(duration)
-        if split is None:
-            if not (duration > 0.0 and math.isfinite(duration)):
-                raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
-            p = self.params
-            split = self._splits[duration] = checked_split(duration, p.solver_step, p.max_solver_steps_per_step)
-        return split
-
-    def _count(self, status: int, done: int, n_steps: int, h_last: float) -> None:
-        """Count the steps the kernel took; DivergenceError if it stopped at a fault."""
-        if status != kernel.OK:
-            t_fail = self.time_since_start + min(done, n_steps) * self.params.solver_step
-            self.solver_steps += min(done, n_steps)
-            raise DivergenceError(self._divergence_message(status, t_fail))
-        self.solver_steps += n_steps
-        self.extra_time += h_last
-
-    def _divergence_message(self, status: int, t_fail: float) -> str:
+    def divergence_message(self, status: int, t_fail: float) -> str:
         p = self.params
         x, y = self.state[0], self.state[1]
         why = ("the state became non-finite" if status == kernel.NOT_FINITE else
@@ -197,7 +168,7 @@ def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.
         fix_x, fix_y, rot_a, rot_b, params.unbalance, model._ball_cos, model._ball_sin,
         params.displacement_limit, model._fault, record[1:])
     if status != kernel.OK:
-        raise DivergenceError(model._divergence_message(status, rows * output_interval))
+        raise DivergenceError(model.divergence_message(status, rows * output_interval))
     dtype = [("time", "f8")] + [(name, "f8") for name in kernel.RECORD_COLUMNS]
     result = np.empty(n_records + 1, dtype=dtype)
     result["time"] = np.arange(n_records + 1) * (steps_per_record * params.solver_step)

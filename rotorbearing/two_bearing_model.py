@@ -13,9 +13,9 @@ import numpy as np
 from . import kernel, two_bearing
 from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
-from .model import DivergenceError
 from .parameters import ParameterError, RotorBearingParameters
-from .split import checked_split, split_duration
+from .split import split_duration
+from .stepping import DivergenceError, SteppedModel
 from .two_bearing_parameters import BEARINGS, TwoBearingRotorParameters, default_omega
 
 
@@ -62,20 +62,18 @@ def external_loads(p: TwoBearingRotorParameters, inputs: TwoBearingInputs):
             inputs.M_rot * math.sin(inputs.M_rot_phase))
 
 
-class TwoBearingRotorModel:
+class TwoBearingRotorModel(SteppedModel):
     """State and stepping of the rotor on its two bearings."""
 
     def __init__(self, params: TwoBearingRotorParameters | None = None):
+        super().__init__()
         self.params = p = params if params is not None else TwoBearingRotorParameters()
         self.rotor = rotor_array(p)
         self.bearings = (bearing_array(p.bearing_a, p.bearing_a_position),
                          bearing_array(p.bearing_b, p.bearing_b_position))
         self.faults = (fault_array(p.bearing_a), fault_array(p.bearing_b))
         self.state = start_state(p)
-        self.solver_steps = 0
-        self.extra_time = 0.0
         self.stats = (kernel.new_stats(), kernel.new_stats())
-        self._splits = {}
 
     def bearing_params(self, i: int) -> RotorBearingParameters:
         return getattr(self.params, BEARINGS[i])
@@ -87,10 +85,6 @@ class TwoBearingRotorModel:
     def set_clearance(self, i: int, clearance: float) -> None:
         """Bearing i uses the operating clearance ``clearance`` [m] from now on (negative: a preload)."""
         self.bearings[i][two_bearing.B_CLEARANCE] = clearance
-
-    @property
-    def time_since_start(self) -> float:
-        return self.solver_steps * self.params.solver_step + self.extra_time
 
     def advance(self, duration: float, inputs: TwoBearingInputs, collect: bool = False) -> None:
         """Advance by ``duration`` [s]; DivergenceError if the run leaves the physical range (the state
@@ -105,25 +99,6 @@ class TwoBearingRotorModel:
                                            inputs.alpha, self.rotor, *self.bearings, *self.faults,
                                            *external_loads(self.params, inputs), *stats)
         self.count(status, done, n_steps, h_last)
-
-    def split(self, duration: float) -> tuple[int, float]:
-        """(whole solver steps, a last shortened one) of ``duration``, checked."""
-        split = self._splits.get(duration)
-        if split is None:
-            if not (duration > 0.0 and math.isfinite(duration)):
-                raise ParameterError(f"duration = {duration!r} is not allowed: must be a finite number > 0 [s]")
-            p = self.params
-            split = self._splits[duration] = checked_split(duration, p.solver_step, p.max_solver_steps_per_step)
-        return split
-
-    def count(self, status: int, done: int, n_steps: int, h_last: float) -> None:
-        """Count the steps the kernel took; DivergenceError if it stopped at a fault."""
-        if status != kernel.OK:
-            t_fail = self.time_since_start + min(done, n_steps) * self.params.solver_step
-            self.solver_steps += min(done, n_steps)
-            raise DivergenceError(self.divergence_message(status, t_fail))
-        self.solver_steps += n_steps
-        self.extra_time += h_last
 
     def divergence_message(self, status: int, t_fail: float) -> str:
         p = self.params
