@@ -8,6 +8,12 @@ has to drive the eccentric mass forward; the mass pushes back).
 ISO 21940-11 gives the permissible residual unbalance of a balance grade G
 (e*omega = G, in mm/s) at the maximum service speed omega_s:
 U = m * G / omega_s.
+
+A couple unbalance U_c [kg.m2] is a pair of opposite point unbalances U_c/d at
+axial positions +d/2 and -d/2, the one at +d/2 at rotor_angle + couple_phase:
+no net force, a moment whose "force pair" vector follows the same law,
+U_c*(omega^2*r_hat - alpha*t_hat), and acts about the fixed axes as
+My = its x component, Mx = -its y component (for a rotor that tilts).
 """
 from __future__ import annotations
 
@@ -31,6 +37,10 @@ class UnbalanceParameters:
     service_speed_rpm: float = field(
         default=5500.0, metadata=_meta("rpm", "maximum service speed, for the balance grade"))
     phase: float = field(default=0.0, metadata=_meta("rad", "angle of the unbalance from the rotor's zero"))
+    couple_unbalance: float = field(
+        default=0.0, metadata=_meta("kg.m2", "couple unbalance U_c: opposite unbalances U_c/d at axial +d/2 and -d/2"))
+    couple_phase: float = field(
+        default=0.0, metadata=_meta("rad", "angle of the couple's unbalance at +d/2 from the rotor's zero"))
 
     def __post_init__(self):
         for name, (lo, lo_inc, hi, hi_inc) in UNBALANCE_RANGES.items():
@@ -55,6 +65,8 @@ UNBALANCE_RANGES = {
     "rotor_mass": (0.0, False, 1e4, True),
     "service_speed_rpm": (1.0, True, 1e6, True),   # a balance grade's unbalance is divided by it
     "phase": (-1e3, True, 1e3, True),
+    "couple_unbalance": (0.0, True, 1.0, True),
+    "couple_phase": (-1e3, True, 1e3, True),
 }
 
 
@@ -62,6 +74,13 @@ def rotor_frame_force(unbalance: float, phase: float, omega: float, alpha: float
     """(F_rot [N], F_rot_phase [rad]): amplitude and direction relative to the rotor angle."""
     along, ahead = unbalance_force(unbalance, omega, alpha)
     return math.hypot(along, ahead), phase + math.atan2(ahead, along)
+
+
+def rotor_frame_moment(couple_unbalance: float, couple_phase: float, omega: float, alpha: float):
+    """(M_rot [N.m], M_rot_phase [rad]): the couple's moment, the law of rotor_frame_force applied to the
+    couple; M_rot_phase is the direction of its force-pair vector relative to the rotor angle (the moment
+    about the fixed axes is My = M_rot*cos(rotor_angle + M_rot_phase), Mx = -M_rot*sin(...))."""
+    return rotor_frame_force(couple_unbalance, couple_phase, omega, alpha)
 
 
 def fixed_frame_force(unbalance: float, phase: float, omega: float, alpha: float, rotor_angle: float):

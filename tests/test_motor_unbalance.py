@@ -8,7 +8,7 @@ from numpy.testing import assert_allclose
 
 import rotorbearing as rb
 from rotorbearing.motor import MotorLoadModel, MotorParameters
-from rotorbearing.unbalance import UnbalanceParameters, fixed_frame_force, rotor_frame_force
+from rotorbearing.unbalance import UnbalanceParameters, fixed_frame_force, rotor_frame_force, rotor_frame_moment
 
 
 def test_pi_speed_step_follows_the_critically_damped_closed_form():
@@ -73,6 +73,35 @@ def test_unbalance_force_formula_and_its_derivation_from_a_point_mass():
     dt = 1e-6
     accel = (pos(dt) - 2 * pos(0.0) + pos(-dt)) / dt ** 2
     assert_allclose(fixed_frame_force(u, phase, omega, alpha, angle), -m * accel, rtol=1e-6)
+
+
+def test_couple_moment_formula_and_its_derivation_from_a_pair_of_point_masses():
+    uc, phase, omega, alpha, angle = 4e-7, -0.9, 500.0, 2000.0, 1.3
+    amplitude, direction = rotor_frame_moment(uc, phase, omega, alpha)
+    assert_allclose(amplitude, uc * math.sqrt(omega ** 4 + alpha ** 2), rtol=1e-15)
+    assert_allclose(direction, phase - math.atan2(alpha, omega ** 2), rtol=1e-15)
+    assert rotor_frame_moment(uc, phase, omega, 0.0) == (uc * omega ** 2, phase)
+    # independent: masses m = U_c/(d*e) at radius e, axial z = +d/2 (at the phase) and -d/2 (opposite),
+    # positions differentiated twice numerically; their reactions -m*a give My = sum z*fx, Mx = -sum z*fy
+    d, e = 0.05, 1e-4
+    m = uc / (d * e)
+    theta = lambda t: angle + phase + omega * t + 0.5 * alpha * t * t
+    dt = 1e-6
+    mx = my = 0.0
+    for z, offset in ((d / 2, 0.0), (-d / 2, math.pi)):
+        pos = lambda t: e * np.array([math.cos(theta(t) + offset), math.sin(theta(t) + offset)])
+        fx, fy = -m * (pos(dt) - 2 * pos(0.0) + pos(-dt)) / dt ** 2
+        my, mx = my + z * fx, mx - z * fy
+    assert_allclose([my, mx], [amplitude * math.cos(angle + direction), -amplitude * math.sin(angle + direction)],
+                    rtol=1e-6)   # the central difference's error, (omega*dt)^2/12 ~ 2e-8, and its roundoff
+
+
+def test_couple_parameters_are_checked():
+    assert UnbalanceParameters(couple_unbalance=1.0, couple_phase=-1e3).couple_unbalance == 1.0
+    for name, value in (("couple_unbalance", -1e-9), ("couple_unbalance", 1.5), ("couple_phase", 1001.0),
+                        ("couple_phase", math.nan)):
+        with pytest.raises(rb.ParameterError, match=name):
+            UnbalanceParameters(**{name: value})
 
 
 def test_balance_grade_gives_the_iso_permissible_unbalance():
