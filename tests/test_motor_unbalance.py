@@ -112,6 +112,17 @@ def test_balance_grade_gives_the_iso_permissible_unbalance():
         UnbalanceParameters(unbalance=1e-6, balance_grade=2.5)
 
 
+def test_unbalance_fmus_keep_the_value_references_of_their_first_variables(fmu_dir):
+    # the couple came later: its parameters and outputs follow, so hosts wired to the first ones still fit
+    first = ["unbalance", "balance_grade", "rotor_mass", "service_speed_rpm", "phase", "omega", "alpha",
+             "rotor_angle", "F_rot", "F_rot_phase", "F_x", "F_y", "unbalance_used",
+             "couple_unbalance", "couple_phase", "M_rot", "M_rot_phase"]
+    for path in (fmu_dir / "Unbalance.fmu", fmu_dir / "native" / "fmi2" / "Unbalance.fmu",
+                 fmu_dir / "native" / "fmi3" / "Unbalance.fmu"):
+        vr = {v.name: v.valueReference for v in fmpy.read_model_description(str(path)).modelVariables}
+        assert [vr[name] for name in first] == list(range(len(first))), path
+
+
 def test_motor_fmu_holds_5500_rpm_by_default(fmu_dir):
     from fmpy.validation import validate_fmu
     path = str(fmu_dir / "MotorLoad.fmu")
@@ -140,15 +151,21 @@ def test_unbalance_fmu_outputs_follow_inputs_at_once(fmu_dir):
     md = fmpy.read_model_description(path)
     feedthrough = {u.variable.name: {d.name for d in u.dependencies} for u in md.outputs}
     assert feedthrough["F_rot"] == {"omega", "alpha"} and feedthrough["F_x"] == {"omega", "alpha", "rotor_angle"}
+    assert feedthrough["M_rot"] == feedthrough["M_rot_phase"] == {"omega", "alpha"}
     from test_rotor_bearing_fmu import open_slave, start
     fmu, vr, _ = open_slave(path)
     try:
-        fmu.setReal([vr["unbalance"], vr["phase"]], [2e-6, 0.25])
+        fmu.setReal([vr["unbalance"], vr["phase"], vr["couple_unbalance"], vr["couple_phase"]],
+                    [2e-6, 0.25, 3e-7, -0.6])
         start(fmu)
         fmu.setReal([vr["omega"], vr["alpha"], vr["rotor_angle"]], [400.0, -300.0, 2.0])
-        got = fmu.getReal([vr["F_rot"], vr["F_rot_phase"], vr["F_x"], vr["F_y"]])
+        got = fmu.getReal([vr["F_rot"], vr["F_rot_phase"], vr["F_x"], vr["F_y"], vr["M_rot"], vr["M_rot_phase"]])
         assert_allclose(got[:2], rotor_frame_force(2e-6, 0.25, 400.0, -300.0), rtol=1e-15)
-        assert_allclose(got[2:], fixed_frame_force(2e-6, 0.25, 400.0, -300.0, 2.0), rtol=1e-15)
+        assert_allclose(got[2:4], fixed_frame_force(2e-6, 0.25, 400.0, -300.0, 2.0), rtol=1e-15)
+        assert_allclose(got[4:], [3e-7 * math.hypot(400.0 ** 2, 300.0), -0.6 + math.atan2(300.0, 400.0 ** 2)],
+                        rtol=1e-15)
+        fmu.setReal([vr["omega"], vr["alpha"]], [-250.0, 0.0])      # steady: U_c*omega^2 at the couple's phase
+        assert fmu.getReal([vr["M_rot"], vr["M_rot_phase"]]) == [3e-7 * 250.0 ** 2, -0.6]
     finally:
         fmu.terminate()
         fmu.freeInstance()

@@ -74,6 +74,17 @@ UNBALANCE_CASES = {
                                                   "rotor_angle": 200.0 * t + 1500.0 * t * t}, 1e-4),
     "given unbalance": ({"unbalance": 2e-6, "phase": 0.7},
                         lambda k, t: {"omega": 576.0, "rotor_angle": 576.0 * t}, 1e-4),
+    # the couple: a run-up, and a speed that reverses under an acceleration that changes sign
+    # (every quadrant of the direction's atan2)
+    "couple and unbalance, accelerating": ({"unbalance": 2e-6, "phase": 0.7, "couple_unbalance": 3e-7,
+                                            "couple_phase": -1.1},
+                                           lambda k, t: {"omega": 200.0 + 3000.0 * t, "alpha": 3000.0,
+                                                         "rotor_angle": 200.0 * t + 1500.0 * t * t}, 1e-4),
+    "couple, speed and acceleration changing sign": ({"balance_grade": 2.5, "couple_unbalance": 1e-6,
+                                                      "couple_phase": 2.9},
+                                                     lambda k, t: {"omega": 300.0 - 3000.0 * t,
+                                                                   "alpha": 4e5 * math.sin(60.0 * t),
+                                                                   "rotor_angle": 300.0 * t}, 1e-4),
 }
 
 
@@ -113,6 +124,19 @@ def test_unbalance_native_equals_pythonfmu(case, fmu_dir, native):
     starts, inputs, step = UNBALANCE_CASES[case]
     a, b, diff = _equal_runs(fmu_dir / "Unbalance.fmu", native / "fmi2" / "Unbalance.fmu", starts, inputs, step)
     assert np.ptp(a.outputs["F_x"]) > 1e-3
+    # independent of both: the couple's amplitude written out, at the inputs each row was read at (the start
+    # values, then those of step k); a few ulp apart (U*omega*omega, hypot against sqrt(omega^4 + alpha^2)),
+    # exactly 0 without a couple
+    couple, held = starts.get("couple_unbalance", 0.0), {"omega": 5500 * rb.RPM, "alpha": 0.0}
+    rows = [held]
+    for k in range(len(a.outputs["M_rot"]) - 1):
+        rows.append(held := {**held, **inputs(k, k * step)})
+    omega, alpha = (np.array([r[name] for r in rows]) for name in ("omega", "alpha"))
+    for run_ in (a, b):
+        np.testing.assert_allclose(run_.outputs["M_rot"], couple * np.sqrt(omega ** 4 + alpha ** 2), rtol=4e-15,
+                                   atol=0.0)
+    if couple:
+        assert np.ptp(a.outputs["M_rot_phase"]) > 1e-3        # the direction moves: something to compare
     assert max(diff.values()) <= TOLERANCE, diff
 
 
@@ -127,9 +151,10 @@ def test_fmi3_rotor_bearing_equals_fmi2(case, native):
     assert max(diff.values()) == 0.0, diff
 
 
-@pytest.mark.parametrize("name", ["MotorLoad", "Unbalance"])
-def test_fmi3_motor_and_unbalance_equal_fmi2(name, native):
-    starts, inputs, step = next(iter((MOTOR_CASES if name == "MotorLoad" else UNBALANCE_CASES).values()))
+@pytest.mark.parametrize("name, case", [("MotorLoad", "ramped profile"), ("Unbalance", "balance grade, accelerating"),
+                                        ("Unbalance", "couple, speed and acceleration changing sign")])
+def test_fmi3_motor_and_unbalance_equal_fmi2(name, case, native):
+    starts, inputs, step = (MOTOR_CASES if name == "MotorLoad" else UNBALANCE_CASES)[case]
     a, b, diff = _equal_runs(native / "fmi2" / f"{name}.fmu", native / "fmi3" / f"{name}.fmu", starts, inputs, step,
                              n=500)
     assert max(diff.values()) == 0.0, diff
