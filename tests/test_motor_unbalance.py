@@ -8,7 +8,7 @@ from numpy.testing import assert_allclose
 
 import rotorbearing as rb
 from rotorbearing.motor import MotorLoadModel, MotorParameters
-from rotorbearing.unbalance import UnbalanceParameters, fixed_frame_force, rotor_frame_force
+from rotorbearing.unbalance import UnbalanceParameters, fixed_frame_force, rotor_frame_force, rotor_frame_moment
 
 
 def test_pi_speed_step_follows_the_critically_damped_closed_form():
@@ -75,12 +75,52 @@ def test_unbalance_force_formula_and_its_derivation_from_a_point_mass():
     assert_allclose(fixed_frame_force(u, phase, omega, alpha, angle), -m * accel, rtol=1e-6)
 
 
+def test_couple_moment_formula_and_its_derivation_from_a_pair_of_point_masses():
+    uc, phase, omega, alpha, angle = 4e-7, -0.9, 500.0, 2000.0, 1.3
+    amplitude, direction = rotor_frame_moment(uc, phase, omega, alpha)
+    assert_allclose(amplitude, uc * math.sqrt(omega ** 4 + alpha ** 2), rtol=1e-15)
+    assert_allclose(direction, phase - math.atan2(alpha, omega ** 2), rtol=1e-15)
+    assert rotor_frame_moment(uc, phase, omega, 0.0) == (uc * omega ** 2, phase)
+    # independent: masses m = U_c/(d*e) at radius e, axial z = +d/2 (at the phase) and -d/2 (opposite),
+    # positions differentiated twice numerically; their reactions -m*a give My = sum z*fx, Mx = -sum z*fy
+    d, e = 0.05, 1e-4
+    m = uc / (d * e)
+    theta = lambda t: angle + phase + omega * t + 0.5 * alpha * t * t
+    dt = 1e-6
+    mx = my = 0.0
+    for z, offset in ((d / 2, 0.0), (-d / 2, math.pi)):
+        pos = lambda t: e * np.array([math.cos(theta(t) + offset), math.sin(theta(t) + offset)])
+        fx, fy = -m * (pos(dt) - 2 * pos(0.0) + pos(-dt)) / dt ** 2
+        my, mx = my + z * fx, mx - z * fy
+    assert_allclose([my, mx], [amplitude * math.cos(angle + direction), -amplitude * math.sin(angle + direction)],
+                    rtol=1e-6)   # the central difference's error, (omega*dt)^2/12 ~ 2e-8, and its roundoff
+
+
+def test_couple_parameters_are_checked():
+    assert UnbalanceParameters(couple_unbalance=1.0, couple_phase=-1e3).couple_unbalance == 1.0
+    for name, value in (("couple_unbalance", -1e-9), ("couple_unbalance", 1.5), ("couple_phase", 1001.0),
+                        ("couple_phase", math.nan)):
+        with pytest.raises(rb.ParameterError, match=name):
+            UnbalanceParameters(**{name: value})
+
+
 def test_balance_grade_gives_the_iso_permissible_unbalance():
     # ISO 21940-11: U_per [g.mm] = 1000 * G [mm/s] * m [kg] / omega [rad/s]
     p = UnbalanceParameters(balance_grade=2.5, rotor_mass=1.2, service_speed_rpm=5500.0)
     assert_allclose(p.effective_unbalance, 1000 * 2.5 * 1.2 / (5500 * rb.RPM) * 1e-6, rtol=1e-14)
     with pytest.raises(rb.ParameterError, match="both set"):
         UnbalanceParameters(unbalance=1e-6, balance_grade=2.5)
+
+
+def test_unbalance_fmus_keep_the_value_references_of_their_first_variables(fmu_dir):
+    # the couple came later: its parameters and outputs follow, so hosts wired to the first ones still fit
+    first = ["unbalance", "balance_grade", "rotor_mass", "service_speed_rpm", "phase", "omega", "alpha",
+             "rotor_angle", "F_rot", "F_rot_phase", "F_x", "F_y", "unbalance_used",
+             "couple_unbalance", "couple_phase", "M_rot", "M_rot_phase"]
+    for path in (fmu_dir / "Unbalance.fmu", fmu_dir / "native" / "fmi2" / "Unbalance.fmu",
+                 fmu_dir / "native" / "fmi3" / "Unbalance.fmu"):
+        vr = {v.name: v.valueReference for v in fmpy.read_model_description(str(path)).modelVariables}
+        assert [vr[name] for name in first] == list(range(len(first))), path
 
 
 def test_motor_fmu_holds_5500_rpm_by_default(fmu_dir):
@@ -111,15 +151,21 @@ def test_unbalance_fmu_outputs_follow_inputs_at_once(fmu_dir):
     md = fmpy.read_model_description(path)
     feedthrough = {u.variable.name: {d.name for d in u.dependencies} for u in md.outputs}
     assert feedthrough["F_rot"] == {"omega", "alpha"} and feedthrough["F_x"] == {"omega", "alpha", "rotor_angle"}
+    assert feedthrough["M_rot"] == feedthrough["M_rot_phase"] == {"omega", "alpha"}
     from test_rotor_bearing_fmu import open_slave, start
     fmu, vr, _ = open_slave(path)
     try:
-        fmu.setReal([vr["unbalance"], vr["phase"]], [2e-6, 0.25])
+        fmu.setReal([vr["unbalance"], vr["phase"], vr["couple_unbalance"], vr["couple_phase"]],
+                    [2e-6, 0.25, 3e-7, -0.6])
         start(fmu)
         fmu.setReal([vr["omega"], vr["alpha"], vr["rotor_angle"]], [400.0, -300.0, 2.0])
-        got = fmu.getReal([vr["F_rot"], vr["F_rot_phase"], vr["F_x"], vr["F_y"]])
+        got = fmu.getReal([vr["F_rot"], vr["F_rot_phase"], vr["F_x"], vr["F_y"], vr["M_rot"], vr["M_rot_phase"]])
         assert_allclose(got[:2], rotor_frame_force(2e-6, 0.25, 400.0, -300.0), rtol=1e-15)
-        assert_allclose(got[2:], fixed_frame_force(2e-6, 0.25, 400.0, -300.0, 2.0), rtol=1e-15)
+        assert_allclose(got[2:4], fixed_frame_force(2e-6, 0.25, 400.0, -300.0, 2.0), rtol=1e-15)
+        assert_allclose(got[4:], [3e-7 * math.hypot(400.0 ** 2, 300.0), -0.6 + math.atan2(300.0, 400.0 ** 2)],
+                        rtol=1e-15)
+        fmu.setReal([vr["omega"], vr["alpha"]], [-250.0, 0.0])      # steady: U_c*omega^2 at the couple's phase
+        assert fmu.getReal([vr["M_rot"], vr["M_rot_phase"]]) == [3e-7 * 250.0 ** 2, -0.6]
     finally:
         fmu.terminate()
         fmu.freeInstance()
