@@ -61,15 +61,20 @@ def _rotor_loads(speed, alpha, rotor, loads):
 
 
 @njit(inline="always")
-def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, b, fault, no_loads):
-    """Bearing b at the rotor's state: the force it puts on the rotor (gx, gy) (restoring force and
-    damping at its station), its restoring force (Fx, Fy), loaded balls and largest ball load."""
+def ball_tables(b):
+    """The cos and sin of bearing b's balls' angles in its cage's frame (views into b)."""
+    n = int(b[B_N_BALLS])
+    return b[B_BALLS:B_BALLS + n], b[B_BALLS + n:B_BALLS + 2 * n]
+
+
+@njit(inline="always")
+def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, b, ball_cos, ball_sin, fault, no_loads):
+    """Bearing b (its ball tables ``ball_tables(b)``) at the rotor's state: the force it puts on the
+    rotor (gx, gy) (restoring force and damping at its station), its restoring force (Fx, Fy), loaded
+    balls and largest ball load."""
     z = b[B_POSITION]
     xs = x + z * ty
     ys = y - z * tx
-    n = int(b[B_N_BALLS])
-    ball_cos = b[B_BALLS:B_BALLS + n]
-    ball_sin = b[B_BALLS + n:B_BALLS + 2 * n]
     if fault.size > 0:
         cd, sd, co, so, ci, si = fault_angles(phi, psi, b[B_CAGE_RATIO], fault)
         fx, fy, n_loaded, max_load = fault_force(xs, ys, c, sn, b[B_CLEARANCE], b[B_STIFFNESS], ball_cos, ball_sin,
@@ -84,17 +89,20 @@ def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, b, fault, no_loads):
 
 @njit(inline="always")
 def _accelerations(x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb, phi, psi_a, psi_b, speed, alpha,
-                   rotor, ba, bb, fault_a, fault_b, loads, no_loads):
+                   rotor, ba, bb, tables, fault_a, fault_b, loads, no_loads):
     """(ax, ay, d tilt_rate_x/dt, d tilt_rate_y/dt) and both bearings' (Fx, Fy, largest ball load);
-    ``loads``: the external loads (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b) of ``advance``."""
+    ``loads``: the external loads (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b) of ``advance``; ``tables``: both
+    bearings' ball tables (cos_a, sin_a, cos_b, sin_b)."""
     fix_x, fix_y = loads[0], loads[1]
     fa, fb, ma, mb = _rotor_loads(speed, alpha, rotor, loads)
     frx = fa * cphi - fb * sphi
     fry = fa * sphi + fb * cphi
     mrx = ma * cphi - mb * sphi
     mry = ma * sphi + mb * cphi
-    gax, gay, fax, fay, _, la = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpa, spa, phi, psi_a, ba, fault_a, no_loads)
-    gbx, gby, fbx, fby, _, lb = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpb, spb, phi, psi_b, bb, fault_b, no_loads)
+    gax, gay, fax, fay, _, la = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpa, spa, phi, psi_a, ba, tables[0], tables[1],
+                                         fault_a, no_loads)
+    gbx, gby, fbx, fby, _, lb = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpb, spb, phi, psi_b, bb, tables[2], tables[3],
+                                         fault_b, no_loads)
     zl, zu, za, zb = rotor[R_LOAD_AT], rotor[R_UNBALANCE_AT], ba[B_POSITION], bb[B_POSITION]
     fx = fix_x + frx + gax + gbx
     fy = fix_y + fry + gay + gby
@@ -137,6 +145,14 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
     accelerating = alpha != 0.0
     no_loads = np.empty(0)
     loads = (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b)
+    cos_a, sin_a = ball_tables(ba)
+    cos_b, sin_b = ball_tables(bb)
+    tables = (cos_a, sin_a, cos_b, sin_b)
+    # without a load turning with the rotor its angle's cos and sin multiply zeros: not computed
+    turning = (rot_a != 0.0 or rot_b != 0.0 or mom_a != 0.0 or mom_b != 0.0 or rotor[R_STATIC_UNBALANCE] != 0.0
+               or rotor[R_COUPLE_UNBALANCE] != 0.0)
+    cphi = cphi_m = cphi_e = 1.0
+    sphi = sphi_m = sphi_e = 0.0
     step = h
     ch, sh, cha, sha, chb, shb = _half_turns(0.5 * h * omega, ratio_a, ratio_b)
     for k in range(n_total):
@@ -148,19 +164,22 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
         a0 = omega * tau + 0.5 * alpha * tau * tau
         am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
         ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
-        cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
+        if turning:
+            cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
         cpa, spa = math.cos(psi_a0 + ratio_a * a0), math.sin(psi_a0 + ratio_a * a0)
         cpb, spb = math.cos(psi_b0 + ratio_b * a0), math.sin(psi_b0 + ratio_b * a0)
         if accelerating:
-            cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
-            cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
+            if turning:
+                cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
+                cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
             cpa_m, spa_m = math.cos(psi_a0 + ratio_a * am), math.sin(psi_a0 + ratio_a * am)
             cpa_e, spa_e = math.cos(psi_a0 + ratio_a * ae), math.sin(psi_a0 + ratio_a * ae)
             cpb_m, spb_m = math.cos(psi_b0 + ratio_b * am), math.sin(psi_b0 + ratio_b * am)
             cpb_e, spb_e = math.cos(psi_b0 + ratio_b * ae), math.sin(psi_b0 + ratio_b * ae)
         else:
-            cphi_m, sphi_m = _turn(cphi, sphi, ch, sh)
-            cphi_e, sphi_e = _turn(cphi_m, sphi_m, ch, sh)
+            if turning:
+                cphi_m, sphi_m = _turn(cphi, sphi, ch, sh)
+                cphi_e, sphi_e = _turn(cphi_m, sphi_m, ch, sh)
             cpa_m, spa_m = _turn(cpa, spa, cha, sha)
             cpa_e, spa_e = _turn(cpa_m, spa_m, cha, sha)
             cpb_m, spb_m = _turn(cpb, spb, chb, shb)
@@ -170,7 +189,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
         speed_e = omega + alpha * (tau + step)
         ax1, ay1, bx1, by1, fax, fay, la, fbx, fby, lb = _accelerations(
             x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb, phi0 + a0, psi_a0 + ratio_a * a0,
-            psi_b0 + ratio_b * a0, speed0, alpha, rotor, ba, bb, fault_a, fault_b, loads, no_loads)
+            psi_b0 + ratio_b * a0, speed0, alpha, rotor, ba, bb, tables, fault_a, fault_b, loads, no_loads)
         if collect:
             _accumulate(stats_a, step, x + za * ty - xa_ref, y - za * tx - ya_ref, ax1 + za * by1, ay1 - za * bx1,
                         fax, fay, la, speed0)
@@ -181,22 +200,22 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
         vx2, vy2, wx2, wy2 = vx + hh * ax1, vy + hh * ay1, wx + hh * bx1, wy + hh * by1
         ax2, ay2, bx2, by2, _, _, _, _, _, _ = _accelerations(
             x2, y2, vx2, vy2, tx2, ty2, wx2, wy2, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am,
-            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rotor, ba, bb, fault_a, fault_b,
-            loads, no_loads)
+            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rotor, ba, bb, tables, fault_a,
+            fault_b, loads, no_loads)
         # stage 3 (t + h/2, after half a step of stage 2's rates)
         x3, y3, tx3, ty3 = x + hh * vx2, y + hh * vy2, tx + hh * wx2, ty + hh * wy2
         vx3, vy3, wx3, wy3 = vx + hh * ax2, vy + hh * ay2, wx + hh * bx2, wy + hh * by2
         ax3, ay3, bx3, by3, _, _, _, _, _, _ = _accelerations(
             x3, y3, vx3, vy3, tx3, ty3, wx3, wy3, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am,
-            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rotor, ba, bb, fault_a, fault_b,
-            loads, no_loads)
+            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rotor, ba, bb, tables, fault_a,
+            fault_b, loads, no_loads)
         # stage 4 (t + h, after a whole step of stage 3's rates)
         x4, y4, tx4, ty4 = x + step * vx3, y + step * vy3, tx + step * wx3, ty + step * wy3
         vx4, vy4, wx4, wy4 = vx + step * ax3, vy + step * ay3, wx + step * bx3, wy + step * by3
         ax4, ay4, bx4, by4, _, _, _, _, _, _ = _accelerations(
             x4, y4, vx4, vy4, tx4, ty4, wx4, wy4, cphi_e, sphi_e, cpa_e, spa_e, cpb_e, spb_e, phi0 + ae,
-            psi_a0 + ratio_a * ae, psi_b0 + ratio_b * ae, speed_e, alpha, rotor, ba, bb, fault_a, fault_b,
-            loads, no_loads)
+            psi_a0 + ratio_a * ae, psi_b0 + ratio_b * ae, speed_e, alpha, rotor, ba, bb, tables, fault_a,
+            fault_b, loads, no_loads)
         sixth = step / 6.0
         x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
         y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4)
@@ -244,11 +263,14 @@ def write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y,
     """One row of RECORD_COLUMNS at state ``s``, the loads at ``speed`` and ``alpha``."""
     no_loads = np.empty(0)
     loads = (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b)
+    cos_a, sin_a = ball_tables(ba)
+    cos_b, sin_b = ball_tables(bb)
+    tables = (cos_a, sin_a, cos_b, sin_b)
     phi, psi_a, psi_b = s[8], s[9], s[10]
     ax, ay, bx, by, _, _, _, _, _, _ = _accelerations(
         s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(phi), math.sin(phi), math.cos(psi_a),
         math.sin(psi_a), math.cos(psi_b), math.sin(psi_b), phi, psi_a, psi_b, speed, alpha, rotor, ba, bb,
-        fault_a, fault_b, loads, no_loads)
+        tables, fault_a, fault_b, loads, no_loads)
     for j in range(9):
         row[j] = s[j]
     row[9] = ax
@@ -259,8 +281,9 @@ def write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y,
         psi = psi_a if i == 0 else psi_b
         at = _BEARING_AT[i]
         z = b[B_POSITION]
+        ball_cos, ball_sin = ball_tables(b)
         _, _, fx, fy, n_loaded, max_load = _bearing(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(psi),
-                                                    math.sin(psi), phi, psi, b, fault, no_loads)
+                                                    math.sin(psi), phi, psi, b, ball_cos, ball_sin, fault, no_loads)
         row[at] = s[0] + z * s[5]
         row[at + 1] = s[1] - z * s[4]
         row[at + 2] = fx
