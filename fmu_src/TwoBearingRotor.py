@@ -276,14 +276,6 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
         for b in BEARINGS:
             values[f"{b}.n_loaded_balls"] = int(values[f"{b}.n_loaded_balls"])
 
-    def ball_loads(self, i: int):
-        """Bearing i's ball loads [N] now (what the FMI 3.0 array output holds)."""
-        import numpy as np
-        loads = np.zeros(self._model.bearing_params(i).n_balls)
-        core.two_bearing.station_ball_loads(self._model.state, self._model.state[9 + i], self._model.bearings[i],
-                                            self._model.faults[i], loads)
-        return loads.tolist()
-
     def _model_state(self):
         if self._model is None:
             return None

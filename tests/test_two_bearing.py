@@ -238,6 +238,24 @@ def test_couple_unbalance_drives_the_conical_mode_with_antiphase_bearing_forces(
     assert np.max(np.abs(states[:, 0])) <= 1e-3 * z * abs(tilt)
 
 
+def test_ball_loads_add_up_to_each_bearing_force():
+    """What the FMI 3.0 ball_loads arrays hold: each ball's load along its angle sums to the force."""
+    from rotorbearing import two_bearing
+    model = TwoBearingRotorModel(symmetric(load_position=0.02, **{"bearing_b.n_balls": 9}))
+    model.advance(0.0123, TwoBearingInputs())
+    row = model.record(TwoBearingInputs())
+    for i, b in enumerate(("bearing_a", "bearing_b")):
+        n = model.bearing_params(i).n_balls
+        loads = np.zeros(n)
+        psi = model.state[two_bearing.S_CAGE_A + i]
+        two_bearing.station_ball_loads(model.state, psi, model.bearings[i], model.faults[i], loads)
+        angles = psi + 2 * np.pi * np.arange(n) / n
+        assert np.count_nonzero(loads) == row[f"{b}.n_loaded_balls"] >= 1
+        assert np.sum(loads * np.cos(angles)) == pytest.approx(row[f"{b}.bearing_force_x"], rel=1e-12)
+        assert np.sum(loads * np.sin(angles)) == pytest.approx(row[f"{b}.bearing_force_y"], rel=1e-9, abs=1e-12)
+        assert loads.max() == row[f"{b}.max_ball_load"]
+
+
 # -- bad input ------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("changes, words", [
     ({"bearing_b_position": -0.05}, "bearing_b_position = -0.05 is not allowed"),
