@@ -226,7 +226,7 @@ def reset_stats(stats):
 
 
 @njit
-def _accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed):
+def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed):
     """One sample (weight w: its solver step) into the interval statistics."""
     stats[ST_WEIGHT] += w
     stats[ST_X] += w * dx
@@ -306,7 +306,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     and the unbalance adds its own force at the current speed.  A ``stats``
     array of STATS_SIZE accumulates the interval statistics of the samples at
     the start of every step (x, y about stats' reference, s at the call's
-    start: see ``_accumulate``); an empty one collects nothing.  ``fault`` (see
+    start: see ``accumulate``); an empty one collects nothing.  ``fault`` (see
     rotorbearing/faults.py) adds a defect or waviness; an empty one runs the
     defect-free arithmetic, untouched.
 
@@ -417,7 +417,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra, rb,
                 ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
             if collect:
-                _accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+                accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
             vx2 = vx + hh * ax1
             vy2 = vy + hh * ay1
             ax2, ay2, _, _, _ = _acceleration_and_force_faulty(
@@ -441,7 +441,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                                                                   damping, clearance, stiffness, fix_x, fix_y, ra, rb,
                                                                   ball_cos, ball_sin)
             if collect:
-                _accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+                accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
             vx2 = vx + hh * ax1
             vy2 = vy + hh * ay1
             ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from ._jit import njit
-from .kernel import BEYOND_LIMIT, NOT_FINITE, OK, _accumulate, ball_loads, bearing_force, fault_angles, fault_force, \
+from .kernel import BEYOND_LIMIT, NOT_FINITE, OK, accumulate, ball_loads, bearing_force, fault_angles, fault_force, \
     unbalance_force
 
 STATE_SIZE = 11
@@ -191,9 +191,9 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
             x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb, phi0 + a0, psi_a0 + ratio_a * a0,
             psi_b0 + ratio_b * a0, speed0, alpha, rotor, ba, bb, tables, fault_a, fault_b, loads, no_loads)
         if collect:
-            _accumulate(stats_a, step, x + za * ty - xa_ref, y - za * tx - ya_ref, ax1 + za * by1, ay1 - za * bx1,
+            accumulate(stats_a, step, x + za * ty - xa_ref, y - za * tx - ya_ref, ax1 + za * by1, ay1 - za * bx1,
                         fax, fay, la, speed0)
-            _accumulate(stats_b, step, x + zb * ty - xb_ref, y - zb * tx - yb_ref, ax1 + zb * by1, ay1 - zb * bx1,
+            accumulate(stats_b, step, x + zb * ty - xb_ref, y - zb * tx - yb_ref, ax1 + zb * by1, ay1 - zb * bx1,
                         fbx, fby, lb, speed0)
         # stage 2 (t + h/2, after half a step of stage 1's rates)
         x2, y2, tx2, ty2 = x + hh * vx, y + hh * vy, tx + hh * wx, ty + hh * wy
