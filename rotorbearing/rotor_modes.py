@@ -344,6 +344,7 @@ class Crossing:
 class Campbell:
     speeds: np.ndarray            # rad/s
     frequencies: dict             # mode label -> natural frequency [Hz] at each speed
+    x_fractions: dict             # mode label -> its kinetic energy's fraction along x at each speed
     lines: dict                   # line name -> its frequency per rad/s of speed [Hz.s/rad]
     crossings: list               # Crossing, by speed
 
@@ -358,15 +359,15 @@ class Campbell:
 
 def excitation_lines(rotor: RigidRotor, names=("bearing_a", "bearing_b")) -> dict:
     """The 1x line and each bearing's varying-compliance line f_vc = N f_cage and its 2x, as
-    frequency per rad/s of speed; bearings of the same ball count and cage ratio share a line."""
+    frequency per rad/s of speed: "f_vc" and "2 f_vc" where the bearings share them (the same ball
+    count and cage ratio), else "f_vc bearing_a", "2 f_vc bearing_a", ... of each."""
     lines = {"1x": 1.0 / (2.0 * math.pi)}
-    groups = {}
-    for name, support in zip(names, rotor.supports):
-        groups.setdefault(support.f_vc_per_speed(), []).append(name)
-    for per_speed, owners in groups.items():
-        whose = " and ".join(owners)
-        lines[f"f_vc {whose}"] = per_speed
-        lines[f"2 f_vc {whose}"] = 2.0 * per_speed
+    per_speed = [support.f_vc_per_speed() for support in rotor.supports]
+    shared = len(set(per_speed)) == 1
+    for name, value in zip(names, per_speed):
+        whose = "" if shared else f" {name}"
+        lines[f"f_vc{whose}"] = value
+        lines[f"2 f_vc{whose}"] = 2.0 * value
     return lines
 
 
@@ -377,9 +378,11 @@ def campbell(rotor: RigidRotor, speeds, damping: bool = False, eq: Equilibrium |
     speeds = np.asarray(speeds, dtype=float)
     mats = matrices(rotor, eq)
     table = {label: np.full(speeds.shape, np.nan) for label in MODE_LABELS}
+    along_x = {label: np.full(speeds.shape, np.nan) for label in MODE_LABELS}
     for i, speed in enumerate(speeds):
         for mode in modes(rotor, speed, damping, mats=mats):
             table[mode.label][i] = mode.frequency_hz
+            along_x[mode.label][i] = mode.x_fraction
     lines = excitation_lines(rotor)
     crossings = []
     for label, freq in table.items():
@@ -393,4 +396,4 @@ def campbell(rotor: RigidRotor, speeds, damping: bool = False, eq: Equilibrium |
             for i in np.nonzero(gap == 0.0)[0]:
                 crossings.append(Crossing(mode=label, line=name, speed=speeds[i], frequency_hz=freq[i]))
     crossings.sort(key=lambda c: (c.speed, c.mode, c.line))
-    return Campbell(speeds=speeds, frequencies=table, lines=lines, crossings=crossings)
+    return Campbell(speeds=speeds, frequencies=table, x_fractions=along_x, lines=lines, crossings=crossings)

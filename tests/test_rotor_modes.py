@@ -171,9 +171,14 @@ def test_campbell_crossings_of_the_1x_line_in_closed_form():
     for x in c.crossings:
         assert_allclose(rm.mode_frequency(r, x.speed, x.mode), x.frequency_hz, rtol=1e-8)
         assert_allclose(c.lines[x.line] * x.speed, x.frequency_hz, rtol=1e-12)
-    assert set(c.lines) == {"1x", "f_vc bearing_a and bearing_b", "2 f_vc bearing_a and bearing_b"}
-    assert_allclose(c.lines["f_vc bearing_a and bearing_b"] * 5500 * rb.RPM,
+    assert set(c.lines) == {"1x", "f_vc", "2 f_vc"}
+    assert_allclose(c.lines["f_vc"] * 5500 * rb.RPM,
                     rb.varying_compliance_frequency(5500 * rb.RPM, N, 9.37e-3, 14.43e-3), rtol=1e-14)
+    # bearings of other ball counts have a line each
+    unlike = rm.RigidRotor(MASS, IT, IP, (support(-Z, n_balls=9), support(Z, n_balls=11)))
+    lines = rm.excitation_lines(unlike)
+    assert set(lines) == {"1x", "f_vc bearing_a", "2 f_vc bearing_a", "f_vc bearing_b", "2 f_vc bearing_b"}
+    assert_allclose(lines["2 f_vc bearing_b"] / lines["f_vc bearing_a"], 2 * 11 / 9, rtol=1e-14)
 
 
 def test_damping_ratio_of_the_cylindrical_mode():
