@@ -20,6 +20,16 @@ def test_sine_amplitude_and_frequency():
         assert_allclose(an.amplitude_at(s, f0), a0, rtol=0.01)     # the grid point nearest, padded 4x
 
 
+def test_line_phasor_of_a_sine_between_bins_beside_a_stronger_line():
+    t = np.arange(0.0, 2.5, 1e-4)
+    # 91.67 Hz over 2.2 s is no whole number of periods; a line 3.5 times as large at 324.8 Hz beside it
+    x = 0.8 * np.cos(2 * np.pi * 91.67 * t + 1.1) + 2.8 * np.sin(2 * np.pi * 324.8 * t) + 4.0
+    z = an.line_phasor(t, x, 91.67, transient=0.3)
+    # the Hann window's leakage from 233 Hz away and from the negative frequency: below 1e-5
+    assert_allclose(abs(z), 0.8, rtol=1e-5)
+    assert_allclose(math.atan2(z.imag, z.real), 1.1, atol=1e-5)
+
+
 def test_peak_labels_on_a_synthetic_mixture():
     f_vc, f_rot = 324.8, 91.67
     t = np.arange(0.0, 2.0, 1e-4)

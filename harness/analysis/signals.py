@@ -129,6 +129,15 @@ def amplitude_at(spectrum: Spectrum, frequency: float) -> float:
     return float(spectrum.amplitude[near].max())
 
 
+def line_phasor(time, signal, frequency: float, transient: float = 0.0) -> complex:
+    """The line at ``frequency`` of the settled part as A e^{i phi}, the signal's component
+    A cos(2 pi f t + phi): the Hann-windowed Fourier sum at exactly ``frequency``, its window's sum
+    divided out (a sine of amplitude A reads A wherever its frequency falls between the bins)."""
+    t, s, _ = settled_samples(time, signal, transient, "a line's phase")
+    window = np.hanning(s.size)
+    return complex(2.0 * np.sum(window * (s - s.mean()) * np.exp(-2j * np.pi * frequency * t)) / window.sum())
+
+
 # -- Poincaré sections -----------------------------------------------------------
 @dataclass
 class Section:
