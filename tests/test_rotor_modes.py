@@ -197,3 +197,42 @@ def test_no_lever_and_no_load_bearing_are_refused():
         rm.lever_rule((6.0, 0.0), 0.0, 0.01, 0.01)
     with pytest.raises(rm.StaticsError, match="carries no load"):
         rm.static_deflection(rm.Support(0.0, 0.0, N, 0.0, 0.4), (1.0, 0.0))
+
+
+@pytest.mark.parametrize("speed_rpm", [9000.0, 20000.0])
+def test_the_two_bearing_model_vibrates_and_whirls_as_its_linear_modes(speed_rpm):
+    # TwoBearingRotor itself, undamped, no clearance, 60 N off the centre, started a little off
+    # its static equilibrium: the lines of (x + i y) and (tilt_x + i tilt_y) lie at the modes'
+    # frequencies, and each mode's forward and backward circles have the amplitudes its whirl
+    # ratio gives, sqrt((1 + w)/(1 - w)): the model's gyroscopic sign and the analysis's agree
+    from rotorbearing.two_bearing_model import TwoBearingInputs, simulate
+    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+    omega = speed_rpm * rb.RPM
+    p = TwoBearingRotorParameters().replace(**{f"{b}.{name}": value for b in ("bearing_a", "bearing_b")
+                                               for name, value in (("radial_clearance", 0.0), ("damping", 0.0),
+                                                                   ("n_balls", N))},
+                                            radial_load=60.0, load_position=0.01)
+    r = rm.RigidRotor.from_parameters(p)
+    eq = rm.equilibrium(r)
+    q = eq.q + np.array([1e-9, 1e-9, 3e-8, 3e-8])
+    run = simulate(p.replace(x_start=q[0], y_start=q[1], tilt_x_start=q[2], tilt_y_start=q[3]), stop_time=1.0,
+                   output_interval=2e-5, inputs=TwoBearingInputs(omega=omega))
+    window = np.hanning(run.size)
+    pad = 8 * run.size
+    f = np.fft.fftfreq(pad, 2e-5)
+
+    def spectrum(z):
+        return np.abs(np.fft.fft((z - z.mean()) * window, n=pad))
+
+    spectra = {"cylindrical": spectrum(run["x"] + 1j * run["y"]),
+               "conical": spectrum(run["tilt_x"] + 1j * run["tilt_y"])}
+    for mode in rm.modes(r, omega, eq=eq):
+        s = spectra[mode.label.split()[0]]
+        near = np.abs(np.abs(f) - mode.frequency_hz) < 0.02 * mode.frequency_hz
+        forward = np.argmax(np.where(near & (f > 0), s, 0.0))
+        backward = np.argmax(np.where(near & (f < 0), s, 0.0))
+        # 0.6 %: the balls' stiffness pulses with the cage, and the analysis takes its pitch average
+        assert_allclose(f[forward], mode.frequency_hz, rtol=6e-3, err_msg=mode.label)
+        assert_allclose(-f[backward], mode.frequency_hz, rtol=6e-3, err_msg=mode.label)
+        w = mode.whirl_ratio
+        assert_allclose(s[forward] / s[backward], math.sqrt((1 + w) / (1 - w)), rtol=0.03, err_msg=mode.label)
