@@ -126,12 +126,10 @@ def main(argv=None) -> int:
             return 1
         print(f"built {path}")
     if set(names) == set(FMUS):
-        try:
-            path = build_system(args.dest)
-        except Exception as error:
-            print(f"build_fmu: building the SSP failed: {type(error).__name__}: {error}", file=sys.stderr)
-            return 1
-        print(f"built {path}")
+        from harness.engine.builtin_system import SYSTEMS
+        for system in SYSTEMS:
+            if not _built(f"the SSP {system}", lambda: build_system(args.dest, name=system)):
+                return 1
     if not args.no_native:
         status = build_native_fmus(names, args.dest / "native")
         if status != 0:
@@ -142,8 +140,8 @@ def main(argv=None) -> int:
 
 
 def build_native_fmus(names, dest: Path) -> int:
-    """dest/fmi2/*.fmu, dest/fmi3/*.fmu, and on the FMI 2.0 ones dest/EVCompressor.ssp and the same
-    system as one FMU, dest/EVCompressor.fmu."""
+    """dest/fmi2/*.fmu, dest/fmi3/*.fmu, and on the FMI 2.0 ones the built-in systems (dest/EVCompressor.ssp,
+    dest/EVCompressor2B.ssp: each where all its FMUs are native) and the first as one FMU, dest/EVCompressor.fmu."""
     import native_build
     toolchains = native_build.compilers()
     if not toolchains["linux"] and not toolchains["windows"]:
@@ -164,10 +162,18 @@ def build_native_fmus(names, dest: Path) -> int:
                 return 1
             print(f"built {path} ({', '.join(platforms)})")
     if set(names) == set(FMUS):
-        from harness.engine.builtin_system import SSP_NAME
+        from harness.engine.builtin_system import SYSTEMS
+        for system, described in SYSTEMS.items():
+            missing = [c for c in described.components if c not in native_build.MODEL_SOURCE]
+            if missing:
+                print(f"build_fmu: no native {', '.join(missing)}: the native {described.ssp_name} is not built",
+                      file=sys.stderr)
+                continue
+            if not _built(f"the native SSP {system}",
+                          lambda: build_system(dest / "fmi2", dest / described.ssp_name, system)):
+                return 1
         packed = f"{container_build.CONTAINER_NAME}.fmu"
-        if not (_built("the native SSP", lambda: build_system(dest / "fmi2", dest / SSP_NAME))
-                and _built(packed, lambda: build_container(dest / "fmi2", dest / packed))):
+        if not _built(packed, lambda: build_container(dest / "fmi2", dest / packed)):
             return 1
     return 0
 
@@ -191,11 +197,11 @@ def build_container(fmu_dir: Path, path: Path, starts: dict | None = None) -> Pa
     return container_build.build_container(system, dependency_order(system), "RotorBearing", path, starts=starts)
 
 
-def build_system(fmu_dir: Path, path: Path | None = None) -> Path:
-    """The built-in system on the FMUs in ``fmu_dir`` (default: fmu_dir/EVCompressor.ssp)."""
-    from harness.engine.builtin_system import SSP_NAME, builtin_system
+def build_system(fmu_dir: Path, path: Path | None = None, name: str = "EVCompressor") -> Path:
+    """The built-in system ``name`` on the FMUs in ``fmu_dir`` (default: fmu_dir/NAME.ssp)."""
+    from harness.engine.builtin_system import SYSTEMS, builtin_system
     from harness.engine.ssp import write_ssp
-    return write_ssp(builtin_system(fmu_dir), path or fmu_dir / SSP_NAME)
+    return write_ssp(builtin_system(fmu_dir, name), path or fmu_dir / SYSTEMS[name].ssp_name)
 
 
 if __name__ == "__main__":

@@ -2,12 +2,12 @@
 
 Every FMU and system in dist/ is made from the core (``rotorbearing/``), the
 FMU sources and the build machinery (all of ``fmu_src/``: Python slaves, C
-models, the launcher, the tables), ``build_fmu.py`` and the system's
-description (``harness/engine/builtin_system.py``, ``harness/engine/ssp.py``).  A build
-records the digest of all of them in ``dist/build-inputs.json`` once it has
-written everything; the harness rebuilds when the record is missing or
-differs, so an edit to any of them (a C source, the launcher) is never
-answered by an old FMU.
+models, the launcher, the tables), ``build_fmu.py`` and the built-in systems'
+description (``harness/engine/builtin_system.py``: EVCompressor and
+EVCompressor2B; ``harness/engine/ssp.py``).  A build records the digest of
+all of them in ``dist/build-inputs.json`` once it has written everything;
+the harness rebuilds when the record is missing or differs, so an edit to
+any of them (a C source, the launcher) is never answered by an old FMU.
 """
 from __future__ import annotations
 
