@@ -29,7 +29,8 @@ def _simulate(args) -> int:
     outputs = [o for text in args.outputs for o in text.split(",") if o] if args.outputs else None
     result = simulate(args.system, stop_time=args.stop_time, step=args.step, parameters=parameters,
                       outputs=outputs, algorithm=args.algorithm, out=args.out, native=args.native,
-                      engine=args.engine, progress=args.progress if args.progress is not None else sys.stderr.isatty())
+                      engine=args.engine, progress=args.progress if args.progress is not None else sys.stderr.isatty(),
+                      model=args.model)
     print(f"wrote {args.out / 'result.csv'} and {args.out / 'result.npz'}: {len(result)} rows, "
           f"{len(result.dtype.names) - 1} columns, t = {result['time'][0]:g} .. {result['time'][-1]:g} s")
     return 0
@@ -272,6 +273,7 @@ def _one_line_error(command: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from harness.engine.builtin_system import BY_MODEL
     from harness.engine.run import ENGINES
     from harness.engine.master import ALGORITHMS
     from harness.engine.system import DEFAULT_STEP
@@ -299,7 +301,12 @@ def build_parser() -> argparse.ArgumentParser:
                      help="show a progress bar (default: when stderr is a terminal)")
     sim.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     sim.add_argument("--engine", dest="engine", choices=ENGINES, default="harness", help=ENGINE_HELP)
+    sim.add_argument("--model", dest="model", choices=BY_MODEL, default=None,
+                     help="the built-in system by its rotor model: rotor-bearing (dist/EVCompressor.ssp, the "
+                          "default) or two-bearing (dist/EVCompressor2B.ssp: TwoBearingRotor, the rigid rotor on "
+                          "two bearings); with --native the same on the native FMUs")
     sim.set_defaults(run=_simulate)
+    sim.error = _one_line_error("simulate")
 
     from harness.methods.paper_cases import SPEED_RPM, STOP_TIME, TRANSIENT
     paper = commands.add_parser("paper", help="the paper's study: 9, 10, 11 balls at 5500 rpm, report and figures")
