@@ -69,9 +69,14 @@ def _analyze(args) -> int:
     from harness.studies.analyze import analyze_file
     report = analyze_file(args.result, args.out, n_balls=args.n_balls, speed_rpm=args.speed_rpm,
                           transient=args.transient)
-    print(f"f_vc {report['f_vc_hz']:.2f} Hz, mean x {report['mean_x_um']:.4f} µm, p2p x {report['p2p_x_um']:.4f} µm, "
-          f"motion {report['motion_class']} / {report['motion_class_ball_passage']}; "
-          f"wrote {args.out}/analysis_report.json and analysis.png")
+    line = lambda r: (f"f_vc {r['f_vc_hz']:.2f} Hz, mean x {r['mean_x_um']:.4f} µm, p2p x {r['p2p_x_um']:.4f} µm, "
+                      f"motion {r['motion_class']} / {r['motion_class_ball_passage']}")
+    if "stations" not in report:
+        print(f"{line(report)}; wrote {args.out}/analysis_report.json and analysis.png")
+        return 0
+    for station, r in report["stations"].items():
+        print(f"{station}: {line(r)}")
+    print(f"wrote {args.out}/analysis_report.json and a figure a station, {args.out}/analysis_*.png")
     return 0
 
 
@@ -327,7 +332,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     analyze = commands.add_parser("analyze", help="spectra, Poincaré maps and motion class of a result file")
     analyze.add_argument("result", type=Path, metavar="RESULT.csv",
-                         help="a CSV (time first) or result.npz with x and y columns (names x or Component.x)")
+                         help="a CSV (time first) or result.npz with x and y columns (names x or Component.x; "
+                              "each bearing station of a TwoBearingRotor, Component.bearing_a.x, ..., on its own)")
     analyze.add_argument("--out", dest="out", type=Path, default=Path("out/analysis"), help="output folder")
     analyze.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="number of balls (default 11)")
     analyze.add_argument("--speed-rpm", dest="speed_rpm", type=float, default=None,
@@ -335,6 +341,7 @@ def build_parser() -> argparse.ArgumentParser:
     analyze.add_argument("--transient", dest="transient", type=float, default=TRANSIENT,
                          help=f"start transient left out [s] (default {TRANSIENT:g})")
     analyze.set_defaults(run=_analyze)
+    analyze.error = _one_line_error("analyze")
 
     sweep = commands.add_parser("sweep", help="a parameter sweep on Dask (a local cluster or --scheduler)")
     sweep.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",

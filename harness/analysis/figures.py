@@ -30,11 +30,13 @@ def _spectrum_panel(ax, spectrum, peaks, f_max, colour):
     ax.set_xlabel("frequency [Hz]")
 
 
-def case_figure(case, filename=None, f_max: float = 1500.0, zoom: float = 0.025, start: float = 0.25):
+def case_figure(case, filename=None, f_max: float = 1500.0, zoom: float = 0.025, start: float = 0.25,
+                station: str | None = None):
     """The paper's Figs. 3-5 layout for one case (x and y rows: time response,
     Poincaré map, spectrum), plus the orbit and a close-up of the settled motion.
 
-    ``case`` is a ``harness.methods.paper_cases.CaseAnalysis``."""
+    ``case`` is a ``harness.methods.paper_cases.CaseAnalysis``; ``station`` names the
+    bearing station it is of, in the title."""
     fig, axes = plt.subplots(2, 4, figsize=(17, 7.6), constrained_layout=True)
     t = case.time
     settled = t >= t[0] + case.transient
@@ -82,7 +84,7 @@ def case_figure(case, filename=None, f_max: float = 1500.0, zoom: float = 0.025,
     a.legend(fontsize=7, loc="best")
     a.set_title(f"(h) settled motion, {zoom * 1e3:.0f} ms", fontsize=9, loc="left")
 
-    fig.suptitle(f"{case.n_balls} balls, {case.speed_rpm:.0f} rpm, unbalance {case.unbalance:g} kg.m: "
+    fig.suptitle(f"{station + ': ' if station else ''}{case.n_balls} balls, {case.speed_rpm:.0f} rpm, unbalance {case.unbalance:g} kg.m: "
                  f"f_rot = {case.f_rot:.2f} Hz, f_vc = {case.f_vc:.2f} Hz; motion {case.motion_rev.motion_class} "
                  f"(once per revolution), {case.motion_vc.motion_class} (once per ball passage)", fontsize=10)
     if filename is not None:
