@@ -87,13 +87,13 @@ def _sweep(args) -> int:
     from harness.studies.sweep import SweepSettings, run_sweep
     if not args.vary:
         raise UserError("give at least one --vary NAME=START:STOP:COUNT")
-    varies = [parse_vary(v) for v in args.vary]
-    sets = dict(parse_set(s) for s in args.set)
+    varies = [parse_vary(v, args.model) for v in args.vary]
+    sets = dict(parse_set(s, args.model) for s in args.set)
     settings = SweepSettings(transient=args.transient, window=args.window, revolutions=args.revolutions,
                              lyapunov=args.lyapunov, via_fmu=args.via_fmu)
     started = time.perf_counter()
     counts = run_sweep(varies, sets, args.out, workers=args.workers, scheduler=args.scheduler,
-                       settings=settings, progress=not args.quiet)
+                       settings=settings, progress=not args.quiet, model=args.model)
     wall = time.perf_counter() - started
     print(f"{counts['points']} points: {counts['computed']} computed, {counts['skipped']} already in "
           f"{args.out / 'sweep.csv'}, {counts['failed']} failed ({wall:.1f} s)")
@@ -279,6 +279,7 @@ def _one_line_error(command: str):
 
 def build_parser() -> argparse.ArgumentParser:
     from harness.engine.builtin_system import BY_MODEL
+    from harness.methods.sweep_models import MODELS as SWEEP_MODELS
     from harness.engine.run import ENGINES
     from harness.engine.master import ALGORITHMS
     from harness.engine.system import DEFAULT_STEP
@@ -354,7 +355,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS",
                        help="run on an existing Dask scheduler, e.g. tcp://host:8786")
     sweep.add_argument("--via-fmu", dest="via_fmu", action="store_true",
-                       help="run each point through the RotorBearing FMU instead of the kernel")
+                       help="run each point through the model's FMU (RotorBearing, TwoBearingRotor) instead of the "
+                            "kernel")
     sweep.add_argument("--transient", dest="transient", type=float, default=1.0, help="transient left out [s]")
     sweep.add_argument("--window", dest="window", type=float, default=1.0, help="analysed window [s] (at least)")
     sweep.add_argument("--revolutions", dest="revolutions", type=int, default=120,
@@ -362,7 +364,12 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--lyapunov", dest="lyapunov", action=argparse.BooleanOptionalAction, default=True,
                        help="compute the largest Lyapunov exponent (default on)")
     sweep.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    sweep.add_argument("--model", dest="model", choices=SWEEP_MODELS, default="rotor-bearing",
+                       help="the model swept: rotor-bearing (the rotor on one bearing, the default) or two-bearing "
+                            "(the rigid rotor on two bearings: parameters by flat name, bearing_a.radial_clearance, "
+                            "...; each bearing's figures under its prefix)")
     sweep.set_defaults(run=_sweep)
+    sweep.error = _one_line_error("sweep")
 
     bif = commands.add_parser("bifurcation", help="bifurcation diagram and response curve, up- and down-sweep")
     bif.add_argument("--vary", dest="vary", default="speed_rpm=1000:16000:151", metavar="NAME=START:STOP:COUNT",

@@ -96,6 +96,31 @@ def rotor_lyapunov(params: RotorBearingParameters, inputs: Inputs | None = None,
     return benettin(step, model.state.copy(), d0, tau, n_intervals, n_transient, scale=scale, perturbed=perturbed)
 
 
+def two_bearing_lyapunov(params, inputs=None, transient: float = 0.5, measure: float = 1.0, tau: float = 1e-3,
+                         d0: float = 1e-12) -> float:
+    """Largest Lyapunov exponent [1/s] of the rigid rotor on two bearings at constant speed
+    (``rotorbearing.two_bearing_model``; ``params`` its TwoBearingRotorParameters, ``inputs`` its
+    TwoBearingInputs), by ``benettin``.
+
+    Distance as ``rotor_lyapunov``'s, the tilts counted as the displacements they give at half the
+    bearing spacing L: sqrt(dx^2 + dy^2 + (L dtilt_x)^2 + (L dtilt_y)^2 + the same of the rates over w),
+    w = 2 pi f_vc of the faster-passing bearing; the angles are shared, not perturbed."""
+    from .two_bearing_model import TwoBearingInputs, TwoBearingRotorModel
+    inputs = inputs if inputs is not None else TwoBearingInputs()
+    model = TwoBearingRotorModel(params)
+    w = max(2 * math.pi * max(model.f_vc(0, inputs.omega), model.f_vc(1, inputs.omega)), 1.0)
+    lever = 0.5 * params.spacing
+    scale = [1.0, 1.0, 1.0 / w, 1.0 / w, lever, lever, lever / w, lever / w, 1.0, 1.0, 1.0]
+    perturbed = [True] * 8 + [False] * 3
+
+    def step(state, duration):
+        model.state = state
+        model.advance(duration, inputs)
+
+    return benettin(step, model.state.copy(), d0, tau, int(round(measure / tau)), int(round(transient / tau)),
+                    scale=scale, perturbed=perturbed)
+
+
 def run_states(run, prefix: str = "") -> tuple[np.ndarray, float]:
     """(states, step) of a recorded run (``rotorbearing.simulate``'s columns, under ``prefix``): the
     ``reference`` and ``reference_step`` of ``rotor_lyapunov``."""

@@ -170,29 +170,37 @@ def runup_figure(frequency, speed_rpm, amplitude, n_balls, filename=None, f_max=
     return fig
 
 
-def sweep_figure(rows, varied, filename=None):
+def sweep_figure(rows, varied, filename=None, stations=("",)):
     """The sweep's figures against its first varied parameter, one line per
-    value of the second (if any); ``rows`` are dicts as read from sweep.csv."""
+    value of the second (if any) and bearing station (``stations``: the column
+    prefixes, e.g. ``bearing_a.``); ``rows`` are dicts as read from sweep.csv."""
     x_name = varied[0]
     group = varied[1] if len(varied) > 1 else None
     panels = (("p2p_x_um", "peak-to-peak x [µm]", True), ("p2p_y_um", "peak-to-peak y [µm]", True),
               ("dominant_f_hz", "dominant frequency of x [Hz]", False), ("lyapunov", "largest Lyapunov exponent [1/s]", False))
     fig, axes = plt.subplots(2, 2, figsize=(13, 8), constrained_layout=True)
     keys = sorted({r[group] for r in rows}, key=float) if group else [None]
+    styles = ("-", "--", ":", "-.")
     for key in keys:
         chosen = sorted((r for r in rows if group is None or r[group] == key), key=lambda r: float(r[x_name]))
         xs = [float(r[x_name]) for r in chosen]
-        for ax, (column, label, log) in zip(axes.flat, panels):
-            ys = [float(r[column]) for r in chosen]
-            ax.plot(xs, ys, ".-", ms=3, lw=0.8, label=f"{group} = {key}" if group else None)
-            chaotic = [(x, y) for x, y, r in zip(xs, ys, chosen) if r["motion_class"] == "chaotic"]
-            if chaotic:
-                ax.plot(*zip(*chaotic), "x", color="k", ms=5)
-            ax.set_ylabel(label)
-            ax.set_xlabel(LABELS.get(x_name, x_name))
-            if log:
-                ax.set_yscale("log")
-    if group:
+        for n, station in enumerate(stations):
+            for ax, (column, label, log) in zip(axes.flat, panels):
+                if column == "lyapunov" and n:          # the rotor's, drawn once
+                    continue
+                named = column if column == "lyapunov" else station + column
+                ys = [float(r[named]) for r in chosen]
+                words = [f"{group} = {key}" if group else "", station.rstrip(".") if column != "lyapunov" else ""]
+                ax.plot(xs, ys, "." + styles[n % len(styles)], ms=3, lw=0.8,
+                        label=", ".join(w for w in words if w) or None)
+                chaotic = [(x, y) for x, y, r in zip(xs, ys, chosen) if r[station + "motion_class"] == "chaotic"]
+                if chaotic:
+                    ax.plot(*zip(*chaotic), "x", color="k", ms=5)
+                ax.set_ylabel(label)
+                ax.set_xlabel(LABELS.get(x_name, x_name))
+                if log:
+                    ax.set_yscale("log")
+    if group or len(stations) > 1:
         axes[0, 0].legend(fontsize=8)
     axes[1, 1].axhline(0.0, color="0.5", lw=0.6)
     fig.suptitle("Sweep (x: classified chaotic)", fontsize=10)

@@ -1,8 +1,8 @@
 """Parameter sweeps on dask.distributed.
 
-Each point is one constant-speed run of the rotor on its bearing (the core
-kernel, or the RotorBearing FMU with ``via_fmu``), reduced to a row of
-figures.  Points run on a local cluster (the machine's cores) or on an
+Each point is one constant-speed run of the rotor on its bearing or
+bearings (the core kernel, or the model's FMU with ``via_fmu``; the models
+are in ``sweep_models``), reduced to a row of figures.  Points run on a local cluster (the machine's cores) or on an
 existing scheduler; each finished point is appended to ``DIR/sweep.csv`` at
 once (one complete line per write; a line cut short by a kill is dropped when
 the store is opened again), so an interrupted sweep loses nothing finished,
@@ -24,13 +24,14 @@ import numpy as np
 
 from harness.errors import UserError
 from harness.methods.cluster import Cluster
+from harness.methods.sweep_models import DEFAULT_MODEL, MODELS, field_of, point_model, sweep_model
 
-METRICS = ("mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov")
+#: a sweep's figures of a rotor-bearing point
+METRICS = MODELS[DEFAULT_MODEL].metrics
 
 
-def parameter_names() -> list[str]:
-    from rotorbearing.parameters import field_names
-    return ["speed_rpm"] + [n for n in field_names() if n != "omega"]
+def parameter_names(model: str = DEFAULT_MODEL) -> list[str]:
+    return ["speed_rpm"] + sweep_model(model).parameter_names()
 
 
 #: the most output samples one run may record (1000 s at 1e-4 s, 56 MB per column set)
@@ -56,14 +57,14 @@ def _number(name, text):
     return value
 
 
-def parse_vary(text: str):
-    """'NAME=START:STOP:COUNT' -> (name, values)."""
+def parse_vary(text: str, model: str = DEFAULT_MODEL):
+    """'NAME=START:STOP:COUNT' -> (name, values), NAME a parameter of ``model`` (see sweep_models)."""
     name, eq, spec = text.partition("=")
     name = name.strip()
     parts = spec.split(":")
     if not eq or len(parts) != 3:
         raise UserError(f"--vary {text!r}: expected NAME=START:STOP:COUNT")
-    _check_name(name)
+    _check_name(name, model)
     start, stop = _number(f"{name} start", parts[0]), _number(f"{name} stop", parts[1])
     try:
         count = int(parts[2])
@@ -72,32 +73,32 @@ def parse_vary(text: str):
     if not 1 <= count <= 100_000:
         raise UserError(f"--vary {text!r}: COUNT = {count} is not allowed: must be in [1, 100000]")
     values = np.linspace(start, stop, count)
-    if name == "n_balls":
+    if field_of(name) == "n_balls":
         if not np.allclose(values, np.round(values)):
-            raise UserError(f"--vary {text!r}: n_balls takes whole numbers (choose COUNT so the steps are whole)")
+            raise UserError(f"--vary {text!r}: {name} takes whole numbers (choose COUNT so the steps are whole)")
         values = np.round(values).astype(int)
     return name, [v.item() for v in values]
 
 
-def parse_set(text: str):
+def parse_set(text: str, model: str = DEFAULT_MODEL):
     name, eq, value = text.partition("=")
     name = name.strip()
     if not eq:
         raise UserError(f"--set {text!r}: expected NAME=VALUE")
-    _check_name(name)
-    if name == "contact_stiffness" and value.strip() == "geometry":
+    _check_name(name, model)
+    if field_of(name) == "contact_stiffness" and value.strip() == "geometry":
         return name, "geometry"
     number = _number(name, value)
-    if name == "n_balls":
+    if field_of(name) == "n_balls":
         if not number.is_integer():
-            raise UserError(f"n_balls = {value!r} is not allowed: must be an integer")
+            raise UserError(f"{name} = {value!r} is not allowed: must be an integer")
         number = int(number)
     return name, number
 
 
-def _check_name(name):
-    if name not in parameter_names():
-        raise UserError(f"unknown parameter {name!r}; known: {', '.join(parameter_names())}")
+def _check_name(name, model: str = DEFAULT_MODEL):
+    if name not in parameter_names(model):
+        raise UserError(f"unknown parameter {name!r}; known: {sweep_model(model).known()}")
 
 
 def grid(varies, sets) -> list[dict]:
@@ -111,16 +112,9 @@ def grid(varies, sets) -> list[dict]:
 
 
 def point_parameters(point: dict):
-    """The core's parameters of a sweep point (validated there)."""
-    import rotorbearing as rb
-    values = dict(point)
-    speed = values.pop("speed_rpm", 5500.0)
-    if values.get("contact_stiffness") == "geometry":
-        from rotorbearing.hertz import stiffness_for
-        values["contact_stiffness"] = stiffness_for(values.get("ball_diameter", 4.762e-3),
-                                                    values.get("inner_race_radius", 9.37e-3),
-                                                    values.get("outer_race_radius", 14.43e-3))
-    return rb.RotorBearingParameters(**values, omega=speed * rb.RPM)
+    """The core's parameters of a rotor-bearing sweep point (validated there); other models'
+    with ``sweep_models.point_model``."""
+    return point_model(point)
 
 
 # -- one point -----------------------------------------------------------------------

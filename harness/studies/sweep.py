@@ -1,8 +1,9 @@
 """Parameter sweeps on dask.distributed: ``python -m harness sweep``.
 
-Each point is one constant-speed run of the rotor on its bearing (the core
-kernel, or the RotorBearing FMU with ``via_fmu``), reduced to a row of
-figures.  Points run on a local cluster (the machine's cores) or on an
+Each point is one constant-speed run of the rotor on its bearing, or with
+``model="two-bearing"`` of the rigid rotor on two bearings (the core kernel,
+or the model's FMU with ``via_fmu``; harness/methods/sweep_models.py), reduced
+to a row of figures, a set per bearing station.  Points run on a local cluster (the machine's cores) or on an
 existing scheduler, and go into a sweep store (harness/methods/sweep_store.py)
 as they finish: an interrupted sweep loses nothing finished, stores nothing
 twice, and a rerun computes only the missing points.
@@ -17,8 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from rotorbearing.parameters import RPM
+
 from harness.errors import UserError
-from harness.methods.sweep_store import SweepStore, check_samples, compute_points, grid, point_parameters
+from harness.methods.sweep_models import DEFAULT_MODEL, DEFAULT_SPEED_RPM, point_model, sweep_model
+from harness.methods.sweep_store import SweepStore, check_samples, compute_points, grid
 from harness.timing import timed
 
 
@@ -44,28 +48,27 @@ class SweepSettings:
         return n * self.output_interval
 
 
-def run_point(params, settings: SweepSettings, state0=None):
-    """The recorded run of one point (core or FMU), from the start values or ``state0``."""
-    import rotorbearing as rb
-    stop = settings.stop_time(params.speed_rpm)
+def run_point(params, settings: SweepSettings, state0=None, model: str = DEFAULT_MODEL):
+    """The recorded run of one point (core or FMU), from the start values or ``state0``; ``params`` is
+    ``point_model``'s of the point."""
+    described = sweep_model(model)
+    stop = settings.stop_time(described.speed(params) / RPM)
     if not settings.via_fmu:
-        return rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state0)
-    return _run_fmu(params, stop, settings)
+        return described.finish(described.simulate(params, stop, settings.output_interval, state0), params)
+    return described.finish(_run_fmu(params, stop, settings, described), params)
 
 
-def _run_fmu(params, stop, settings):
+def _run_fmu(params, stop, settings, described):
     from harness.engine.fmu_instance import FMUInstance
     from harness.engine.system import default_ssp, dist_dir
-    path = settings.fmu_path or str(dist_dir() / "RotorBearing.fmu")
+    path = settings.fmu_path or str(dist_dir() / f"{described.fmu}.fmu")
     if not Path(path).is_file():
         default_ssp()      # builds the FMUs
-    names = ["x", "y", "vx", "vy", "rotor_angle", "cage_angle"]
-    with FMUInstance(path, "RotorBearing") as fmu:
+    names = list(described.fmu_columns)
+    with FMUInstance(path, described.fmu) as fmu:
         fmu.setup(0.0, stop)
-        for f in dataclasses.fields(params):
-            if f.name != "omega":
-                fmu.set_value(f.name, getattr(params, f.name))
-        fmu.set_value("omega", params.omega)
+        for name, value in described.fmu_values(params).items():
+            fmu.set_value(name, value)
         fmu.exit_initialization()
         batch = fmu.batch(names, "Real")
         n = int(round(stop / settings.output_interval))
@@ -81,71 +84,83 @@ def _run_fmu(params, stop, settings):
     return result
 
 
-def point_metrics(result, params, settings: SweepSettings, timing: dict | None = None) -> dict:
-    """The point's figures from its run (with ``timing``, the seconds of the lyapunov and the
-    analysis parts added to it)."""
+def point_metrics(result, params, settings: SweepSettings, timing: dict | None = None,
+                  model: str = DEFAULT_MODEL) -> dict:
+    """The point's figures from its run, each station's under its prefix (with ``timing``, the seconds
+    of the lyapunov and the analysis parts added to it)."""
     from harness.analysis import signals as an
+    described = sweep_model(model)
+    t = result["time"]
+    settled = t >= settings.transient
+    rate = np.full_like(t, described.speed(params))
+    metrics, sections = {}, {}
     with timed(timing, "analysis"):
-        t = result["time"]
-        settled = t >= settings.transient
-        x, y = result["x"][settled], result["y"][settled]
-        spectrum = an.amplitude_spectrum(t, result["x"], settings.transient, pad=2)
-        peaks = an.find_peaks(spectrum, count=1)
-        rate = np.full_like(t, params.omega)
-        section = an.poincare_section(t, result["x"], result["y"], result["vx"], result["vy"],
-                                      result["rotor_angle"], 2 * math.pi, rate, settings.transient)
-        size = max(np.ptp(x), np.ptp(y))
+        for station in described.stations:
+            column = lambda name: result[station + name]
+            x, y = column("x")[settled], column("y")[settled]
+            spectrum = an.amplitude_spectrum(t, column("x"), settings.transient, pad=2)
+            peaks = an.find_peaks(spectrum, count=1)
+            sections[station] = (an.poincare_section(t, column("x"), column("y"), column("vx"), column("vy"),
+                                                     result["rotor_angle"], 2 * math.pi, rate, settings.transient),
+                                 max(np.ptp(x), np.ptp(y)))
+            metrics.update({f"{station}mean_x_um": float(x.mean()) * 1e6, f"{station}p2p_x_um": float(np.ptp(x)) * 1e6,
+                            f"{station}p2p_y_um": float(np.ptp(y)) * 1e6,
+                            f"{station}dominant_f_hz": peaks[0].f_hz if peaks else float("nan")})
     lyapunov = None
     if settings.lyapunov:
-        from rotorbearing.lyapunov import rotor_lyapunov
         with timed(timing, "lyapunov"):
-            lyapunov = rotor_lyapunov(params, transient=settings.transient, measure=settings.lyapunov_time)
+            lyapunov = described.lyapunov(params, settings.transient, settings.lyapunov_time)
     with timed(timing, "analysis"):
-        motion = (an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
-                  if len(section.x) >= 2 else "undetermined (too few revolutions)")
-    return {"mean_x_um": float(x.mean()) * 1e6, "p2p_x_um": float(np.ptp(x)) * 1e6,
-            "p2p_y_um": float(np.ptp(y)) * 1e6, "dominant_f_hz": peaks[0].f_hz if peaks else float("nan"),
-            "motion_class": motion, "lyapunov": float("nan") if lyapunov is None else lyapunov}
+        for station, (section, size) in sections.items():
+            metrics[f"{station}motion_class"] = (
+                an.classify(np.c_[section.x, section.y], size, lyapunov=lyapunov).motion_class
+                if len(section.x) >= 2 else "undetermined (too few revolutions)")
+    metrics["lyapunov"] = float("nan") if lyapunov is None else lyapunov
+    return metrics
 
 
-def evaluate_point(point: dict, settings: SweepSettings, timing: dict | None = None):
+def evaluate_point(point: dict, settings: SweepSettings, timing: dict | None = None, model: str = DEFAULT_MODEL):
     """(point, metrics, None) or (point, None, error message): never raises.  With ``timing``, the
     seconds of its parts (kernel, lyapunov, analysis) are added to it."""
     try:
-        params = point_parameters(point)
+        params = point_model(point, model)
         with timed(timing, "kernel"):
-            result = run_point(params, settings)
-        return point, point_metrics(result, params, settings, timing), None
+            result = run_point(params, settings, model=model)
+        return point, point_metrics(result, params, settings, timing, model), None
     except Exception as error:
         return point, None, f"{type(error).__name__}: {error}"
 
 
 def run_sweep(varies, sets: dict, out, workers: int | None = None, scheduler: str | None = None,
-              settings: SweepSettings | None = None, progress: bool = True) -> dict:
-    """Compute every missing point; return counts {"points", "computed", "failed", "skipped"}."""
+              settings: SweepSettings | None = None, progress: bool = True, model: str = DEFAULT_MODEL) -> dict:
+    """Compute every missing point of ``model`` (a key of sweep_models.MODELS); return counts
+    {"points", "computed", "failed", "skipped"}."""
     settings = settings or SweepSettings()
+    described = sweep_model(model)
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 256):
         raise UserError(f"workers = {workers!r} is not allowed: must be an integer in [1, 256]")
     points = grid(varies, sets)
     names = [n for n, _ in varies] + sorted(sets)
     definition = {"vary": {n: v for n, v in varies}, "set": sets,
                   "settings": dataclasses.asdict(settings)}
-    point_parameters(dict(sets))   # a bad constant fails here, before any cluster starts
+    if model != DEFAULT_MODEL:     # a rotor-bearing sweep's definition as it always was
+        definition["model"] = model
+    point_model(dict(sets), model)   # a bad constant fails here, before any cluster starts
     for point in points:           # and so does a run too long to record
-        settings.stop_time(point.get("speed_rpm", 5500.0))
-    with SweepStore(out, names, definition) as store:
+        settings.stop_time(point.get("speed_rpm", DEFAULT_SPEED_RPM))
+    with SweepStore(out, names, definition, metrics=described.metrics, text_metrics=described.text_metrics) as store:
         todo = store.missing(points)
         counts = {"points": len(points), "computed": 0, "failed": 0, "skipped": len(points) - len(todo)}
         if not todo:
-            _figure(store, [n for n, _ in varies])
+            _figure(store, [n for n, _ in varies], described.stations)
             return counts
         counts["computed"], counts["failed"] = compute_points(store, todo, evaluate_point, workers, scheduler,
-                                                              progress, "sweep", settings=settings)
-        _figure(store, [n for n, _ in varies])
+                                                              progress, "sweep", settings=settings, model=model)
+        _figure(store, [n for n, _ in varies], described.stations)
         return counts
 
 
-def _figure(store: SweepStore, varied):
+def _figure(store: SweepStore, varied, stations=("",)):
     """DIR/sweep.png from every point in the store."""
     if not store.path.is_file():
         return
@@ -154,6 +169,6 @@ def _figure(store: SweepStore, varied):
     if len(rows) < 2:
         return
     from harness.analysis.figures import close, save_figure, sweep_figure
-    fig = sweep_figure(rows, varied)
+    fig = sweep_figure(rows, varied, stations=stations)
     save_figure(fig, store.out / "sweep.png")
     close(fig)
