@@ -111,6 +111,24 @@ def test_symmetric_system_moves_each_station_as_the_one_bearing_system_with_half
     assert not np.any(two[f"{T}tilt_x"]) and not np.any(two[f"{T}tilt_y"])
 
 
+def test_the_unbalance_fmu_s_static_and_couple_unbalance_act_as_the_rotor_s_own(ssp_2b):
+    """At constant speed (the drive holding it: no friction feedback) the Unbalance FMU's F_rot and M_rot
+    are the rotor's own static and couple unbalance's reactions: the same run, bit for bit."""
+    if "M_rot" not in {v.name for v in variable_table("Unbalance")}:
+        pytest.skip("the Unbalance FMU has no couple")
+    from rotorbearing.two_bearing_model import simulate
+    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+    system = harness.simulate(ssp_2b, stop_time=0.05, friction_feedback=False, parameters={
+        "Unbalance.unbalance": 1e-6, "Unbalance.couple_unbalance": 4e-8, "Unbalance.couple_phase": 0.5,
+        f"{T}load_position": 0.01})
+    own = {"static_unbalance": 1e-6, "couple_unbalance_phase": 0.5, "load_position": 0.01}
+    core = simulate(TwoBearingRotorParameters.from_flat({**own, "couple_unbalance": 4e-8}), stop_time=0.05)
+    static_only = simulate(TwoBearingRotorParameters.from_flat(own), stop_time=0.05)
+    for name in ("x", "y", "tilt_x", "tilt_y", "bearing_a.x", "bearing_b.y"):
+        assert np.array_equal(system[f"{T}{name}"], core[name]), name
+    assert not np.array_equal(system[f"{T}tilt_y"], static_only["tilt_y"])       # the couple is in it
+
+
 def test_simulate_model_two_bearing_runs_the_built_in_system(fmu_dir, ssp_2b, tmp_path, monkeypatch):
     monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
     api = harness.simulate(model="two-bearing", stop_time=0.01)
