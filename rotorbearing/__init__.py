@@ -6,7 +6,8 @@ __version__ = "0.1.0"
 from . import clearance, communication, interval, lubrication, motor, ratings, unbalance
 from . import two_bearing, two_bearing_communication, two_bearing_model, two_bearing_parameters
 from .kinematics import cage_ratio, rotation_frequency, varying_compliance_frequency
-from .model import DivergenceError, Inputs, RotorBearingModel, simulate, split_duration
+from .model import DivergenceError, Inputs, RotorBearingModel, simulate
+from .split import split_duration
 from .parameters import RPM, ParameterError, RotorBearingParameters
 
 __all__ = [

@@ -16,8 +16,7 @@ from . import communication, kernel
 from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
 from .parameters import ParameterError, RotorBearingParameters
-from .split import split_duration
-from .stepping import DivergenceError, SteppedModel
+from .stepping import DivergenceError, SteppedModel, record_counts
 
 
 @dataclass
@@ -140,20 +139,8 @@ def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.
         inputs = Inputs(omega=params.omega)
     model = RotorBearingModel(params)
     if state0 is not None:
-        state0 = np.asarray(state0, dtype=float)
-        if state0.shape != (kernel.STATE_SIZE,) or not np.all(np.isfinite(state0)):
-            raise ParameterError(f"state0 must be {kernel.STATE_SIZE} finite numbers, got {state0!r}")
-        model.state[:] = state0
-    steps_per_record, rest = split_duration(output_interval, params.solver_step)
-    if rest != 0.0 or steps_per_record < 1:
-        raise ParameterError(
-            f"output_interval = {output_interval!r} is not allowed: must be a whole multiple of "
-            f"solver_step = {params.solver_step!r} [s]")
-    n_records = int(round(stop_time / output_interval))
-    if n_records < 1 or not math.isclose(n_records * output_interval, stop_time, rel_tol=1e-9):
-        raise ParameterError(
-            f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
-            f"output_interval = {output_interval!r} [s]")
+        model.start_from(state0)
+    steps_per_record, n_records = record_counts(stop_time, output_interval, params.solver_step)
     if inputs.alpha != 0.0:
         raise ParameterError("simulate runs at constant speed: inputs.alpha must be 0 "
                              "(step a RotorBearingModel for a varying speed)")

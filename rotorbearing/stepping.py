@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .kernel import OK
 from .parameters import ParameterError
-from .split import checked_split
+from .split import checked_split, split_duration
 
 
 class DivergenceError(ArithmeticError):
@@ -49,3 +51,25 @@ class SteppedModel:
 
     def divergence_message(self, status: int, t_fail: float) -> str:
         raise NotImplementedError
+
+    def start_from(self, state0) -> None:
+        """Continue from ``state0`` (as many finite numbers as the state has) instead of the start values."""
+        state0 = np.asarray(state0, dtype=float)
+        if state0.shape != self.state.shape or not np.all(np.isfinite(state0)):
+            raise ParameterError(f"state0 must be {self.state.size} finite numbers, got {state0!r}")
+        self.state[:] = state0
+
+
+def record_counts(stop_time: float, output_interval: float, solver_step: float) -> tuple[int, int]:
+    """(solver steps per record, records) of a recorded run, checked: whole multiples all the way."""
+    steps_per_record, rest = split_duration(output_interval, solver_step)
+    if rest != 0.0 or steps_per_record < 1:
+        raise ParameterError(
+            f"output_interval = {output_interval!r} is not allowed: must be a whole multiple of "
+            f"solver_step = {solver_step!r} [s]")
+    n_records = int(round(stop_time / output_interval))
+    if n_records < 1 or not math.isclose(n_records * output_interval, stop_time, rel_tol=1e-9):
+        raise ParameterError(
+            f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
+            f"output_interval = {output_interval!r} [s]")
+    return steps_per_record, n_records

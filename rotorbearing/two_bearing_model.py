@@ -14,8 +14,7 @@ from . import kernel, two_bearing
 from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
 from .parameters import ParameterError, RotorBearingParameters
-from .split import split_duration
-from .stepping import DivergenceError, SteppedModel
+from .stepping import DivergenceError, SteppedModel, record_counts
 from .two_bearing_parameters import BEARINGS, TwoBearingRotorParameters, default_omega
 
 
@@ -134,18 +133,8 @@ def simulate(params: TwoBearingRotorParameters | None = None, stop_time: float =
                              "TwoBearingRotorModel for a varying speed)")
     model = TwoBearingRotorModel(params)
     if state0 is not None:
-        state0 = np.asarray(state0, dtype=float)
-        if state0.shape != (two_bearing.STATE_SIZE,) or not np.all(np.isfinite(state0)):
-            raise ParameterError(f"state0 must be {two_bearing.STATE_SIZE} finite numbers, got {state0!r}")
-        model.state[:] = state0
-    steps_per_record, rest = split_duration(output_interval, params.solver_step)
-    if rest != 0.0 or steps_per_record < 1:
-        raise ParameterError(f"output_interval = {output_interval!r} is not allowed: must be a whole multiple of "
-                             f"solver_step = {params.solver_step!r} [s]")
-    n_records = int(round(stop_time / output_interval))
-    if n_records < 1 or not math.isclose(n_records * output_interval, stop_time, rel_tol=1e-9):
-        raise ParameterError(f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
-                             f"output_interval = {output_interval!r} [s]")
+        model.start_from(state0)
+    steps_per_record, n_records = record_counts(stop_time, output_interval, params.solver_step)
     loads = external_loads(params, inputs)
     record = np.empty((n_records + 1, len(two_bearing.RECORD_COLUMNS)))
     two_bearing.write_record(model.state, inputs.omega, 0.0, model.rotor, *model.bearings, *model.faults, *loads,
