@@ -50,14 +50,28 @@ _BEARING_AT = (len(ROTOR_COLUMNS), len(ROTOR_COLUMNS) + len(BEARING_COLUMNS))
 
 
 @njit(inline="always")
-def _rotor_loads(speed, alpha, rotor, loads):
+def _rotor_loads(speed, alpha, rc, loads):
     """The force and the moment fixed in the rotor, in rotor axes, at this speed and acceleration: the
     inputs' and the unbalances' reactions (kernel.unbalance_force; the couple's turned by its phase)."""
     _, _, rot_a, rot_b, mom_a, mom_b = loads
-    ua, ub = unbalance_force(rotor[R_STATIC_UNBALANCE], speed, alpha)
-    ca, cb = unbalance_force(rotor[R_COUPLE_UNBALANCE], speed, alpha)
-    cc, sc = rotor[R_COUPLE_COS], rotor[R_COUPLE_SIN]
+    ua, ub = unbalance_force(rc[5], speed, alpha)
+    ca, cb = unbalance_force(rc[6], speed, alpha)
+    cc, sc = rc[7], rc[8]
     return rot_a + ua, rot_b + ub, mom_a + (ca * cc - cb * sc), mom_b + (ca * sc + cb * cc)
+
+
+@njit(inline="always")
+def _rotor_constants(rotor):
+    """The rotor array's numbers as a tuple (what the stages read: no array passes through them):
+    1/m, 1/I_t, I_p, load and unbalance positions, static and couple unbalance, the couple's cos, sin."""
+    return (1.0 / rotor[R_MASS], 1.0 / rotor[R_TRANSVERSE], rotor[R_POLAR], rotor[R_LOAD_AT], rotor[R_UNBALANCE_AT],
+            rotor[R_STATIC_UNBALANCE], rotor[R_COUPLE_UNBALANCE], rotor[R_COUPLE_COS], rotor[R_COUPLE_SIN])
+
+
+@njit(inline="always")
+def _bearing_constants(b):
+    """A bearing array's numbers as a tuple: position, damping, clearance, stiffness, cage ratio."""
+    return b[B_POSITION], b[B_DAMPING], b[B_CLEARANCE], b[B_STIFFNESS], b[B_CAGE_RATIO]
 
 
 @njit(inline="always")
@@ -68,20 +82,19 @@ def ball_tables(b):
 
 
 @njit(inline="always")
-def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, b, ball_cos, ball_sin, fault, no_loads):
-    """Bearing b (its ball tables ``ball_tables(b)``) at the rotor's state: the force it puts on the
+def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, bc, ball_cos, ball_sin, fault, no_loads):
+    """A bearing (its ``_bearing_constants`` and ``ball_tables``) at the rotor's state: the force it puts on the
     rotor (gx, gy) (restoring force and damping at its station), its restoring force (Fx, Fy), loaded
     balls and largest ball load."""
-    z = b[B_POSITION]
+    z, damping, clearance, stiffness, ratio = bc
     xs = x + z * ty
     ys = y - z * tx
     if fault.size > 0:
-        cd, sd, co, so, ci, si = fault_angles(phi, psi, b[B_CAGE_RATIO], fault)
-        fx, fy, n_loaded, max_load = fault_force(xs, ys, c, sn, b[B_CLEARANCE], b[B_STIFFNESS], ball_cos, ball_sin,
+        cd, sd, co, so, ci, si = fault_angles(phi, psi, ratio, fault)
+        fx, fy, n_loaded, max_load = fault_force(xs, ys, c, sn, clearance, stiffness, ball_cos, ball_sin,
                                                  fault, cd, sd, co, so, ci, si, no_loads)
     else:
-        fx, fy, n_loaded, max_load = bearing_force(xs, ys, c, sn, b[B_CLEARANCE], b[B_STIFFNESS], ball_cos, ball_sin)
-    damping = b[B_DAMPING]
+        fx, fy, n_loaded, max_load = bearing_force(xs, ys, c, sn, clearance, stiffness, ball_cos, ball_sin)
     gx = -(fx + damping * (vx + z * wy))
     gy = -(fy + damping * (vy - z * wx))
     return gx, gy, fx, fy, n_loaded, max_load
@@ -89,28 +102,28 @@ def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, b, ball_cos, ball_si
 
 @njit(inline="always")
 def _accelerations(x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb, phi, psi_a, psi_b, speed, alpha,
-                   rotor, ba, bb, tables, fault_a, fault_b, loads, no_loads):
+                   rc, bca, bcb, cos_a, sin_a, cos_b, sin_b, fault_a, fault_b, loads,
+                   no_loads):
     """(ax, ay, d tilt_rate_x/dt, d tilt_rate_y/dt) and both bearings' (Fx, Fy, largest ball load);
-    ``loads``: the external loads (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b) of ``advance``; ``tables``: both
-    bearings' ball tables (cos_a, sin_a, cos_b, sin_b)."""
+    ``loads``: the external loads (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b) of ``advance``; ``cos_*``, ``sin_*``:
+    each bearing's ball tables (``ball_tables``)."""
     fix_x, fix_y = loads[0], loads[1]
-    fa, fb, ma, mb = _rotor_loads(speed, alpha, rotor, loads)
+    fa, fb, ma, mb = _rotor_loads(speed, alpha, rc, loads)
     frx = fa * cphi - fb * sphi
     fry = fa * sphi + fb * cphi
     mrx = ma * cphi - mb * sphi
     mry = ma * sphi + mb * cphi
-    gax, gay, fax, fay, _, la = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpa, spa, phi, psi_a, ba, tables[0], tables[1],
+    gax, gay, fax, fay, _, la = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpa, spa, phi, psi_a, bca, cos_a, sin_a,
                                          fault_a, no_loads)
-    gbx, gby, fbx, fby, _, lb = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpb, spb, phi, psi_b, bb, tables[2], tables[3],
+    gbx, gby, fbx, fby, _, lb = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpb, spb, phi, psi_b, bcb, cos_b, sin_b,
                                          fault_b, no_loads)
-    zl, zu, za, zb = rotor[R_LOAD_AT], rotor[R_UNBALANCE_AT], ba[B_POSITION], bb[B_POSITION]
+    zl, zu, za, zb = rc[3], rc[4], bca[0], bcb[0]
     fx = fix_x + frx + gax + gbx
     fy = fix_y + fry + gay + gby
     my = zl * fix_x + zu * frx + za * gax + zb * gbx + mrx
     mx = -(zl * fix_y + zu * fry + za * gay + zb * gby + mry)
-    inv_mass = 1.0 / rotor[R_MASS]
-    inv_it = 1.0 / rotor[R_TRANSVERSE]
-    gyro = rotor[R_POLAR] * speed
+    inv_mass, inv_it = rc[0], rc[1]
+    gyro = rc[2] * speed
     return (fx * inv_mass, fy * inv_mass, (mx - gyro * wy) * inv_it, (my + gyro * wx) * inv_it,
             fax, fay, la, fbx, fby, lb)
 
@@ -147,7 +160,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
     loads = (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b)
     cos_a, sin_a = ball_tables(ba)
     cos_b, sin_b = ball_tables(bb)
-    tables = (cos_a, sin_a, cos_b, sin_b)
+    rc, bca, bcb = _rotor_constants(rotor), _bearing_constants(ba), _bearing_constants(bb)
     # without a load turning with the rotor its angle's cos and sin multiply zeros: not computed
     turning = (rot_a != 0.0 or rot_b != 0.0 or mom_a != 0.0 or mom_b != 0.0 or rotor[R_STATIC_UNBALANCE] != 0.0
                or rotor[R_COUPLE_UNBALANCE] != 0.0)
@@ -189,7 +202,8 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
         speed_e = omega + alpha * (tau + step)
         ax1, ay1, bx1, by1, fax, fay, la, fbx, fby, lb = _accelerations(
             x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb, phi0 + a0, psi_a0 + ratio_a * a0,
-            psi_b0 + ratio_b * a0, speed0, alpha, rotor, ba, bb, tables, fault_a, fault_b, loads, no_loads)
+            psi_b0 + ratio_b * a0, speed0, alpha, rc, bca, bcb, cos_a, sin_a, cos_b, sin_b, fault_a, fault_b, loads,
+            no_loads)
         if collect:
             accumulate(stats_a, step, x + za * ty - xa_ref, y - za * tx - ya_ref, ax1 + za * by1, ay1 - za * bx1,
                         fax, fay, la, speed0)
@@ -200,22 +214,22 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
         vx2, vy2, wx2, wy2 = vx + hh * ax1, vy + hh * ay1, wx + hh * bx1, wy + hh * by1
         ax2, ay2, bx2, by2, _, _, _, _, _, _ = _accelerations(
             x2, y2, vx2, vy2, tx2, ty2, wx2, wy2, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am,
-            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rotor, ba, bb, tables, fault_a,
-            fault_b, loads, no_loads)
+            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rc, bca, bcb, cos_a, sin_a, cos_b,
+            sin_b, fault_a, fault_b, loads, no_loads)
         # stage 3 (t + h/2, after half a step of stage 2's rates)
         x3, y3, tx3, ty3 = x + hh * vx2, y + hh * vy2, tx + hh * wx2, ty + hh * wy2
         vx3, vy3, wx3, wy3 = vx + hh * ax2, vy + hh * ay2, wx + hh * bx2, wy + hh * by2
         ax3, ay3, bx3, by3, _, _, _, _, _, _ = _accelerations(
             x3, y3, vx3, vy3, tx3, ty3, wx3, wy3, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am,
-            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rotor, ba, bb, tables, fault_a,
-            fault_b, loads, no_loads)
+            psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rc, bca, bcb, cos_a, sin_a, cos_b,
+            sin_b, fault_a, fault_b, loads, no_loads)
         # stage 4 (t + h, after a whole step of stage 3's rates)
         x4, y4, tx4, ty4 = x + step * vx3, y + step * vy3, tx + step * wx3, ty + step * wy3
         vx4, vy4, wx4, wy4 = vx + step * ax3, vy + step * ay3, wx + step * bx3, wy + step * by3
         ax4, ay4, bx4, by4, _, _, _, _, _, _ = _accelerations(
             x4, y4, vx4, vy4, tx4, ty4, wx4, wy4, cphi_e, sphi_e, cpa_e, spa_e, cpb_e, spb_e, phi0 + ae,
-            psi_a0 + ratio_a * ae, psi_b0 + ratio_b * ae, speed_e, alpha, rotor, ba, bb, tables, fault_a,
-            fault_b, loads, no_loads)
+            psi_a0 + ratio_a * ae, psi_b0 + ratio_b * ae, speed_e, alpha, rc, bca, bcb, cos_a, sin_a, cos_b,
+            sin_b, fault_a, fault_b, loads, no_loads)
         sixth = step / 6.0
         x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
         y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4)
@@ -265,12 +279,12 @@ def write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y,
     loads = (fix_x, fix_y, rot_a, rot_b, mom_a, mom_b)
     cos_a, sin_a = ball_tables(ba)
     cos_b, sin_b = ball_tables(bb)
-    tables = (cos_a, sin_a, cos_b, sin_b)
+    rc, bca, bcb = _rotor_constants(rotor), _bearing_constants(ba), _bearing_constants(bb)
     phi, psi_a, psi_b = s[8], s[9], s[10]
     ax, ay, bx, by, _, _, _, _, _, _ = _accelerations(
         s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(phi), math.sin(phi), math.cos(psi_a),
-        math.sin(psi_a), math.cos(psi_b), math.sin(psi_b), phi, psi_a, psi_b, speed, alpha, rotor, ba, bb,
-        tables, fault_a, fault_b, loads, no_loads)
+        math.sin(psi_a), math.cos(psi_b), math.sin(psi_b), phi, psi_a, psi_b, speed, alpha, rc, bca, bcb,
+        cos_a, sin_a, cos_b, sin_b, fault_a, fault_b, loads, no_loads)
     for j in range(9):
         row[j] = s[j]
     row[9] = ax
@@ -283,7 +297,8 @@ def write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y,
         z = b[B_POSITION]
         ball_cos, ball_sin = ball_tables(b)
         _, _, fx, fy, n_loaded, max_load = _bearing(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(psi),
-                                                    math.sin(psi), phi, psi, b, ball_cos, ball_sin, fault, no_loads)
+                                                    math.sin(psi), phi, psi, _bearing_constants(b), ball_cos,
+                                                    ball_sin, fault, no_loads)
         row[at] = s[0] + z * s[5]
         row[at + 1] = s[1] - z * s[4]
         row[at + 2] = fx
