@@ -126,8 +126,14 @@ ALWAYS_INLINE void fault_force(double x, double y, double cpsi, double spsi, con
     *max_load = largest;
 }
 
-static void fault_angles(double phi, double psi, const RbBearing *b, double *cd, double *sd, double *co, double *so,
-                         double *ci, double *si) {
+void rb_fault_force(double x, double y, double cpsi, double spsi, const RbBearing *b, double cd, double sd, double co,
+                    double so, double ci, double si, double *fx, double *fy, int *n_loaded, double *max_load,
+                    double *loads) {
+    fault_force(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, loads);
+}
+
+void rb_fault_angles(double phi, double psi, const RbBearing *b, double *cd, double *sd, double *co, double *so,
+                     double *ci, double *si) {
     const RbFault *f = &b->fault;
     double d;
     if (f->kind == 3.0) d = f->angle + f->spin * phi;
@@ -241,7 +247,7 @@ void rb_state_outputs(const double *s, double omega, double alpha, const RbBeari
         bearing_force(s[0], s[1], cpsi, spsi, b, fx, fy, n_loaded, max_load);
     } else {
         double cd, sd, co, so, ci, si;
-        fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
+        rb_fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
         fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
     }
     /* the force once: the acceleration's is the same evaluation */
@@ -256,7 +262,7 @@ void rb_state_ball_loads(const double *s, const RbBearing *b, double *loads) {
     }
     double cd, sd, co, so, ci, si, fx, fy, largest;
     int loaded;
-    fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
+    rb_fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
     fault_force(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, &fx, &fy, &loaded, &largest, loads);
 }
 
@@ -292,6 +298,11 @@ ALWAYS_INLINE void accumulate(double *stats, double w, double dx, double dy, dou
     stats[RB_ST_FR3_SPEED] += revs * fr2 * fr;
     stats[RB_ST_SPEED] += revs;
     stats[RB_ST_FR] += w * fr;
+}
+
+void rb_accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx, double fby,
+                   double max_load, double speed) {
+    accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed);
 }
 
 int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega, double alpha,

@@ -48,6 +48,15 @@ void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin);
 void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
                       double *fx, double *fy, int *n_loaded, double *max_load);
 
+/* kernel.fault_force: rb_bearing_force with the faults of b->fault, at the fault channels' cos and sin
+ * (cd, sd), (co, so), (ci, si) of rb_fault_angles; fills loads unless it is NULL */
+void rb_fault_force(double x, double y, double cpsi, double spsi, const RbBearing *b, double cd, double sd, double co,
+                    double so, double ci, double si, double *fx, double *fy, int *n_loaded, double *max_load,
+                    double *loads);
+/* kernel.fault_angles: the channels of rb_fault_force at rotor angle phi and cage angle psi */
+void rb_fault_angles(double phi, double psi, const RbBearing *b, double *cd, double *sd, double *co, double *so,
+                     double *ci, double *si);
+
 /* The contact load of each ball [N] (0 where it is out of contact). */
 void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads);
 /* The same at state s, with the faults */
@@ -60,6 +69,9 @@ enum { RB_ST_WEIGHT, RB_ST_X, RB_ST_Y, RB_ST_XX, RB_ST_YY, RB_ST_AX, RB_ST_AY, R
        RB_ST_SPEED, RB_ST_FR, RB_STATS_SIZE };
 
 void rb_reset_stats(double *stats);
+/* kernel._accumulate: one sample (weight w, its solver step) into the interval statistics */
+void rb_accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx, double fby,
+                   double max_load, double speed);
 
 /* Advance s[6] by n_steps RK4 steps of h and one of h_last (if > 0); the
  * speed is omega + alpha*tau.  Accumulates into stats unless it is NULL.
