@@ -24,6 +24,8 @@ from fmu_documentation import extra_files
 NATIVE = Path(__file__).resolve().parents[1] / "native"
 MODEL_SOURCE = {"RotorBearing": "rotor_bearing", "MotorLoad": "motor_load", "Unbalance": "unbalance"}
 COMMON = ["kernel.c", "envelope.c", "instance.c", "kernel.h", "envelope.h", "variables.h", "model.h", "instance.h"]
+#: what a model's file needs beyond the common ones: the bearing's outputs (bearing_outputs.c)
+MODEL_EXTRAS = {"RotorBearing": ["bearing_outputs.c", "bearing_outputs.h"]}
 API = {2: "fmi2_functions.c", 3: "fmi3_functions.c"}
 #: IEEE double as the numba kernel computes it: no fused multiply-adds
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra"]
@@ -49,12 +51,15 @@ def fmi_headers() -> Path:
 
 def source_files(name: str, fmi_version: int) -> list[str]:
     model = MODEL_SOURCE[name]
-    return COMMON + [f"{model}.c", f"{model}.h", API[fmi_version], "model_config.h", "model_config.c"]
+    return COMMON + MODEL_EXTRAS.get(name, []) + [f"{model}.c", f"{model}.h", API[fmi_version], "model_config.h",
+                                                  "model_config.c"]
 
 
 def _token(interface: md.Interface, fmi_version: int) -> str:
     digest = hashlib.sha256()
-    for name in sorted(set(COMMON + [API[fmi_version]] + [f"{m}.{e}" for m in MODEL_SOURCE.values() for e in "ch"])):
+    extras = [f for files in MODEL_EXTRAS.values() for f in files]
+    for name in sorted(set(COMMON + extras + [API[fmi_version]] + [f"{m}.{e}" for m in MODEL_SOURCE.values()
+                                                                   for e in "ch"])):
         digest.update((NATIVE / name).read_bytes())
     digest.update(repr((interface.name, fmi_version, interface.variables, interface.arrays)).encode())
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "rotorbearing:" + digest.hexdigest())) + "}"
