@@ -214,7 +214,7 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
         for i, b in enumerate(BEARINGS):
             fx, fy = values[f"{b}.bearing_force_x"], values[f"{b}.bearing_force_y"]
             initial = core.interval.initial_outputs(
-                values[f"{b}.x"], values[f"{b}.y"], values[f"{b}.max_ball_load"], math.hypot(fx, fy),
+                values[f"{b}.x"], values[f"{b}.y"], values[f"{b}.max_ball_load"], math.sqrt(fx ** 2 + fy ** 2),
                 self._inputs[0], self._viscosities[i], core.interval.BearingConstants.of(model.bearing_params(i)))
             values.update({f"{b}.{n}": v for n, v in initial.items()})
         for n in ("friction_torque", "power_loss", "energy_loss"):

@@ -263,19 +263,32 @@ def fmi3_build_description(interface: Interface, source_files) -> bytes:
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
+def c_name(name: str) -> str:
+    """The C macro of a variable's value reference: VR_ and its name, a prefix's dot an underscore
+    (bearing_a.n_balls: VR_bearing_a_n_balls)."""
+    macro = "VR_" + name.replace(".", "_")
+    if not macro.isidentifier() or not macro.isascii():
+        raise DescriptionError(f"variable {name!r} has no C name ({macro!r} is not one)")
+    return macro
+
+
 def c_variable_table(interface: Interface) -> tuple[str, str]:
     """(model_config.h, model_config.c): value references and the variable table in C."""
-    model_header = {"RotorBearing": "rotor_bearing.h", "MotorLoad": "motor_load.h", "Unbalance": "unbalance.h"}
+    model_header = {"RotorBearing": "rotor_bearing.h", "MotorLoad": "motor_load.h", "Unbalance": "unbalance.h",
+                    "TwoBearingRotor": "two_bearing.h"}
     lines = ["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
              "#ifndef ROTORBEARING_MODEL_CONFIG_H", "#define ROTORBEARING_MODEL_CONFIG_H", "",
              '#include "variables.h"', f'#include "{model_header[interface.name]}"', "",
              f'#define MODEL_NAME "{interface.name}"', f'#define INSTANTIATION_TOKEN "{interface.token}"',
              f"#define N_VARIABLES {len(interface.variables)}", ""]
-    for vr, v in enumerate(interface.variables):
-        lines.append(f"#define VR_{v.name} {vr}")
-    for a in interface.arrays:
-        lines.append(f"#define VR_{a.name} {interface.value_reference(a.name)}")
-    lines.append(f"#define VR_{INDEPENDENT} {interface.value_reference(INDEPENDENT)}   /* FMI 3.0 only */")
+    macros = {}
+    for v in tuple(interface.variables) + tuple(interface.arrays):
+        macro = c_name(v.name)
+        if macro in macros:
+            raise DescriptionError(f"variables {macros[macro]!r} and {v.name!r} have the same C name {macro}")
+        macros[macro] = v.name
+        lines.append(f"#define {macro} {interface.value_reference(v.name)}")
+    lines.append(f"#define {c_name(INDEPENDENT)} {interface.value_reference(INDEPENDENT)}   /* FMI 3.0 only */")
     lines += ["", "extern const VariableInfo VARIABLES[N_VARIABLES];", "", "#endif", ""]
     header = "\n".join(lines)
 
