@@ -79,7 +79,7 @@ class Stepper:
         v = self.variables[name]
         if v.type in ("Real", "Float64"):
             if self.fmi3:
-                n = int(self.get("n_balls")) if v.dimensions else 1
+                n = int(self.get(v.dimensions[0].variable.name)) if v.dimensions else 1   # its structural size
                 values = self.fmu.getFloat64([v.valueReference], nValues=n)
                 return np.array(values) if v.dimensions else values[0]
             return self.fmu.getReal([v.valueReference])[0]

@@ -1,7 +1,7 @@
 """The native FMUs (C, FMI 2.0 and 3.0) against the pythonfmu FMUs, whose
 model is the numba kernel: every output of every case equal to 1e-12 of its
-peak-to-peak over 0.2 s (bit for bit where the arithmetic allows), plus
-their interface, capabilities and FMU states."""
+peak-to-peak over 0.2 s (bit for bit where the arithmetic allows; TwoBearingRotor
+bit for bit in every case), plus their interface, capabilities and FMU states."""
 import math
 
 import fmpy
@@ -12,9 +12,11 @@ from fmpy.validation import validate_fmu
 from stepping import Stepper, max_relative_difference, run
 
 import rotorbearing as rb
-from rotorbearing import kernel
+from rotorbearing import kernel, two_bearing
+from rotorbearing.two_bearing_model import TwoBearingRotorModel
+from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
 
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 TOLERANCE = 1e-12     # of each output's peak-to-peak over the run (the issue's bound)
 
 OUTER_DEFECT = {"defect_location": 1, "defect_width": 5e-4, "defect_depth": 2e-5, "defect_angle": 0.3}
@@ -88,6 +90,60 @@ UNBALANCE_CASES = {
 }
 
 
+
+
+def on(bearing, changes):
+    """RotorBearing's parameters or inputs ``changes`` as those of one of TwoBearingRotor's bearings."""
+    return {f"{bearing}.{name}": value for name, value in changes.items()}
+
+
+#: TwoBearingRotor (starts, inputs(k, t), communication step[, steps]): every output after every step bit for
+#: bit, also the interval outputs; the balls, the loads' and unbalances' positions, the tilts, the inputs, a
+#: fault on one bearing (the other sound), the operating envelope of each bearing on its own
+TWO_BEARING_CASES = {
+    "11 balls at both": ({}, None, 1e-4),
+    "9 and 10 balls, the load off the centre, static and couple unbalance": (
+        {"bearing_a.n_balls": 9, "bearing_b.n_balls": 10, "load_position": 0.015, "static_unbalance": 3e-6,
+         "unbalance_position": 0.01, "couple_unbalance": 2e-7, "couple_unbalance_phase": 0.5}, None, 1e-4),
+    "a tilted start, the bearings off the centre": (
+        {"tilt_x_start": 2e-5, "tilt_y_start": -1e-5, "tilt_rate_x_start": 0.05, "bearing_a_position": -0.03,
+         "bearing_b_position": 0.05, "polar_inertia": 0.0016}, None, 1e-4),
+    "ramp (alpha != 0) with F_rot and M_rot": (
+        {"bearing_a.n_balls": 9, "static_unbalance": 2e-6, "couple_unbalance": 1e-7},
+        lambda k, t: {"omega": 300.0 + 4000.0 * t, "alpha": 4000.0, "F_rot": 1.0, "F_rot_phase": 0.4 + t,
+                      "M_rot": 0.01, "M_rot_phase": 0.3 + t}, 1e-4),
+    "F_ext": ({"load_position": -0.01}, lambda k, t: {"F_ext_x": 2.0 * math.sin(300.0 * t), "F_ext_y": 1.5}, 1e-4),
+    "step not a whole number of solver steps": ({"bearing_b.n_balls": 9}, None, 1.23e-4),
+    # 0.5 s in steps of 100 solver steps: the interval outputs of a settled run
+    "settled, long steps": ({"bearing_a.n_balls": 9, "static_unbalance": 2e-6, "couple_unbalance": 1e-7}, None,
+                            1e-3, 500),
+    "bearing a: ball defect and outer-race waviness": (
+        {"bearing_a.n_balls": 9, **on("bearing_a", BALL_DEFECT), "bearing_a.outer_waviness_order": 7,
+         "bearing_a.outer_waviness_amplitude": 3e-8}, None, 1e-4),
+    "bearing b: outer-race defect, ramp with forces": (
+        {"bearing_b.n_balls": 9, **on("bearing_b", OUTER_DEFECT), "static_unbalance": 2e-6},
+        lambda k, t: {"omega": 300.0 + 4000.0 * t, "alpha": 4000.0, "F_ext_y": 1.5, "F_rot": 2.0,
+                      "F_rot_phase": 0.4 + t}, 1e-4),
+    "bearing b: inner-race defect and both wavinesses, step not a whole number of solver steps": (
+        {"bearing_b.n_balls": 10, **on("bearing_b", INNER_DEFECT), "bearing_b.outer_waviness_order": 7,
+         "bearing_b.outer_waviness_amplitude": 3e-8, "bearing_b.inner_waviness_order": 9,
+         "bearing_b.inner_waviness_amplitude": 3e-8}, None, 1.23e-4),
+    "preload at bearing a (a warm inner ring)": (
+        {"bearing_a.inner_ring_temperature": 373.15, "bearing_a.outer_ring_temperature": 333.15}, None, 1e-4),
+    "temperature ramp at bearing b, a viscosity curve with dilution at bearing a": (
+        {"bearing_a.viscosity_40": 68e-6, "bearing_a.viscosity_100": 8.5e-6},
+        lambda k, t: {"bearing_b.inner_ring_temperature": 293.15 + 400.0 * t,
+                      "bearing_b.outer_ring_temperature": 293.15 + 250.0 * t,
+                      "bearing_a.oil_temperature": 253.15 + 500.0 * t, "bearing_a.viscosity_factor": 0.4 + 2.5 * t},
+        1e-4),
+    "ratings given at bearing b, a heavy load": (
+        {**on("bearing_b", {"dynamic_load_rating": 5600.0, "static_load_rating": 2830.0, "fatigue_load_limit": 150.0,
+                            "contamination_factor": 0.3, "lubricant_viscosity": 5e-6}), "radial_load": 300.0},
+        None, 1e-4),
+}
+CASES = {"RotorBearing": ROTOR_CASES, "TwoBearingRotor": TWO_BEARING_CASES}
+
+
 @pytest.fixture(scope="module")
 def native(fmu_dir):
     return fmu_dir / "native"
@@ -109,6 +165,18 @@ def test_rotor_bearing_native_equals_pythonfmu(case, fmu_dir, native):
     worst = max(diff, key=diff.get)
     assert diff[worst] <= TOLERANCE, (worst, diff)
     print(f"{case}: largest difference {diff[worst]:.3g} of the peak-to-peak ({worst})")
+
+
+@pytest.mark.parametrize("case", TWO_BEARING_CASES)
+def test_two_bearing_rotor_native_equals_pythonfmu_bit_for_bit(case, fmu_dir, native):
+    starts, inputs, step, *n = TWO_BEARING_CASES[case]
+    a, b, diff = _equal_runs(fmu_dir / "TwoBearingRotor.fmu", native / "fmi2" / "TwoBearingRotor.fmu", starts, inputs,
+                             step, *n)
+    assert a.failed_at is None and b.failed_at is None, (a.messages, b.messages)
+    assert np.ptp(a.outputs["bearing_a.x"]) > 1e-8 and np.ptp(a.outputs["bearing_b.x"]) > 1e-8
+    unequal = {name: diff[name] for name in a.outputs if not np.array_equal(a.outputs[name], b.outputs[name])}
+    assert unequal == {}, unequal
+    assert b.messages == a.messages        # the same warnings (each bearing's minimum load), the same words
 
 
 @pytest.mark.parametrize("case", MOTOR_CASES)
@@ -140,14 +208,20 @@ def test_unbalance_native_equals_pythonfmu(case, fmu_dir, native):
     assert max(diff.values()) <= TOLERANCE, diff
 
 
-@pytest.mark.parametrize("case", ["9 balls", "ramp (alpha != 0)", "F_ext and F_rot",
-                                  "step not a whole number of solver steps", "ball defect",
-                                  "defect and both wavinesses, ramp with forces", "preload (a warm inner ring)",
-                                  "viscosity curve with dilution"])
-def test_fmi3_rotor_bearing_equals_fmi2(case, native):
-    starts, inputs, step = ROTOR_CASES[case]
-    a, b, diff = _equal_runs(native / "fmi2" / "RotorBearing.fmu", native / "fmi3" / "RotorBearing.fmu", starts,
-                             inputs, step, n=500)
+@pytest.mark.parametrize("name, case", [
+    *(("RotorBearing", case) for case in ("9 balls", "ramp (alpha != 0)", "F_ext and F_rot",
+                                          "step not a whole number of solver steps", "ball defect",
+                                          "defect and both wavinesses, ramp with forces",
+                                          "preload (a warm inner ring)", "viscosity curve with dilution")),
+    *(("TwoBearingRotor", case) for case in ("9 and 10 balls, the load off the centre, static and couple unbalance",
+                                             "ramp (alpha != 0) with F_rot and M_rot",
+                                             "bearing a: ball defect and outer-race waviness",
+                                             "temperature ramp at bearing b, a viscosity curve with dilution at "
+                                             "bearing a"))])
+def test_fmi3_equals_fmi2(name, case, native):
+    starts, inputs, step, *_ = CASES[name][case]
+    a, b, diff = _equal_runs(native / "fmi2" / f"{name}.fmu", native / "fmi3" / f"{name}.fmu", starts, inputs, step,
+                             n=500)
     assert max(diff.values()) == 0.0, diff
 
 
@@ -160,19 +234,24 @@ def test_fmi3_motor_and_unbalance_equal_fmi2(name, case, native):
     assert max(diff.values()) == 0.0, diff
 
 
-def test_divergence_at_displacement_limit_is_the_same_error(fmu_dir, native):
-    starts = {"displacement_limit": 2.5e-6}     # the settled mean is 2.78 µm: the first swing crosses it
-    a = run(fmu_dir / "RotorBearing.fmu", starts, 2000, 1e-4)
-    b = run(native / "fmi2" / "RotorBearing.fmu", starts, 2000, 1e-4)
+#: a displacement limit the first swing crosses: RotorBearing settles at 2.78 µm, TwoBearingRotor's stations at 2.3 µm
+DIVERGING = {"RotorBearing": {"displacement_limit": 2.5e-6}, "TwoBearingRotor": {"displacement_limit": 2e-6}}
+
+
+@pytest.mark.parametrize("name", DIVERGING)
+def test_divergence_at_displacement_limit_is_the_same_error(name, fmu_dir, native):
+    starts = DIVERGING[name]
+    a = run(fmu_dir / f"{name}.fmu", starts, 2000, 1e-4)
+    b = run(native / "fmi2" / f"{name}.fmu", starts, 2000, 1e-4)
     assert a.failed_at is not None and a.failed_at == b.failed_at
     said_a = [m for m in a.messages if "diverged" in m]
     said_b = [m for m in b.messages if "diverged" in m]
     assert said_b and said_a[0] == said_b[0], (said_a, said_b)        # same time, same last good state
-    for name in a.outputs:
-        assert np.all(np.isfinite(b.outputs[name])), name
-        assert a.outputs[name][-1] == b.outputs[name][-1], name
+    for output in a.outputs:
+        assert np.all(np.isfinite(b.outputs[output])), output
+        assert a.outputs[output][-1] == b.outputs[output][-1], output
     # the fault sticks: the next step is refused with the reason, the outputs stay finite
-    s = Stepper(native / "fmi2" / "RotorBearing.fmu", starts)
+    s = Stepper(native / "fmi2" / f"{name}.fmu", starts)
     try:
         with pytest.raises(Exception):
             for k in range(2000):
@@ -185,12 +264,19 @@ def test_divergence_at_displacement_limit_is_the_same_error(fmu_dir, native):
         s.close()
 
 
+#: a run with an unbalance, for the FMU states
+UNBALANCED = {"RotorBearing": {"n_balls": 9, "unbalance": 2e-6},
+              "TwoBearingRotor": {"bearing_a.n_balls": 9, "static_unbalance": 2e-6, "couple_unbalance": 1e-7,
+                                  "couple_unbalance_phase": 0.4}}
+
+
 @pytest.mark.parametrize("version", ["fmi2", "fmi3"])
-def test_state_get_set_and_serialize_in_the_middle_of_a_run(version, fmu_dir, native):
+@pytest.mark.parametrize("name", UNBALANCED)
+def test_state_get_set_and_serialize_in_the_middle_of_a_run(name, version, fmu_dir, native):
     """Save at 0.1 s, go on, restore (through bytes), go on: equal to the straight run,
     and to the pythonfmu FMU doing the same."""
     def replay(path):
-        s = Stepper(path, {"n_balls": 9, "unbalance": 2e-6})
+        s = Stepper(path, UNBALANCED[name])
         try:
             for _ in range(1000):
                 s.step(1e-4)
@@ -209,11 +295,11 @@ def test_state_get_set_and_serialize_in_the_middle_of_a_run(version, fmu_dir, na
         finally:
             s.close()
 
-    straight = run(native / version / "RotorBearing.fmu", {"n_balls": 9, "unbalance": 2e-6}, 2000, 1e-4)
-    replayed = replay(native / version / "RotorBearing.fmu")
+    straight = run(native / version / f"{name}.fmu", UNBALANCED[name], 2000, 1e-4)
+    replayed = replay(native / version / f"{name}.fmu")
     assert replayed == {k: v[-1] for k, v in straight.outputs.items()}
     if version == "fmi2":
-        assert replay(fmu_dir / "RotorBearing.fmu") == replayed
+        assert replay(fmu_dir / f"{name}.fmu") == replayed
 
 
 def test_a_state_of_another_fmu_or_altered_bytes_is_refused_and_loses_nothing(native):
@@ -262,6 +348,30 @@ def test_fmi3_ball_loads_are_the_kernels_and_sum_to_the_bearing_force(native):
     assert (loads > 0).sum() == out["n_loaded_balls"] and loads.max() == out["max_ball_load"]
 
 
+def test_fmi3_ball_loads_of_each_bearing_are_the_kernels_and_sum_to_its_force(native):
+    starts = {"bearing_a.n_balls": 9, "bearing_b.n_balls": 10, "load_position": 0.02, "couple_unbalance": 1e-7,
+              **on("bearing_b", BALL_DEFECT)}
+    s = Stepper(native / "fmi3" / "TwoBearingRotor.fmu", starts)
+    try:
+        for _ in range(777):
+            s.step(1e-4)
+        loads = [s.get(f"{b}.ball_loads") for b in two_bearing.BEARINGS]
+        out = s.read()
+    finally:
+        s.close()
+    model = TwoBearingRotorModel(TwoBearingRotorParameters.from_flat(starts))
+    state = np.array([out[n] for n in two_bearing.STATE_NAMES])
+    for i, (b, n) in enumerate(zip(two_bearing.BEARINGS, (9, 10))):
+        assert loads[i].shape == (n,)
+        expected = np.empty(n)
+        two_bearing.station_ball_loads(state, state[9 + i], model.bearings[i], model.faults[i], expected)
+        assert np.array_equal(loads[i], expected), b
+        theta = 2 * np.pi * np.arange(n) / n + out[f"{b}.cage_angle"]
+        assert np.isclose((loads[i] * np.cos(theta)).sum(), out[f"{b}.bearing_force_x"], rtol=1e-12), b
+        assert np.isclose((loads[i] * np.sin(theta)).sum(), out[f"{b}.bearing_force_y"], rtol=1e-12, atol=1e-12), b
+        assert (loads[i] > 0).sum() == out[f"{b}.n_loaded_balls"] and loads[i].max() == out[f"{b}.max_ball_load"]
+
+
 # -- the interface ---------------------------------------------------------------------------
 def raw_attributes(fmu, variable):
     import zipfile
@@ -288,7 +398,8 @@ def test_the_native_interface_is_the_pythonfmu_interface(name, fmu_dir, native):
         theirs = {v.name: v for v in md.modelVariables}
         for v in python.modelVariables:
             w = theirs[v.name]
-            causality = "structuralParameter" if (version == "fmi3" and v.name == "n_balls") else v.causality
+            structural = version == "fmi3" and v.name.rpartition(".")[2] == "n_balls"     # the arrays' sizes
+            causality = "structuralParameter" if structural else v.causality
             assert (w.causality, w.variability, w.unit, w.description) == \
                    (causality, v.variability, v.unit, v.description), v.name
             declared = (w.start, w.min, w.max)
@@ -301,9 +412,12 @@ def test_the_native_interface_is_the_pythonfmu_interface(name, fmu_dir, native):
                 assert w.valueReference == v.valueReference and w.type == v.type
         assert [u.variable.name for u in md.outputs][:len(python.outputs)] == [u.variable.name for u in python.outputs]
     md3 = fmpy.read_model_description(str(native / "fmi3" / f"{name}.fmu"))
-    if name == "RotorBearing":
-        loads = {v.name: v for v in md3.modelVariables}["ball_loads"]
-        assert loads.dimensions[0].variable.name == "n_balls" and loads.unit == "N"
+    prefixes = {"RotorBearing": [""], "TwoBearingRotor": [f"{b}." for b in two_bearing.BEARINGS]}.get(name, [])
+    arrays = {v.name: v for v in md3.modelVariables if v.dimensions}
+    assert sorted(arrays) == sorted(f"{p}ball_loads" for p in prefixes)
+    for prefix in prefixes:
+        loads = arrays[f"{prefix}ball_loads"]
+        assert loads.dimensions[0].variable.name == f"{prefix}n_balls" and loads.unit == "N"
 
 
 def test_the_harness_runs_the_native_system_equal_to_the_pythonfmu_system(fmu_dir, monkeypatch):
@@ -321,10 +435,11 @@ def test_the_harness_runs_the_native_system_equal_to_the_pythonfmu_system(fmu_di
     assert np.ptp(python["MotorLoad.omega"]) > 100.0 and np.ptp(python["RotorBearing.x"]) > 1e-7
 
 
-def test_variable_communication_steps_are_the_same_in_both_flavours(fmu_dir, native):
+@pytest.mark.parametrize("name", UNBALANCED)
+def test_variable_communication_steps_are_the_same_in_both_flavours(name, fmu_dir, native):
     steps = [1e-4, 2.5e-4, 0.7e-4, 1e-3, 3e-5] * 60
     def drive(path):
-        s = Stepper(path, {"n_balls": 10, "unbalance": 1e-6})
+        s = Stepper(path, UNBALANCED[name])
         try:
             rows = []
             for h in steps:
@@ -333,7 +448,7 @@ def test_variable_communication_steps_are_the_same_in_both_flavours(fmu_dir, nat
             return rows
         finally:
             s.close()
-    python, native_rows = drive(fmu_dir / "RotorBearing.fmu"), drive(native / "fmi2" / "RotorBearing.fmu")
+    python, native_rows = drive(fmu_dir / f"{name}.fmu"), drive(native / "fmi2" / f"{name}.fmu")
     assert python == native_rows
     assert native_rows[-1]["rotor_angle"] == pytest.approx(5500 * rb.RPM * sum(steps), rel=1e-12)   # the clock held
 
@@ -387,13 +502,15 @@ def test_null_pointers_wrong_call_order_and_unknown_references_are_errors_not_cr
         bad.instantiate()
 
 
-def test_fmi3_structural_parameter_is_fixed_once_initializing(native):
+@pytest.mark.parametrize("name, prefix", [("RotorBearing", ""), ("TwoBearingRotor", "bearing_a."),
+                                          ("TwoBearingRotor", "bearing_b.")])
+def test_fmi3_structural_parameter_is_fixed_once_initializing(name, prefix, native):
     from fmpy.fmi1 import FMICallException
-    s = Stepper(native / "fmi3" / "RotorBearing.fmu", {"n_balls": 9})
+    s = Stepper(native / "fmi3" / f"{name}.fmu", {f"{prefix}n_balls": 9})
     try:
-        assert s.get("n_balls") == 9 and s.get("ball_loads").shape == (9,)
+        assert s.get(f"{prefix}n_balls") == 9 and s.get(f"{prefix}ball_loads").shape == (9,)
         with pytest.raises(FMICallException):
-            s.set("n_balls", 10)
-        assert any("n_balls is a fixed parameter" in m for m in s.messages)
+            s.set(f"{prefix}n_balls", 10)
+        assert any(f"{prefix}n_balls is a fixed parameter" in m for m in s.messages)
     finally:
         s.close()
