@@ -303,7 +303,10 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
         model = self._model
         state = restored_floats(data["state"], len(model.state), "the state vector is not valid")
         limit = model.params.displacement_limit
-        if not (abs(state[0]) < limit and abs(state[1]) < limit):
+        stations = [(state[0] + z * state[5], state[1] - z * state[4])
+                    for z in (model.params.bearing_a_position, model.params.bearing_b_position)]
+        # as the kernel keeps it: the centre and both bearing stations within the limit
+        if not all(abs(x) < limit and abs(y) < limit for x, y in [(state[0], state[1]), *stations]):
             raise ValueError("the state vector is not valid")
         solver_steps = data["solver_steps"]
         if isinstance(solver_steps, bool) or not isinstance(solver_steps, numbers.Integral) \

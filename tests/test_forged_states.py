@@ -253,3 +253,55 @@ def test_a_forged_pythonfmu_state_is_refused_and_loses_nothing(forgery, fmu_dir)
         assert all(math.isfinite(v) for v in s.read().values())
     finally:
         s.close()
+
+
+# -- TwoBearingRotor: its bearings' prefixed parameters, and a tilt beyond the displacement limit -----------
+def _state_vector_at(state: NativeState, out: dict) -> int:
+    """Where the native state's vector (two_bearing.STATE_NAMES) starts in its model part: found by its values."""
+    vector = struct.pack("<8d", *(out[n] for n in ("x", "y", "vx", "vy", "tilt_x", "tilt_y", "tilt_rate_x",
+                                                   "tilt_rate_y")))
+    at = state.data.find(vector, state.model)      # the outputs hold the same values, before it
+    assert at > state.model
+    return at
+
+
+def _tilted(st):
+    st["model"]["state"][4] = 0.01          # tilt_x: bearing a's station 0.4 mm off, beyond displacement_limit
+
+
+TWO_BEARING_FORGERIES = {
+    "a bearing's parameter out of range": (
+        lambda st, r, at: st.value(r["bearing_b.damping"], -1.0), _set("bearing_b.damping", -1.0),
+        "bearing_b.damping = -1.0 is not allowed: must be a finite number in [0, 1e+07] [N.s/m]"),
+    "a tilt beyond the displacement limit": (
+        lambda st, r, at: st.put(at + 32, "<d", 0.01), _tilted, "the state vector is not valid"),
+}
+
+
+@pytest.mark.parametrize("flavour", ["fmi2", "fmi3", "pythonfmu"])
+@pytest.mark.parametrize("forgery", TWO_BEARING_FORGERIES)
+def test_a_forged_two_bearing_state_is_refused_with_the_same_words_in_both_flavours(forgery, flavour, fmu_dir):
+    forge_native, forge_json, words = TWO_BEARING_FORGERIES[forgery]
+    path = fmu_dir / "TwoBearingRotor.fmu" if flavour == "pythonfmu" else native_path(fmu_dir, flavour,
+                                                                                        "TwoBearingRotor")
+    s = Stepper(path, {"bearing_a.n_balls": 9, "tilt_x_start": 1e-5})
+    try:
+        for _ in range(20):
+            s.step(1e-4)
+        before, blob = s.read(), s.serialized_state()
+        if flavour == "pythonfmu":
+            forged, said = json_forgery(forge_json)(blob), f"setFMUstate refused: {words}"
+        else:
+            refs = scalar_references(s)
+            state = NativeState(blob, len(refs))
+            forged = forge_native(state, refs, _state_vector_at(state, before)).forged()
+            said = f"deserializing the FMU state refused: {words}"
+        s.messages.clear()
+        with pytest.raises(FMICallException):
+            s.restore(forged, s.time)
+        assert [m for m in s.messages if "refused" in m] == [said]
+        assert s.read() == before
+        s.step(1e-4)                            # the instance goes on
+        assert all(math.isfinite(v) for v in s.read().values())
+    finally:
+        s.close()

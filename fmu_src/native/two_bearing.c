@@ -228,6 +228,13 @@ int model_restored(Instance *inst, char *msg, size_t size) {
     if (rb_restored_progress(m->state, TB_STATE_SIZE, m->rotor.limit, m->solver_steps, m->speed, m->extra_time, msg,
                              size) != 0)
         return 1;
+    for (int i = 0; i < 2; i++) {      /* nor one whose bearing stations are beyond it */
+        double z = m->rotor.position[i], xs = m->state[0] + z * m->state[5], ys = m->state[1] - z * m->state[4];
+        if (!(fabs(xs) < m->rotor.limit && fabs(ys) < m->rotor.limit)) {
+            snprintf(msg, size, "the state vector is not valid");
+            return 1;
+        }
+    }
     for (int i = 0; i < 2; i++) {
         rb_reset_stats(m->run[i].stats);
         if (rb_restored_totals(&m->run[i], msg, size) != 0) return 1;
