@@ -16,15 +16,17 @@ import pytest
 import harness
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+#: the components of the built-in system (dist/EVCompressor.ssp)
+SYSTEM = ("RotorBearing", "MotorLoad", "Unbalance")
 
 
 #: cases per FMU (bad_input_runner.py): per Real parameter 7 values + wrong type + set
 #: after initialization, per Integer parameter 3 + 2, per input 7 values before and 7
 #: while stepping + wrong type, per calculated parameter 1 (set), and 8 bad calls (5 bad
 #: steps, 2 too long, the unknown reference) and a tiny step; a variable added without its
-#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 764)
-EXPECTED_CASES = {"RotorBearing": 492, "MotorLoad": 156, "Unbalance": 116}
+#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 1702)
+EXPECTED_CASES = {"RotorBearing": 492, "MotorLoad": 156, "Unbalance": 116, "TwoBearingRotor": 938}
 REAL_VALUES, INTEGER_VALUES = 7, 3
 
 
@@ -44,14 +46,18 @@ def declared_ranges(component, md):
     Parameters: the ranges of the core's parameter dataclasses, which the FMU
     declares as min/max (checked here; FMI's min/max cannot say that an end is
     open, as 0 is for a mass); inputs: the declared min/max, both inclusive."""
+    from rotorbearing import two_bearing_parameters as two
     from rotorbearing.motor import MOTOR_RANGES
     from rotorbearing.parameters import INTEGER_RANGES, RANGES
     from rotorbearing.unbalance import UNBALANCE_RANGES
     integers = {n: (lo, True, hi, True) for n, (lo, hi) in INTEGER_RANGES.items()}
+    bearing = {n: r for n, r in {**RANGES, **integers}.items() if n in two.BEARING_FIELDS}
     tables = {"RotorBearing": {**RANGES, **integers},
               "MotorLoad": {**MOTOR_RANGES, "use_speed_command": (0, True, 1, True),
                             "max_solver_steps_per_step": integers["max_solver_steps_per_step"]},
-              "Unbalance": dict(UNBALANCE_RANGES)}
+              "Unbalance": dict(UNBALANCE_RANGES),
+              "TwoBearingRotor": {**two.RANGES, **{n: (lo, True, hi, True) for n, (lo, hi) in two.INTEGER_RANGES.items()},
+                                  **{f"{b}.{n}": r for b in two.BEARINGS for n, r in bearing.items()}}}
     ranges = {}
     for v in md.modelVariables:
         if v.causality == "parameter":
@@ -167,7 +173,7 @@ def test_values_outside_the_declared_range_are_always_refused(cases):
 def test_the_harness_refuses_bad_values_for_every_parameter(fmu_dir):
     ssp = fmu_dir / "EVCompressor.ssp"
     tried = 0
-    for component in FMUS:
+    for component in SYSTEM:
         md = fmpy.read_model_description(str(fmu_dir / f"{component}.fmu"))
         ranges = declared_ranges(component, md)
         for v in md.modelVariables:

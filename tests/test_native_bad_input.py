@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 
 
 def battery(fmu):
