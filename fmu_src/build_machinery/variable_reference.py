@@ -18,7 +18,7 @@ if __name__ == "__main__":
 from fmu_documentation import NOTES, range_text, start_text  # noqa: E402
 from native_build import interface_of  # noqa: E402
 
-MODELS = ("RotorBearing", "MotorLoad", "Unbalance")
+MODELS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 
 
 def _cell(text) -> str:
@@ -42,9 +42,9 @@ def model_section(name: str) -> list[str]:
             f"`{a.name}`", a.causality + " (FMI 3.0 only)", f"Float64[{a.dimension}]", a.unit or "–", "", "", "",
             a.description)) + " |")
     if interface.structural:
-        names = ", ".join(f"`{n}`" for n in interface.structural)
-        lines += ["", f"In the FMI 3.0 FMUs {names} is a structural parameter (UInt64), set in configuration "
-                      f"mode only."]
+        names = " and ".join(f"`{n}`" for n in interface.structural)
+        what = "is a structural parameter" if len(interface.structural) == 1 else "are structural parameters"
+        lines += ["", f"In the FMI 3.0 FMUs {names} {what} (UInt64), set in configuration mode only."]
     return lines + [""]
 
 
