@@ -33,6 +33,7 @@ CASES = {
     "RotorBearing": ("x", [("radial_load", 8.0)]),
     "MotorLoad": ("omega", [("speed_start_rpm", 3000.0), ("speed_end_rpm", 6000.0), ("ramp_time", 0.02)]),
     "Unbalance": ("F_x", [("unbalance", 2e-6), ("phase", 0.3)]),
+    "TwoBearingRotor": ("bearing_b.x", [("radial_load", 8.0), ("load_position", 0.01)]),
 }
 OVERRIDE = "ROTORBEARING_PYTHON"
 
@@ -217,7 +218,7 @@ def test_several_fmus_in_one_c_process_freed_reloaded_or_left_at_exit(hosts, ext
         run = run_clean([str(hosts["lifecycle"]), mode, str(steps), *args])
         assert run.returncode == 0, (run.returncode, run.stderr[-3000:])
         values = [line.split() for line in run.stdout.splitlines() if line != "freed late"]
-        assert len(values) == (6 if mode in ("free", "unload") else 3)
+        assert len(values) == (2 if mode in ("free", "unload") else 1) * len(CASES)
         assert ("freed late" in run.stdout) == (mode == "late")
         for model, _, value in values:
             assert float(value) == expected[model], (model, value, expected[model])
@@ -227,7 +228,7 @@ PYTHON_HOST = r"""
 import sys, fmpy
 from fmpy.fmi2 import FMU2Slave
 from fmpy import read_model_description, extract
-names, folder = sys.argv[1:4], sys.argv[4]
+names, folder = sys.argv[1:-1], sys.argv[-1]
 for name in names:                       # one after the other, each loaded and unloaded by fmpy
     fmpy.simulate_fmu(f"{folder}/{name}.fmu", stop_time=1e-3, output_interval=1e-4)
 slaves = []                              # and all at once, left instantiated at exit

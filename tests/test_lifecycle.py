@@ -7,11 +7,14 @@ import pytest
 
 from test_rotor_bearing_fmu import open_slave, start
 
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance")
+FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 DRIVE = {"RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7, "alpha": 50.0},
-         "MotorLoad": {}, "Unbalance": {"alpha": 20.0, "rotor_angle": 1.0}}
+         "MotorLoad": {}, "Unbalance": {"alpha": 20.0, "rotor_angle": 1.0},
+         "TwoBearingRotor": {"F_rot": 0.3, "F_rot_phase": 0.7, "M_rot": 0.004, "M_rot_phase": 0.2, "alpha": 50.0}}
 SETUP = {"RotorBearing": {}, "MotorLoad": {"ramp_time": 0.01, "speed_start_rpm": 3000.0, "speed_end_rpm": 4000.0},
-         "Unbalance": {"unbalance": 1e-6}}
+         "Unbalance": {"unbalance": 1e-6}, "TwoBearingRotor": {"couple_unbalance": 1e-7, "load_position": 0.01}}
+#: the input a run varies step by step, if any
+VARIED = {"RotorBearing": "omega", "MotorLoad": None, "Unbalance": "omega", "TwoBearingRotor": "omega"}
 
 
 def reals(fmu, vr, names):
@@ -49,7 +52,7 @@ def test_state_save_restore_serialize_bit_for_bit(fmu_dir, name):
     path = str(fmu_dir / f"{name}.fmu")
     fmu, vr, _ = open_slave(path)
     names = outputs_of(path)
-    drive = {"RotorBearing": "omega", "MotorLoad": None, "Unbalance": "omega"}[name]
+    drive = VARIED[name]
     try:
         begin(fmu, vr, name)
         run(fmu, vr, names, 0.0, 40, drive=drive)
@@ -122,14 +125,17 @@ def test_instances_of_one_fmu_stay_independent(fmu_dir):
 #: two setups of each FMU, for instances side by side
 SETUPS = {"RotorBearing": ({"n_balls": 9}, {"n_balls": 11, "radial_load": 8.0}),
           "MotorLoad": ({"ramp_time": 0.01, "speed_start_rpm": 3000.0, "speed_end_rpm": 4000.0}, {"speed_rpm": 2000.0}),
-          "Unbalance": ({"unbalance": 1e-6}, {"unbalance": 3e-6, "phase": 0.5})}
+          "Unbalance": ({"unbalance": 1e-6}, {"unbalance": 3e-6, "phase": 0.5}),
+          "TwoBearingRotor": ({"bearing_a.n_balls": 9}, {"bearing_b.n_balls": 10, "radial_load": 8.0,
+                                                          "static_unbalance": 2e-6})}
 #: a communication step that varies, each a whole number of the 1e-5 s solver step
 STEPS = [1e-4, 3e-4, 5e-5, 2e-4, 5e-4, 1.5e-4] * 6
 
 
 #: inputs held over the run (RotorBearing's alpha would make the speed depend on how the
 #: run is cut into steps: the host holds omega, the FMU extends it by alpha within a step)
-HELD = {**DRIVE, "RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7}}
+HELD = {**DRIVE, "RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7},
+        "TwoBearingRotor": {"F_rot": 0.3, "F_rot_phase": 0.7, "M_rot": 0.004, "M_rot_phase": 0.2}}
 
 
 def begin_with(fmu, vr, name, setup):
@@ -149,8 +155,9 @@ def test_variable_communication_steps_and_instances_side_by_side(fmu_dir, name):
     # setups in two instances stepped in turn, each as it was alone
     path = str(fmu_dir / f"{name}.fmu")
     # the state outputs: the interval statistics are over each step, so they differ with the steps by design
+    # (a bearing's, bearing_a.x_mean, ..., and the rotor's sums of them)
     from rotorbearing.interval import ENVELOPE_OUTPUTS, OUTPUTS as INTERVAL_OUTPUTS
-    names = [n for n in outputs_of(path) if n not in INTERVAL_OUTPUTS + ENVELOPE_OUTPUTS]
+    names = [n for n in outputs_of(path) if n.rpartition(".")[2] not in INTERVAL_OUTPUTS + ENVELOPE_OUTPUTS]
     times = np.cumsum(STEPS)
     alone = []
     for i, setup in enumerate(SETUPS[name]):
@@ -198,7 +205,7 @@ def test_variable_communication_steps_and_instances_side_by_side(fmu_dir, name):
 def test_a_state_restored_into_another_instance_continues_the_run(fmu_dir, name):
     path = str(fmu_dir / f"{name}.fmu")
     names = outputs_of(path)
-    drive = {"RotorBearing": "omega", "MotorLoad": None, "Unbalance": "omega"}[name]
+    drive = VARIED[name]
     a, vr, _ = open_slave(path, "a")
     b, _, _ = open_slave(path, "b")
     try:

@@ -22,7 +22,9 @@ WINE = "/usr/lib/wine/wine64"
 #: output per FMU, and start values, for the host runs
 RUNS = {"RotorBearing": ("x", [("radial_load", 8.0)]), "MotorLoad": ("omega", [("ramp_time", 0.02),
                                                                         ("speed_start_rpm", 1000.0)]),
-        "Unbalance": ("F_x", [("unbalance", 2e-6)])}
+        "Unbalance": ("F_x", [("unbalance", 2e-6)]),
+        "TwoBearingRotor": ("bearing_b.x", [("radial_load", 8.0), ("load_position", 0.01),
+                                            ("couple_unbalance", 1e-7)])}
 CLEAN_ENV = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root")}
 
 
@@ -124,11 +126,12 @@ def test_windows_dll_in_a_windows_c_host_under_wine(name, windows_host, fmu_dir,
 
 
 @pytest.mark.parametrize("version", ["fmi2", "fmi3"])
-def test_fmpy_compiles_the_source_fmu_to_the_same_results(version, fmu_dir, tmp_path):
+@pytest.mark.parametrize("name", ["RotorBearing", "TwoBearingRotor"])
+def test_fmpy_compiles_the_source_fmu_to_the_same_results(name, version, fmu_dir, tmp_path):
     from fmpy.build import build_platform_binary
     if shutil.which("cmake") is None:
         pytest.skip("cmake not found: fmpy builds source FMUs with it (Debian package cmake)")
-    fmu = fmu_dir / "native" / version / "RotorBearing.fmu"
+    fmu = fmu_dir / "native" / version / f"{name}.fmu"
     unzipped = extract(fmu, tmp_path / "source")
     shutil.rmtree(unzipped / "binaries")
     (tmp_path / "build").mkdir()

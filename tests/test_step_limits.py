@@ -23,9 +23,14 @@ FLAVOURS = {"pythonfmu": lambda d, name: d / f"{name}.fmu",
 TINY = 1e-14        # s: 1e-9 of the default solver step of 1e-5 s is 1e-14 s
 
 
-def tiny_step_run(path):
+#: a run with an unbalance, of each model with solver steps
+UNBALANCED = {"RotorBearing": {"n_balls": 9, "unbalance": 2e-6},
+              "TwoBearingRotor": {"bearing_a.n_balls": 9, "static_unbalance": 2e-6, "couple_unbalance": 1e-7}}
+
+
+def tiny_step_run(path, starts):
     """Ten steps, a tiny one, a saved state, ten more; then back to the state and the same ten."""
-    s = Stepper(path, {"n_balls": 9, "unbalance": 2e-6})
+    s = Stepper(path, starts)
     try:
         for _ in range(10):
             s.step(1e-4)
@@ -45,8 +50,9 @@ def tiny_step_run(path):
         s.close()
 
 
-def test_a_tiny_step_holds_the_outputs_in_both_flavours_and_the_state_restores(fmu_dir):
-    runs = {flavour: tiny_step_run(where(fmu_dir, "RotorBearing")) for flavour, where in FLAVOURS.items()}
+@pytest.mark.parametrize("name", UNBALANCED)
+def test_a_tiny_step_holds_the_outputs_in_both_flavours_and_the_state_restores(name, fmu_dir):
+    runs = {flavour: tiny_step_run(where(fmu_dir, name), UNBALANCED[name]) for flavour, where in FLAVOURS.items()}
     for flavour, (held, after, straight, replayed) in runs.items():
         assert all(math.isfinite(v) for v in after.values()), (flavour, after)
         assert after == held, flavour              # no solver step: nothing moved, the interval outputs held
@@ -57,7 +63,7 @@ def test_a_tiny_step_holds_the_outputs_in_both_flavours_and_the_state_restores(f
 
 
 @pytest.mark.parametrize("h", [1e300, 1e10])
-@pytest.mark.parametrize("name", ["RotorBearing", "MotorLoad"])
+@pytest.mark.parametrize("name", ["RotorBearing", "MotorLoad", "TwoBearingRotor"])
 @pytest.mark.parametrize("flavour", FLAVOURS)
 def test_a_step_of_too_many_solver_steps_is_refused_naming_the_step_and_the_limit(flavour, name, h, fmu_dir):
     s = Stepper(FLAVOURS[flavour](fmu_dir, name))
