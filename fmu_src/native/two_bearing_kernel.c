@@ -123,6 +123,10 @@ int tb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     double xb_ref = q.x + zb * q.ty, yb_ref = q.y - zb * q.tx;
     int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
     int accelerating = alpha != 0.0;
+    /* without a load turning with the rotor its angle's cos and sin multiply zeros: not computed */
+    int turning = loads[TB_ROT_A] != 0.0 || loads[TB_ROT_B] != 0.0 || loads[TB_MOM_A] != 0.0 || loads[TB_MOM_B] != 0.0
+                  || r->static_unbalance != 0.0 || r->couple_unbalance != 0.0;
+    double cphi = 1.0, cphi_m = 1.0, cphi_e = 1.0, sphi = 0.0, sphi_m = 0.0, sphi_e = 0.0;
     double step = h;
     double t[6];         /* ch, sh, cha, sha, chb, shb */
     half_turns(0.5 * h * omega, ratio_a, ratio_b, t);
@@ -136,20 +140,24 @@ int tb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         double a0 = omega * tau + 0.5 * alpha * tau * tau;
         double am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh);
         double ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step);
-        double cphi = cos(phi0 + a0), sphi = sin(phi0 + a0);
+        if (turning) { cphi = cos(phi0 + a0); sphi = sin(phi0 + a0); }
         double cpa = cos(psi_a0 + ratio_a * a0), spa = sin(psi_a0 + ratio_a * a0);
         double cpb = cos(psi_b0 + ratio_b * a0), spb = sin(psi_b0 + ratio_b * a0);
-        double cphi_m, sphi_m, cphi_e, sphi_e, cpa_m, spa_m, cpa_e, spa_e, cpb_m, spb_m, cpb_e, spb_e;
+        double cpa_m, spa_m, cpa_e, spa_e, cpb_m, spb_m, cpb_e, spb_e;
         if (accelerating) {
-            cphi_m = cos(phi0 + am); sphi_m = sin(phi0 + am);
-            cphi_e = cos(phi0 + ae); sphi_e = sin(phi0 + ae);
+            if (turning) {
+                cphi_m = cos(phi0 + am); sphi_m = sin(phi0 + am);
+                cphi_e = cos(phi0 + ae); sphi_e = sin(phi0 + ae);
+            }
             cpa_m = cos(psi_a0 + ratio_a * am); spa_m = sin(psi_a0 + ratio_a * am);
             cpa_e = cos(psi_a0 + ratio_a * ae); spa_e = sin(psi_a0 + ratio_a * ae);
             cpb_m = cos(psi_b0 + ratio_b * am); spb_m = sin(psi_b0 + ratio_b * am);
             cpb_e = cos(psi_b0 + ratio_b * ae); spb_e = sin(psi_b0 + ratio_b * ae);
         } else {
-            turn(cphi, sphi, t[0], t[1], &cphi_m, &sphi_m);
-            turn(cphi_m, sphi_m, t[0], t[1], &cphi_e, &sphi_e);
+            if (turning) {
+                turn(cphi, sphi, t[0], t[1], &cphi_m, &sphi_m);
+                turn(cphi_m, sphi_m, t[0], t[1], &cphi_e, &sphi_e);
+            }
             turn(cpa, spa, t[2], t[3], &cpa_m, &spa_m);
             turn(cpa_m, spa_m, t[2], t[3], &cpa_e, &spa_e);
             turn(cpb, spb, t[4], t[5], &cpb_m, &spb_m);
