@@ -5,7 +5,6 @@ doStep, in substeps of ``solver_step``, the last one shortened to land on
 the communication point.  Inputs are held over the step.
 """
 import math
-import numbers
 import operator
 
 from rotorbearing_fmu_loader import load_core
@@ -227,12 +226,9 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
 
     def _restore_model_state(self, data):
         """Each field checked as rotor_bearing.c's model_restored checks it (ValueError)."""
-        self._check_model_presence(data is not None)
-        if data is None:
+        if self._model_data(data, _MODEL_STATE_FIELDS) is None:
             self._model = None
             return
-        if not isinstance(data, dict) or set(data) != set(_MODEL_STATE_FIELDS):
-            raise ValueError("the state's model data is not valid")
         interval_values = {name: self._values[name]          # the restored ones
                            for name in core.interval.OUTPUTS + core.interval.ENVELOPE_OUTPUTS}
         self._initialize()   # parameters come from the restored values, checked as at initialization
@@ -241,19 +237,12 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         limit = self._model.params.displacement_limit
         if not (abs(state[0]) < limit and abs(state[1]) < limit):    # the kernel never keeps a state beyond it
             raise ValueError("the state vector is not valid")
-        solver_steps = data["solver_steps"]
-        if isinstance(solver_steps, bool) or not isinstance(solver_steps, numbers.Integral) \
-                or not 0 <= solver_steps <= core.fmi_slave.MAX_STEP_COUNT:
-            raise ValueError("the state's step count is not valid")
+        solver_steps = core.fmi_slave.restored_step_count(data["solver_steps"])
         extra_time, speed, *totals = restored_floats([data["extra_time"], data["speed"], *data["totals"]],
                                                      2 + len(self._totals.as_list()), "the state's totals are not valid")
         if extra_time < 0.0 or min(totals) < 0.0:
             raise ValueError("the state's totals are not valid")
-        inputs = restored_floats(data["inputs"], len(_INPUT_NAMES), "the state's inputs are not valid")
-        for name, value in zip(_INPUT_NAMES, inputs):
-            problem = core.fmi_slave.value_problem(self._spec[name], value)
-            if problem is not None:
-                raise ValueError(f"the state's {problem}")
+        inputs = self._restored_inputs(data["inputs"], _INPUT_NAMES)
         self._model.state[:] = state
         clearance, viscosity = restored_floats([data["clearance"], data["viscosity"]], 2,
                                                "the state's operating clearance or viscosity is not valid")
@@ -266,5 +255,5 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._totals.restore(totals)
         self._viscosity = viscosity
         self._model.set_clearance(clearance)
-        self._inputs = tuple(inputs)
+        self._inputs = inputs
         self._update_outputs()

@@ -7,7 +7,6 @@ point; inputs are held over the step.  Each bearing's parameters, envelope input
 its prefix, ``bearing_a.`` or ``bearing_b.``.
 """
 import math
-import numbers
 import operator
 
 from rotorbearing_fmu_loader import load_core
@@ -288,12 +287,9 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
 
     def _restore_model_state(self, data):
         """Each field checked (ValueError), as RotorBearing's are."""
-        self._check_model_presence(data is not None)
-        if data is None:
+        if self._model_data(data, _MODEL_STATE_FIELDS) is None:
             self._model = None
             return
-        if not isinstance(data, dict) or set(data) != set(_MODEL_STATE_FIELDS):
-            raise ValueError("the state's model data is not valid")
         interval_names = [f"{b}.{n}" for b in BEARINGS
                           for n in core.interval.OUTPUTS + core.interval.ENVELOPE_OUTPUTS] + \
             ["friction_torque", "power_loss", "energy_loss"]
@@ -308,10 +304,7 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
         # as the kernel keeps it: the centre and both bearing stations within the limit
         if not all(abs(x) < limit and abs(y) < limit for x, y in [(state[0], state[1]), *stations]):
             raise ValueError("the state vector is not valid")
-        solver_steps = data["solver_steps"]
-        if isinstance(solver_steps, bool) or not isinstance(solver_steps, numbers.Integral) \
-                or not 0 <= solver_steps <= core.fmi_slave.MAX_STEP_COUNT:
-            raise ValueError("the state's step count is not valid")
+        solver_steps = core.fmi_slave.restored_step_count(data["solver_steps"])
         if not isinstance(data["totals"], list) or len(data["totals"]) != 2:
             raise ValueError("the state's totals are not valid")
         size = len(self._totals[0].as_list())
@@ -320,11 +313,7 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
                                                      "the state's totals are not valid")
         if extra_time < 0.0 or min(totals) < 0.0:
             raise ValueError("the state's totals are not valid")
-        inputs = restored_floats(data["inputs"], len(_INPUT_NAMES), "the state's inputs are not valid")
-        for name, value in zip(_INPUT_NAMES, inputs):
-            problem = core.fmi_slave.value_problem(self._spec[name], value)
-            if problem is not None:
-                raise ValueError(f"the state's {problem}")
+        inputs = self._restored_inputs(data["inputs"], _INPUT_NAMES)
         clearances = restored_floats(data["clearances"], 2, "the state's operating clearances are not valid")
         viscosities = restored_floats(data["viscosities"], 2, "the state's viscosities are not valid")
         for i, b in enumerate(BEARINGS):
@@ -341,5 +330,5 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
         self._viscosities = list(viscosities)
         for i in range(2):
             model.set_clearance(i, clearances[i])
-        self._inputs = tuple(inputs)
+        self._inputs = inputs
         self._update_outputs()

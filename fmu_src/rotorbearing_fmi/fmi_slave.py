@@ -39,6 +39,7 @@ import ctypes
 import functools
 import json
 import math
+import numbers
 import os
 import sys
 
@@ -383,6 +384,23 @@ class GuardedSlave(Fmi2Slave):
         self._restore_model_state(state["model"])
         self._load_bound()
 
+    def _model_data(self, data, fields):
+        """The model's part of a restored state, checked: present as its phase says, with exactly
+        ``fields`` (ValueError otherwise); None where the state has no model."""
+        self._check_model_presence(data is not None)
+        if data is not None and (not isinstance(data, dict) or set(data) != set(fields)):
+            raise ValueError("the state's model data is not valid")
+        return data
+
+    def _restored_inputs(self, data, names) -> tuple:
+        """A restored state's held inputs ``names``, each checked against its range (ValueError)."""
+        inputs = restored_floats(data, len(names), "the state's inputs are not valid")
+        for name, value in zip(names, inputs):
+            problem = value_problem(self._spec[name], value)
+            if problem is not None:
+                raise ValueError(f"the state's {problem}")
+        return tuple(inputs)
+
     def _check_model_presence(self, present: bool):
         """For ``_restore_model_state``: a model exists once initialized, always unless initialization failed."""
         initialized = self._phase == "stepping"
@@ -445,6 +463,13 @@ def value_problem(var: Variable, value) -> str | None:
     if var.bounds is not None and not var.bounds[0] <= value <= var.bounds[1]:
         return f"{var.name} = {value!r} is not allowed: must be in [{var.bounds[0]:g}, {var.bounds[1]:g}] [{var.unit}]"
     return None
+
+
+def restored_step_count(value) -> int:
+    """A restored state's count of solver steps, or ValueError."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value <= MAX_STEP_COUNT:
+        raise ValueError("the state's step count is not valid")
+    return value
 
 
 def restored_floats(data, n: int, message: str) -> list[float]:
