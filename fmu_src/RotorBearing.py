@@ -138,12 +138,11 @@ _read_inputs = operator.itemgetter(*_INPUT_NAMES)
 _read_conditions = operator.itemgetter("inner_ring_temperature", "outer_ring_temperature", "oil_temperature",
                                        "viscosity_factor")
 _MINIMUM_LOAD_RATIO_AT = core.communication.W_OUTPUTS + core.communication.OUTPUTS.index("minimum_load_ratio")
-_UNCHECKED = object()
 _MODEL_STATE_FIELDS = ("state", "solver_steps", "extra_time", "speed", "totals", "clearance", "viscosity", "inputs")
 restored_floats = core.fmi_slave.restored_floats
 
 
-class RotorBearing(core.fmi_slave.GuardedSlave):
+class RotorBearing(core.fmi_slave.SolverSteppedSlave):
     VARIABLES = VARIABLES
     ARRAY_OUTPUTS = ARRAY_OUTPUTS
     description = ("Rigid rotor on a deep-groove ball bearing (NSK 6002): Hertzian contact, radial "
@@ -192,14 +191,6 @@ class RotorBearing(core.fmi_slave.GuardedSlave):
         self._viscosity = core.lubrication.operating_viscosity(params, oil, factor)
         values["operating_clearance"], values["operating_viscosity"] = clearance, self._viscosity
         self._conditions = conditions
-
-    def _step_problem(self, step_size):
-        problem = self._step_problems.get(step_size, _UNCHECKED)    # a host keeps to one or a few step sizes
-        if problem is _UNCHECKED:
-            p = self._model.params
-            problem = self._step_problems[step_size] = core.split.step_count_problem(
-                step_size, p.solver_step, p.max_solver_steps_per_step, "communicationStepSize")
-        return problem
 
     def _step(self, step_size):
         self._inputs = inputs = _read_inputs(self._values)

@@ -168,7 +168,6 @@ ARRAY_OUTPUTS = tuple(
 _read_inputs = operator.itemgetter(*_INPUT_NAMES)
 _read_conditions = tuple(operator.itemgetter(*(f"{b}.{c}" for c in _CONDITIONS)) for b in BEARINGS)
 _RATIO_AT = tuple(comm.W_OUTPUTS + comm.OUTPUTS.index(f"{b}.minimum_load_ratio") for b in BEARINGS)
-_UNCHECKED = object()
 #: the outputs at the communication point (the others are the interval's)
 _STATE_OUTPUTS = frozenset(core.two_bearing.ROTOR_COLUMNS) | {f"{b}.{n}" for b in BEARINGS
                                                               for n in core.two_bearing.BEARING_COLUMNS + ("f_vc",)}
@@ -177,7 +176,7 @@ _MODEL_STATE_FIELDS = ("state", "solver_steps", "extra_time", "speed", "totals",
 restored_floats = core.fmi_slave.restored_floats
 
 
-class TwoBearingRotor(core.fmi_slave.GuardedSlave):
+class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
     VARIABLES = VARIABLES
     ARRAY_OUTPUTS = ARRAY_OUTPUTS
     description = ("Rigid rotor (4 degrees of freedom: tilts and gyroscopic coupling) on two deep-groove ball "
@@ -234,14 +233,6 @@ class TwoBearingRotor(core.fmi_slave.GuardedSlave):
             self._viscosities[i] = core.lubrication.operating_viscosity(params, oil, factor)
             values[f"{b}.operating_clearance"], values[f"{b}.operating_viscosity"] = clearance, self._viscosities[i]
             self._conditions[i] = conditions
-
-    def _step_problem(self, step_size):
-        problem = self._step_problems.get(step_size, _UNCHECKED)
-        if problem is _UNCHECKED:
-            p = self._model.params
-            problem = self._step_problems[step_size] = core.split.step_count_problem(
-                step_size, p.solver_step, p.max_solver_steps_per_step, "communicationStepSize")
-        return problem
 
     def _step(self, step_size):
         self._inputs = inputs = _read_inputs(self._values)

@@ -48,6 +48,7 @@ from pythonfmu.default_experiment import DefaultExperiment  # noqa: F401  (the s
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from . import __version__, fmi_exit_guard
+from .split import step_count_problem
 from .fmi_variables import CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
 
 STATE_FORMAT = "rotorbearing-fmu-state"
@@ -447,6 +448,22 @@ class GuardedSlave(Fmi2Slave):
 
     def _restore_model_state(self, data):
         pass
+
+
+_UNCHECKED = object()
+
+
+class SolverSteppedSlave(GuardedSlave):
+    """A slave whose model (``self._model``: its params' solver_step and max_solver_steps_per_step)
+    takes each doStep in solver steps; ``_initialize`` empties ``self._step_problems``."""
+
+    def _step_problem(self, step_size):
+        problem = self._step_problems.get(step_size, _UNCHECKED)    # a host keeps to one or a few step sizes
+        if problem is _UNCHECKED:
+            p = self._model.params
+            problem = self._step_problems[step_size] = step_count_problem(
+                step_size, p.solver_step, p.max_solver_steps_per_step, "communicationStepSize")
+        return problem
 
 
 def value_problem(var: Variable, value) -> str | None:
