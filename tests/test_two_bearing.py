@@ -154,28 +154,38 @@ def crossing_frequency(signal, dt):
 def test_natural_frequencies_match_the_linearised_4x4_system():
     """At standstill (no gyroscopic term, no cage motion), bearings at unequal distances so that the
     cylindrical and conical motions couple: started along each eigenvector of M^-1 K, the rotor
-    oscillates at that eigenvalue's frequency."""
+    oscillates at that eigenvalue's frequency.  With isotropic bearings the 4x4 system falls into
+    the planes (x, tilt_y) and (y, tilt_x), each eigenvalue twice: each plane's modes are run."""
     za, zb = -0.03, 0.05
     p = symmetric(radial_load=0.0, bearing_a_position=za, bearing_b_position=zb, x_start=0.0, y_start=0.0,
                   transverse_inertia=8e-4, polar_inertia=3.6e-4, solver_step=1e-6,
                   **{f"{b}.damping": 0.0 for b in ("bearing_a", "bearing_b")})
     mass = np.diag([p.rotor_mass, p.rotor_mass, p.transverse_inertia, p.transverse_inertia])
-    values, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness_4x4(za, zb)))
-    order = np.argsort(values.real)
-    plane = [j for j in order if abs(vectors[0, j]) + abs(vectors[3, j]) > 0.5]    # the x-tilt_y plane
-    assert len(plane) == 2
+    stiffness = stiffness_4x4(za, zb)
+    all_values = np.sort(np.linalg.eigvals(np.linalg.solve(mass, stiffness)).real)
     dt = 1e-5
-    for j in plane:
-        expected = math.sqrt(values[j].real) / (2 * math.pi)
-        shape = vectors[:, j].real
-        shape = shape / max(abs(shape[0]), abs(shape[3] * 0.05)) * 1e-8   # about 10 nm at a station
-        model = preloaded_model(p.replace(x_start=shape[0], tilt_y_start=shape[3]))
-        states = record(model, TwoBearingInputs(omega=0.0), dt, 20000)
-        measured = crossing_frequency(states[:, 0] if abs(shape[0]) > 1e-12 else states[:, 5], dt)
-        assert measured == pytest.approx(expected, rel=2e-5)
-        # the mode keeps its shape: the ratio of tilt to translation stays the eigenvector's
-        ratio = np.dot(states[:, 5], states[:, 0]) / np.dot(states[:, 0], states[:, 0])
-        assert ratio == pytest.approx(shape[3] / shape[0], rel=1e-3)
+    measured_all = []
+    for plane in ((0, 3), (1, 2)):      # (x, tilt_y) and (y, tilt_x): the coupling's sign differs
+        idx = np.ix_(plane, plane)
+        values, vectors = np.linalg.eig(np.linalg.solve(mass[idx], stiffness[idx]))
+        assert values.real.min() < 0.5 * values.real.max()           # two distinct modes in the plane
+        for j in range(2):
+            expected = math.sqrt(values[j].real) / (2 * math.pi)
+            shape = vectors[:, j].real
+            shape = shape / max(abs(shape[0]), abs(shape[1] * 0.05)) * 1e-8   # about 10 nm at a station
+            start = {("x_start", "y_start")[plane[0]]: shape[0],
+                     ("tilt_y_start" if plane[1] == 3 else "tilt_x_start"): shape[1]}
+            model = preloaded_model(p.replace(**start))
+            states = record(model, TwoBearingInputs(omega=0.0), dt, 20000)
+            translation, tilt = states[:, plane[0]], states[:, 4 + (plane[1] == 3)]
+            measured = crossing_frequency(translation, dt)
+            assert measured == pytest.approx(expected, rel=2e-5)
+            measured_all.append(measured)
+            # the mode keeps its shape: the ratio of tilt to translation stays the eigenvector's
+            ratio = np.dot(tilt, translation) / np.dot(translation, translation)
+            assert ratio == pytest.approx(shape[1] / shape[0], rel=1e-3)
+    # the four measured frequencies are the 4x4 system's (each plane's pair, twice)
+    assert np.allclose(np.sort((2 * np.pi * np.array(measured_all)) ** 2), all_values, rtol=4e-5)
 
 
 def whirl_rate(states, dt):
