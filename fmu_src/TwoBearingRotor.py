@@ -193,10 +193,9 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
         values = self._values
         params = tbp.TwoBearingRotorParameters.from_flat({name: values[name] for name in _ALL_PARAMETERS})
         self._model = model = core.two_bearing_model.TwoBearingRotorModel(params)
-        self._constants = []
-        for i, b in enumerate(BEARINGS):
-            constants = core.interval.BearingConstants.of(model.bearing_params(i))
-            self._constants.append(constants.as_array())
+        bearing_constants = [core.interval.BearingConstants.of(model.bearing_params(i)) for i in range(2)]
+        self._constants = [constants.as_array() for constants in bearing_constants]
+        for b, constants in zip(BEARINGS, bearing_constants):
             values[f"{b}.dynamic_load_rating_used"] = constants.dynamic_load_rating
             values[f"{b}.static_load_rating_used"] = constants.static_load_rating
             values[f"{b}.fatigue_load_limit_used"] = constants.fatigue_load_limit
@@ -213,7 +212,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
             fx, fy = values[f"{b}.bearing_force_x"], values[f"{b}.bearing_force_y"]
             initial = core.interval.initial_outputs(
                 values[f"{b}.x"], values[f"{b}.y"], values[f"{b}.max_ball_load"], math.sqrt(fx ** 2 + fy ** 2),
-                self._inputs[0], self._viscosities[i], core.interval.BearingConstants.of(model.bearing_params(i)))
+                self._inputs[0], self._viscosities[i], bearing_constants[i])
             values.update({f"{b}.{n}": v for n, v in initial.items()})
         for n in ("friction_torque", "power_loss", "energy_loss"):
             values[n] = 0.0
@@ -239,7 +238,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
         self._set_conditions()
         model = self._model
         n_steps, h_last = model.split(step_size)
-        loads = core.two_bearing_model.external_loads(model.params, core.two_bearing_model.TwoBearingInputs(*inputs))
+        loads = core.two_bearing_model.loads_of(model.params.radial_load, *inputs[2:])
         status, done, warn_a, warn_b = comm.step(
             model.state, model.rotor, *model.bearings, *model.faults, *self._constants, self._work, n_steps,
             model.params.solver_step, h_last, step_size, inputs[0], inputs[1], *loads, *self._viscosities)
@@ -254,8 +253,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
     def _update_outputs(self):
         """The outputs at the communication point, from the model's state (outside the steps)."""
         model = self._model
-        loads = core.two_bearing_model.external_loads(model.params,
-                                                      core.two_bearing_model.TwoBearingInputs(*self._inputs))
+        loads = core.two_bearing_model.loads_of(model.params.radial_load, *self._inputs[2:])
         out = comm.outputs_of(self._work)
         comm.write_state_outputs(model.state, model.rotor, *model.bearings, *model.faults, out, self._speed,
                                  self._inputs[1], *loads)

@@ -65,6 +65,8 @@ def step(s, rotor, ba, bb, fault_a, fault_b, const_a, const_b, work, n_steps, h,
         return status, done, False, False
     warn_a = _write_interval(work, 0, stats_a, refs[0], refs[1], omega, alpha, duration, viscosity_a, const_a, out)
     warn_b = _write_interval(work, 1, stats_b, refs[2], refs[3], omega, alpha, duration, viscosity_b, const_b, out)
+    for k in range(3):    # friction torque, power, energy: the two bearings' sums
+        out[_ROTOR_FRICTION_AT + k] = out[BEARING_AT[0] + _FRICTION_AT + k] + out[BEARING_AT[1] + _FRICTION_AT + k]
     write_state_outputs(s, rotor, ba, bb, fault_a, fault_b, out, omega + alpha * duration, alpha, fix_x, fix_y,
                         rot_a, rot_b, mom_a, mom_b)
     return status, done, warn_a, warn_b
@@ -72,13 +74,11 @@ def step(s, rotor, ba, bb, fault_a, fault_b, const_a, const_b, work, n_steps, h,
 
 @njit
 def _write_interval(work, i, stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, out):
-    """Bearing i's interval outputs, the rotor's sums; whether its minimum-load warning is due now."""
+    """Bearing i's interval outputs; whether its minimum-load warning is due now."""
     totals = work[W_TOTALS[i]:W_TOTALS[i] + interval.T_SIZE]
     at = BEARING_AT[i] + _INTERVAL_AT
     interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, at)
     interval.write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at + interval.ENVELOPE_AT)
-    for k in range(3):    # friction torque, power, energy: the two bearings' sums
-        out[_ROTOR_FRICTION_AT + k] = out[BEARING_AT[0] + _FRICTION_AT + k] + out[BEARING_AT[1] + _FRICTION_AT + k]
     warn = out[BEARING_AT[i] + _RATIO_AT] < 1.0 and totals[interval.T_WARNED_MINIMUM_LOAD] == 0.0
     if warn:
         totals[interval.T_WARNED_MINIMUM_LOAD] = 1.0

@@ -13,21 +13,18 @@ import numpy as np
 from . import kernel, two_bearing
 from .faults import fault_array
 from .kinematics import cage_ratio, varying_compliance_frequency
+from .model import Inputs
 from .parameters import ParameterError, RotorBearingParameters
 from .stepping import DivergenceError, SteppedModel, record_counts
 from .two_bearing_parameters import BEARINGS, TwoBearingRotorParameters, default_omega
 
 
 @dataclass
-class TwoBearingInputs:
-    """What drives the rotor over a step (held constant during it)."""
-    omega: float = default_omega()   # rad/s, at the start of the step
-    alpha: float = 0.0        # rad/s2: the speed is omega + alpha*t over the step
-    F_ext_x: float = 0.0      # N, fixed in space, at load_position
-    F_ext_y: float = 0.0      # N
-    F_rot: float = 0.0        # N, fixed in the rotor, at unbalance_position
-    F_rot_phase: float = 0.0  # rad, relative to the rotor angle
-    M_rot: float = 0.0        # N.m, moment fixed in the rotor (a couple unbalance's)
+class TwoBearingInputs(Inputs):
+    """RotorBearing's inputs (F_ext_* act at load_position, F_rot at unbalance_position) and a moment
+    fixed in the rotor (a couple unbalance's), held constant over a step."""
+    omega: float = default_omega()   # rad/s: the FMU's start value (RotorBearing's default by another rounding)
+    M_rot: float = 0.0        # N.m
     M_rot_phase: float = 0.0  # rad, relative to the rotor angle
 
 
@@ -56,9 +53,14 @@ def start_state(p: TwoBearingRotorParameters) -> np.ndarray:
 
 def external_loads(p: TwoBearingRotorParameters, inputs: TwoBearingInputs):
     """(fix_x, fix_y, rot_a, rot_b, mom_a, mom_b): the kernel's load arguments of ``inputs``."""
-    return (p.radial_load + inputs.F_ext_x, inputs.F_ext_y, inputs.F_rot * math.cos(inputs.F_rot_phase),
-            inputs.F_rot * math.sin(inputs.F_rot_phase), inputs.M_rot * math.cos(inputs.M_rot_phase),
-            inputs.M_rot * math.sin(inputs.M_rot_phase))
+    return loads_of(p.radial_load, inputs.F_ext_x, inputs.F_ext_y, inputs.F_rot, inputs.F_rot_phase, inputs.M_rot,
+                    inputs.M_rot_phase)
+
+
+def loads_of(radial_load, F_ext_x, F_ext_y, F_rot, F_rot_phase, M_rot, M_rot_phase):
+    """``external_loads`` of the inputs as numbers (an FMU's doStep: no object a step)."""
+    return (radial_load + F_ext_x, F_ext_y, F_rot * math.cos(F_rot_phase), F_rot * math.sin(F_rot_phase),
+            M_rot * math.cos(M_rot_phase), M_rot * math.sin(M_rot_phase))
 
 
 class TwoBearingRotorModel(SteppedModel):
