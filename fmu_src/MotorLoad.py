@@ -10,7 +10,7 @@ from rotorbearing_fmu_loader import load_core
 core = load_core(__file__)
 Variable = core.fmi_variables.Variable
 INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
-motor = core.motor
+motor = core.drive.motor
 
 _PARAMETERS = core.fmi_variables.parameters_of(motor.MotorParameters)
 _PARAMETER_NAMES = [v.name for v in _PARAMETERS]
@@ -53,7 +53,7 @@ class MotorLoad(core.fmi_slave.GuardedSlave):
 
     def _step_problem(self, step_size):
         p = self._model.params
-        return core.split.step_count_problem(step_size, p.solver_step, p.max_solver_steps_per_step,
+        return core.stepping.step_count_problem(step_size, p.solver_step, p.max_solver_steps_per_step,
                                              "communicationStepSize")
 
     def _step(self, step_size):

@@ -13,7 +13,8 @@ core = load_core(__file__)
 fv = core.fmi_variables
 Variable = fv.Variable
 INPUT, OUTPUT = fv.INPUT, fv.OUTPUT
-_parameters = core.parameters
+_parameters = core.one_bearing.parameters
+_limits = core.bearing.limits
 
 #: the operating envelope's parameters (and the step limit): after the first outputs, so that no earlier
 #: value reference moves
@@ -98,13 +99,13 @@ VARIABLES = _PARAMETERS + (
              "C0/22 (ISO 281 Annex B) when that is 0",
              initial_dependencies=_GEOMETRY + ("static_load_rating", "fatigue_load_limit")),
     Variable("inner_ring_temperature", INPUT, "K", "temperature of the inner ring (and, averaged with the outer's, "
-             "of the balls): sets the operating clearance", 293.15, bounds=_parameters.TEMPERATURE_RANGE),
+             "of the balls): sets the operating clearance", 293.15, bounds=_limits.TEMPERATURE_RANGE),
     Variable("outer_ring_temperature", INPUT, "K", "temperature of the outer ring: sets the operating clearance",
-             293.15, bounds=_parameters.TEMPERATURE_RANGE),
+             293.15, bounds=_limits.TEMPERATURE_RANGE),
     Variable("oil_temperature", INPUT, "K", "temperature of the oil in the bearing: sets the viscosity when "
-             "viscosity_40 and viscosity_100 give its curve", 293.15, bounds=_parameters.TEMPERATURE_RANGE),
+             "viscosity_40 and viscosity_100 give its curve", 293.15, bounds=_limits.TEMPERATURE_RANGE),
     Variable("viscosity_factor", INPUT, "", "the refrigerant's dilution: the oil-refrigerant mixture's viscosity "
-             "over the pure oil's (1: no refrigerant dissolved)", 1.0, bounds=_parameters.VISCOSITY_FACTOR_RANGE),
+             "over the pure oil's (1: no refrigerant dissolved)", 1.0, bounds=_limits.VISCOSITY_FACTOR_RANGE),
     Variable("operating_clearance", OUTPUT, "m", "radial clearance gamma at the ring temperatures of the last step "
              "(negative: a preload, every ball in contact)", initial_dependencies=_CLEARANCE_DEPS),
     Variable("operating_viscosity", OUTPUT, "m2/s", "kinematic viscosity of the oil in the bearing over the last "
@@ -137,7 +138,7 @@ _INPUT_NAMES = ("omega", "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase") 
 _read_inputs = operator.itemgetter(*_INPUT_NAMES)
 _read_conditions = operator.itemgetter("inner_ring_temperature", "outer_ring_temperature", "oil_temperature",
                                        "viscosity_factor")
-_MINIMUM_LOAD_RATIO_AT = core.communication.W_OUTPUTS + core.communication.OUTPUTS.index("minimum_load_ratio")
+_MINIMUM_LOAD_RATIO_AT = core.one_bearing.fmu_step.W_OUTPUTS + core.one_bearing.fmu_step.OUTPUTS.index("minimum_load_ratio")
 _MODEL_STATE_FIELDS = ("state", "solver_steps", "extra_time", "speed", "totals", "clearance", "viscosity", "inputs")
 restored_floats = core.fmi_slave.restored_floats
 
@@ -159,11 +160,11 @@ class RotorBearing(core.fmi_slave.SolverSteppedSlave):
         params = core.RotorBearingParameters(
             **{name: values[name] for name in _PARAMETER_NAMES}, omega=values["omega"])
         self._model = core.RotorBearingModel(params)
-        self._constants = constants = core.interval.BearingConstants.of(params)
-        self._packed = core.communication.pack(params, constants)
-        self._work = core.communication.new_work()
+        self._constants = constants = core.bearing.interval_outputs.BearingConstants.of(params)
+        self._packed = core.one_bearing.fmu_step.pack(params, constants)
+        self._work = core.one_bearing.fmu_step.new_work()
         self._step_problems = {}
-        self._totals = core.interval.RunTotals(core.communication.totals_of(self._work))
+        self._totals = core.bearing.interval_outputs.RunTotals(core.one_bearing.fmu_step.totals_of(self._work))
         values["dynamic_load_rating_used"] = constants.dynamic_load_rating
         values["static_load_rating_used"] = constants.static_load_rating
         values["fatigue_load_limit_used"] = constants.fatigue_load_limit
@@ -172,11 +173,11 @@ class RotorBearing(core.fmi_slave.SolverSteppedSlave):
         self._conditions = None
         self._set_conditions()
         self._update_outputs()
-        values.update(core.interval.initial_outputs(
+        values.update(core.bearing.interval_outputs.initial_outputs(
             params.x_start, params.y_start, values["max_ball_load"],
             math.sqrt(values["bearing_force_x"] ** 2 + values["bearing_force_y"] ** 2), self._inputs[0],
             self._viscosity, constants))
-        self._bind_outputs(core.communication.OUTPUTS, core.communication.outputs_of(self._work))
+        self._bind_outputs(core.one_bearing.fmu_step.OUTPUTS, core.one_bearing.fmu_step.outputs_of(self._work))
 
     def _set_conditions(self):
         """The operating clearance and viscosity from the inputs, held over the next step (computed
@@ -186,9 +187,9 @@ class RotorBearing(core.fmi_slave.SolverSteppedSlave):
         if conditions == self._conditions:
             return
         inner, outer, oil, factor = conditions
-        clearance = core.clearance.operating_clearance(params, inner, outer)
+        clearance = core.bearing.clearance.operating_clearance(params, inner, outer)
         self._model.set_clearance(clearance)
-        self._viscosity = core.lubrication.operating_viscosity(params, oil, factor)
+        self._viscosity = core.bearing.lubrication.operating_viscosity(params, oil, factor)
         values["operating_clearance"], values["operating_viscosity"] = clearance, self._viscosity
         self._conditions = conditions
 
@@ -200,7 +201,7 @@ class RotorBearing(core.fmi_slave.SolverSteppedSlave):
         self._outputs_written()
         if warn:
             ratio = self._work.item(_MINIMUM_LOAD_RATIO_AT)
-            self.log(core.interval.minimum_load_warning(ratio).replace("%", "%%"), core.fmi_slave.Fmi2Status.warning)
+            self.log(core.bearing.interval_outputs.minimum_load_warning(ratio).replace("%", "%%"), core.fmi_slave.Fmi2Status.warning)
 
     def _update_outputs(self):
         """The outputs at the communication point, from the model's state (outside the steps)."""
@@ -221,7 +222,7 @@ class RotorBearing(core.fmi_slave.SolverSteppedSlave):
             self._model = None
             return
         interval_values = {name: self._values[name]          # the restored ones
-                           for name in core.interval.OUTPUTS + core.interval.ENVELOPE_OUTPUTS}
+                           for name in core.bearing.interval_outputs.OUTPUTS + core.bearing.interval_outputs.ENVELOPE_OUTPUTS}
         self._initialize()   # parameters come from the restored values, checked as at initialization
         self._values.update(interval_values)
         state = restored_floats(data["state"], len(self._model.state), "the state vector is not valid")
@@ -238,7 +239,7 @@ class RotorBearing(core.fmi_slave.SolverSteppedSlave):
         clearance, viscosity = restored_floats([data["clearance"], data["viscosity"]], 2,
                                                "the state's operating clearance or viscosity is not valid")
         temperatures = [self._spec[name].bounds for name in ("inner_ring_temperature", "outer_ring_temperature")]
-        if not (viscosity > 0.0 and core.clearance.clearance_holds(self._model.params, clearance, *temperatures)):
+        if not (viscosity > 0.0 and core.bearing.clearance.clearance_holds(self._model.params, clearance, *temperatures)):
             raise ValueError("the state's operating clearance or viscosity is not valid")
         self._model.solver_steps = solver_steps
         self._model.extra_time = extra_time

@@ -15,10 +15,11 @@ core = load_core(__file__)
 fv = core.fmi_variables
 Variable = fv.Variable
 INPUT, OUTPUT, CALCULATED = fv.INPUT, fv.OUTPUT, fv.CALCULATED_PARAMETER
-tbp = core.two_bearing_parameters
-comm = core.two_bearing_communication
+tbp = core.two_bearing.parameters
+comm = core.two_bearing.fmu_step
 BEARINGS = tbp.BEARINGS
-_parameters = core.parameters
+_parameters = core.one_bearing.parameters
+_limits = core.bearing.limits
 
 _ROTOR_PARAMETERS = fv.parameters_of(tbp.TwoBearingRotorParameters, exclude=BEARINGS)
 _DEFAULT_BEARING = tbp.default_bearing()
@@ -46,13 +47,13 @@ def _bearing_inputs(b):
     return (
         Variable(f"{b}.inner_ring_temperature", INPUT, "K", f"{label}: temperature of the inner ring (and, averaged "
                  "with the outer's, of the balls): sets its operating clearance", 293.15,
-                 bounds=_parameters.TEMPERATURE_RANGE),
+                 bounds=_limits.TEMPERATURE_RANGE),
         Variable(f"{b}.outer_ring_temperature", INPUT, "K", f"{label}: temperature of the outer ring: sets its "
-                 "operating clearance", 293.15, bounds=_parameters.TEMPERATURE_RANGE),
+                 "operating clearance", 293.15, bounds=_limits.TEMPERATURE_RANGE),
         Variable(f"{b}.oil_temperature", INPUT, "K", f"{label}: temperature of its oil: sets the viscosity when "
-                 "viscosity_40 and viscosity_100 give its curve", 293.15, bounds=_parameters.TEMPERATURE_RANGE),
+                 "viscosity_40 and viscosity_100 give its curve", 293.15, bounds=_limits.TEMPERATURE_RANGE),
         Variable(f"{b}.viscosity_factor", INPUT, "", f"{label}: the refrigerant's dilution of its oil (mixture's "
-                 "viscosity over the pure oil's)", 1.0, bounds=_parameters.VISCOSITY_FACTOR_RANGE),
+                 "viscosity over the pure oil's)", 1.0, bounds=_limits.VISCOSITY_FACTOR_RANGE),
     )
 
 
@@ -169,8 +170,8 @@ _read_inputs = operator.itemgetter(*_INPUT_NAMES)
 _read_conditions = tuple(operator.itemgetter(*(f"{b}.{c}" for c in _CONDITIONS)) for b in BEARINGS)
 _RATIO_AT = tuple(comm.W_OUTPUTS + comm.OUTPUTS.index(f"{b}.minimum_load_ratio") for b in BEARINGS)
 #: the outputs at the communication point (the others are the interval's)
-_STATE_OUTPUTS = frozenset(core.two_bearing.ROTOR_COLUMNS) | {f"{b}.{n}" for b in BEARINGS
-                                                              for n in core.two_bearing.BEARING_COLUMNS + ("f_vc",)}
+_STATE_OUTPUTS = frozenset(core.two_bearing.kernel.ROTOR_COLUMNS) | {f"{b}.{n}" for b in BEARINGS
+                                                              for n in core.two_bearing.kernel.BEARING_COLUMNS + ("f_vc",)}
 _MODEL_STATE_FIELDS = ("state", "solver_steps", "extra_time", "speed", "totals", "clearances", "viscosities",
                        "inputs")
 restored_floats = core.fmi_slave.restored_floats
@@ -192,15 +193,15 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
     def _initialize(self):
         values = self._values
         params = tbp.TwoBearingRotorParameters.from_flat({name: values[name] for name in _ALL_PARAMETERS})
-        self._model = model = core.two_bearing_model.TwoBearingRotorModel(params)
-        bearing_constants = [core.interval.BearingConstants.of(model.bearing_params(i)) for i in range(2)]
+        self._model = model = core.two_bearing.model.TwoBearingRotorModel(params)
+        bearing_constants = [core.bearing.interval_outputs.BearingConstants.of(model.bearing_params(i)) for i in range(2)]
         self._constants = [constants.as_array() for constants in bearing_constants]
         for b, constants in zip(BEARINGS, bearing_constants):
             values[f"{b}.dynamic_load_rating_used"] = constants.dynamic_load_rating
             values[f"{b}.static_load_rating_used"] = constants.static_load_rating
             values[f"{b}.fatigue_load_limit_used"] = constants.fatigue_load_limit
         self._work = comm.new_work()
-        self._totals = [core.interval.RunTotals(comm.totals_of(self._work, i)) for i in range(2)]
+        self._totals = [core.bearing.interval_outputs.RunTotals(comm.totals_of(self._work, i)) for i in range(2)]
         self._step_problems = {}
         self._inputs = _read_inputs(values)
         self._speed = self._inputs[0]
@@ -210,7 +211,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
         self._update_outputs()
         for i, b in enumerate(BEARINGS):
             fx, fy = values[f"{b}.bearing_force_x"], values[f"{b}.bearing_force_y"]
-            initial = core.interval.initial_outputs(
+            initial = core.bearing.interval_outputs.initial_outputs(
                 values[f"{b}.x"], values[f"{b}.y"], values[f"{b}.max_ball_load"], math.sqrt(fx ** 2 + fy ** 2),
                 self._inputs[0], self._viscosities[i], bearing_constants[i])
             values.update({f"{b}.{n}": v for n, v in initial.items()})
@@ -227,9 +228,9 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
                 continue
             inner, outer, oil, factor = conditions
             params = self._model.bearing_params(i)
-            clearance = core.clearance.operating_clearance(params, inner, outer)
+            clearance = core.bearing.clearance.operating_clearance(params, inner, outer)
             self._model.set_clearance(i, clearance)
-            self._viscosities[i] = core.lubrication.operating_viscosity(params, oil, factor)
+            self._viscosities[i] = core.bearing.lubrication.operating_viscosity(params, oil, factor)
             values[f"{b}.operating_clearance"], values[f"{b}.operating_viscosity"] = clearance, self._viscosities[i]
             self._conditions[i] = conditions
 
@@ -238,7 +239,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
         self._set_conditions()
         model = self._model
         n_steps, h_last = model.split(step_size)
-        loads = core.two_bearing_model.loads_of(model.params.radial_load, *inputs[2:])
+        loads = core.two_bearing.model.loads_of(model.params.radial_load, *inputs[2:])
         status, done, warn_a, warn_b = comm.step(
             model.state, model.rotor, *model.bearings, *model.faults, *self._constants, self._work, n_steps,
             model.params.solver_step, h_last, step_size, inputs[0], inputs[1], *loads, *self._viscosities)
@@ -247,13 +248,13 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
         self._outputs_written()
         for b, warn, at in zip(BEARINGS, (warn_a, warn_b), _RATIO_AT):
             if warn:
-                message = core.interval.minimum_load_warning(self._work.item(at))
+                message = core.bearing.interval_outputs.minimum_load_warning(self._work.item(at))
                 self.log(f"{b}: {message}".replace("%", "%%"), core.fmi_slave.Fmi2Status.warning)
 
     def _update_outputs(self):
         """The outputs at the communication point, from the model's state (outside the steps)."""
         model = self._model
-        loads = core.two_bearing_model.loads_of(model.params.radial_load, *self._inputs[2:])
+        loads = core.two_bearing.model.loads_of(model.params.radial_load, *self._inputs[2:])
         out = comm.outputs_of(self._work)
         comm.write_state_outputs(model.state, model.rotor, *model.bearings, *model.faults, out, self._speed,
                                  self._inputs[1], *loads)
@@ -280,7 +281,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
             self._model = None
             return
         interval_names = [f"{b}.{n}" for b in BEARINGS
-                          for n in core.interval.OUTPUTS + core.interval.ENVELOPE_OUTPUTS] + \
+                          for n in core.bearing.interval_outputs.OUTPUTS + core.bearing.interval_outputs.ENVELOPE_OUTPUTS] + \
             ["friction_torque", "power_loss", "energy_loss"]
         interval_values = {name: self._values[name] for name in interval_names}
         self._initialize()
@@ -307,7 +308,7 @@ class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
         viscosities = restored_floats(data["viscosities"], 2, "the state's viscosities are not valid")
         for i, b in enumerate(BEARINGS):
             temperatures = [self._spec[f"{b}.{n}"].bounds for n in ("inner_ring_temperature", "outer_ring_temperature")]
-            if not (viscosities[i] > 0.0 and core.clearance.clearance_holds(model.bearing_params(i), clearances[i],
+            if not (viscosities[i] > 0.0 and core.bearing.clearance.clearance_holds(model.bearing_params(i), clearances[i],
                                                                             *temperatures)):
                 raise ValueError("the state's operating clearance or viscosity is not valid")
         model.state[:] = state

@@ -14,7 +14,7 @@ from rotorbearing_fmu_loader import load_core
 core = load_core(__file__)
 Variable = core.fmi_variables.Variable
 INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
-unbalance = core.unbalance
+unbalance = core.drive.unbalance
 
 #: the couple's parameters: after the first outputs, so that no earlier value reference moves
 _COUPLE = ("couple_unbalance", "couple_phase")

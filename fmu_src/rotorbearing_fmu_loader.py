@@ -45,7 +45,8 @@ def _stable_copy(source: Path, name: str):
     root = cache_root()
     target = root / name
     if (target / "__init__.py").is_file():
-        _add_kernels(source / "__pycache__", target / "__pycache__")
+        for shipped in sorted(source.rglob("__pycache__")):     # the package's and each sub-package's
+            _add_kernels(shipped, target / shipped.relative_to(source))
         return root
     try:
         root.mkdir(parents=True, exist_ok=True)

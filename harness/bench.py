@@ -37,7 +37,7 @@ def bench_kernel(quick: bool) -> dict:
 def bench_two_bearing(quick: bool, steps_per_s: float) -> dict:
     """The rotor on two bearings (11 balls each, the default case) against RotorBearing's kernel
     (``steps_per_s``, measured in the same run): one RK4 step evaluates both bearings at every stage."""
-    from rotorbearing import two_bearing_model
+    from rotorbearing.two_bearing import model as two_bearing_model
     p = two_bearing_model.TwoBearingRotorParameters()
     span = 0.5 if quick else 2.0
     two_bearing_model.simulate(p, stop_time=0.01)     # compile or load the cache outside the timing
@@ -50,7 +50,7 @@ def bench_interval_statistics(quick: bool) -> dict:
     """What collecting the interval statistics costs the kernel: the same
     advance with and without them, interleaved, medians."""
     import rotorbearing as rb
-    from rotorbearing import kernel
+    from rotorbearing.bearing import contact
     p = rb.RotorBearingParameters()
     model = rb.RotorBearingModel(p)
     inputs = rb.Inputs(omega=p.omega)
@@ -65,7 +65,7 @@ def bench_interval_statistics(quick: bool) -> dict:
         start = time.perf_counter()
         model.advance(span, inputs)
         without.append(time.perf_counter() - start)
-    assert model.stats[kernel.ST_WEIGHT] > 0
+    assert model.stats[contact.ST_WEIGHT] > 0
     return {"interval_statistics_cost": statistics.median(with_stats) / statistics.median(without) - 1.0}
 
 
@@ -192,7 +192,7 @@ def bench_drive_cycle(quick: bool) -> dict:
 
 def bench_scipy(quick: bool, steps_per_s: float) -> dict:
     import rotorbearing as rb
-    from rotorbearing.reference import solve
+    from rotorbearing.reference.equations import solve
     p = rb.RotorBearingParameters()
     span = 0.02 if quick else 0.05
     t_eval = np.linspace(0.0, span, int(round(span / 1e-4)) + 1)

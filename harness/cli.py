@@ -12,7 +12,7 @@ import math
 import sys
 from pathlib import Path
 
-from rotorbearing.parameters import ParameterError
+from rotorbearing.errors import ParameterError
 
 from harness.errors import FMUCallError, HarnessError, UserError
 
@@ -192,7 +192,7 @@ def _two_bearing(args) -> int:
 
 
 def _stiffness(args) -> int:
-    from rotorbearing.hertz import bearing_stiffness, stribeck_ratio
+    from rotorbearing.bearing.hertz import bearing_stiffness, stribeck_ratio
     exact = bearing_stiffness(args.ball_diameter, args.pitch_diameter, args.conformity_inner, args.conformity_outer,
                               args.modulus, args.poisson, exact=True)
     approx = bearing_stiffness(args.ball_diameter, args.pitch_diameter, args.conformity_inner,

@@ -1,15 +1,63 @@
-"""What every steppable rotor model shares: a communication step split once into whole solver
-steps and a shortened last one (checked against max_solver_steps_per_step), and the steps the
-kernel took counted, a fault raised as DivergenceError with the model's own message."""
+"""What every steppable rotor model shares: a duration as whole fixed steps plus a last shortened
+one (checked against max_solver_steps_per_step), the kernels' status codes, and the steps a kernel
+took counted, a fault raised as DivergenceError with the model's own message."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from .kernel import OK
-from .parameters import ParameterError
-from .split import checked_split, split_duration
+from .errors import INT32_MAX, ParameterError
+
+#: a kernel's ``advance`` status codes
+OK = 0
+NOT_FINITE = 1
+BEYOND_LIMIT = 2
+
+#: Default of max_solver_steps_per_step: about 10 s of the native kernel's work (it does about
+#: 9.5 million RK4 steps a second), so that a host's mistake (a communication step of 1e10 s, or
+#: a solver_step far too small for it) is refused at once instead of hanging the host
+MAX_SOLVER_STEPS_PER_STEP = 100_000_000
+#: the values max_solver_steps_per_step may take (an FMI 2.0 Integer is 32 bits)
+STEP_LIMIT_RANGE = (1, INT32_MAX)
+
+
+def split_duration(duration: float, solver_step: float) -> tuple[int, float]:
+    """(full RK4 steps, length of a last shortened step) covering ``duration``.
+
+    A duration within 1e-9 of a whole number of steps counts as whole, so a
+    communication step of 1e-4 s with solver steps of 1e-5 s makes exactly 10.
+    A duration shorter than 1e-9 of a step makes none: (0, 0.0).
+    """
+    n = round(duration / solver_step)
+    if n >= 1 and math.isclose(n * solver_step, duration, rel_tol=1e-9, abs_tol=0.0):
+        return n, 0.0
+    n = int(math.floor(duration / solver_step))
+    rest = duration - n * solver_step
+    if rest <= 1e-9 * solver_step:
+        return n, 0.0
+    return n, rest
+
+
+def step_count_problem(duration: float, solver_step: float, max_steps: int, name: str = "duration") -> str | None:
+    """Why ``duration`` [s] is too long to split into steps of ``solver_step``, or None.
+
+    More than ``max_steps`` solver steps is refused: the limit keeps a step's
+    work bounded and its step count a small integer (the native kernel's
+    rb_split_duration casts it).  The native FMUs say the same words.
+    """
+    if duration / solver_step <= max_steps:
+        return None
+    return (f"{name} = {duration!r} s would take more than max_solver_steps_per_step = {max_steps} solver steps of "
+            f"solver_step = {solver_step!r} s (take shorter steps, or raise max_solver_steps_per_step)")
+
+
+def checked_split(duration: float, solver_step: float, max_steps: int) -> tuple[int, float]:
+    """``split_duration``, after refusing (ParameterError) a duration of more than ``max_steps`` steps."""
+    problem = step_count_problem(duration, solver_step, max_steps)
+    if problem is not None:
+        raise ParameterError(problem)
+    return split_duration(duration, solver_step)
 
 
 class DivergenceError(ArithmeticError):

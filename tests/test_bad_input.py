@@ -46,10 +46,10 @@ def declared_ranges(component, md):
     Parameters: the ranges of the core's parameter dataclasses, which the FMU
     declares as min/max (checked here; FMI's min/max cannot say that an end is
     open, as 0 is for a mass); inputs: the declared min/max, both inclusive."""
-    from rotorbearing import two_bearing_parameters as two
-    from rotorbearing.motor import MOTOR_RANGES
-    from rotorbearing.parameters import INTEGER_RANGES, RANGES
-    from rotorbearing.unbalance import UNBALANCE_RANGES
+    from rotorbearing.two_bearing import parameters as two
+    from rotorbearing.drive.motor import MOTOR_RANGES
+    from rotorbearing.one_bearing.parameters import INTEGER_RANGES, RANGES
+    from rotorbearing.drive.unbalance import UNBALANCE_RANGES
     integers = {n: (lo, True, hi, True) for n, (lo, hi) in INTEGER_RANGES.items()}
     bearing = {n: r for n, r in {**RANGES, **integers}.items() if n in two.BEARING_FIELDS}
     tables = {"RotorBearing": {**RANGES, **integers},

@@ -7,10 +7,10 @@ from scipy.integrate import solve_ivp
 
 import harness
 import rotorbearing as rb
-from rotorbearing.reference import coupled_rhs
-from rotorbearing.coupled import simulate_coupled
-from rotorbearing.motor import MotorParameters
-from rotorbearing.unbalance import UnbalanceParameters
+from rotorbearing.reference.equations import coupled_rhs
+from rotorbearing.reference.coupled import simulate_coupled
+from rotorbearing.drive.motor import MotorParameters
+from rotorbearing.drive.unbalance import UnbalanceParameters
 
 RUN_UP = dict(speed_start_rpm=3000.0, speed_end_rpm=6000.0, ramp_start=0.05, ramp_time=0.4)
 UNBALANCE = 2e-6      # kg.m: 0.79 N at 6000 rpm, beside the 6 N load

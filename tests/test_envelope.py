@@ -14,7 +14,7 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 import rotorbearing as rb
-from rotorbearing import clearance, life, lubrication, ratings
+from rotorbearing.bearing import clearance, life, lubrication, ratings
 from stepping import Stepper
 
 # the NSK 6002 of the model: ball diameter, and the pitch diameter R_in + R_out [mm]

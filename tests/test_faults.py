@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 from numba import njit
 
+from rotorbearing.bearing import contact
 import rotorbearing as rb
 from harness.analysis import signals as an
 from harness.studies import faults as hf
-from rotorbearing import kernel
-from rotorbearing.faults import F_BALL_INNER_DEPTH, F_DEPTH, fault_array
+from rotorbearing.one_bearing import kernel
+from rotorbearing.bearing.faults import F_BALL_INNER_DEPTH, F_DEPTH, fault_array
 
 SPEED = 5500.0
 Z = 9
@@ -255,7 +256,7 @@ def test_the_drop_into_a_defect_is_the_geometry_of_ball_and_race():
 
 
 def test_a_ball_over_the_defects_centre_loses_that_depth_in_the_kernel():
-    c, s = kernel.ball_tables(Z)
+    c, s = contact.ball_tables(Z)
     x = 25e-6                                              # ball 1 on the load line
     ball_at_outer, ball_at_inner = ball_defect_drops()
     # (location, cos and sin of the defect channel's angle, the drop): a race defect under ball 1;
@@ -264,11 +265,11 @@ def test_a_ball_over_the_defects_centre_loses_that_depth_in_the_kernel():
                                    (3, 1.0, 0.0, ball_at_outer), (3, -1.0, 0.0, ball_at_inner)):
         p = params(defect_location=location, defect_width=W, defect_depth=2e-5)
         loads = np.empty(Z)
-        kernel.fault_force(x, 0.0, 1.0, 0.0, p.radial_clearance, p.contact_stiffness, c, s, fault_array(p), cd, sd,
+        contact.fault_force(x, 0.0, 1.0, 0.0, p.radial_clearance, p.contact_stiffness, c, s, fault_array(p), cd, sd,
                            1.0, 0.0, 1.0, 0.0, loads)
         assert loads[0] == pytest.approx(p.contact_stiffness * (x - p.radial_clearance - drop) ** 1.5, rel=1e-9)
         healthy = np.empty(Z)
-        kernel.ball_loads(x, 0.0, 1.0, 0.0, p.radial_clearance, p.contact_stiffness, c, s, healthy)
+        contact.ball_loads(x, 0.0, 1.0, 0.0, p.radial_clearance, p.contact_stiffness, c, s, healthy)
         assert np.array_equal(loads[1:], healthy[1:])
 
 
@@ -310,12 +311,12 @@ def test_the_defects_profile_is_the_half_sine_over_the_half_width_of_the_geometr
     p = params(defect_location=location, **SHALLOW)
     half = HALF_WIDTH[location]
     f = fault_array(p)
-    c, s = kernel.ball_tables(Z)
+    c, s = contact.ball_tables(Z)
     x, k, gamma = 20e-6, p.contact_stiffness, p.radial_clearance       # ball 1 on the load line
     for fraction in ACROSS:
         a = fraction * half                     # ball 1's angle from the defect's centre
         loads = np.empty(Z)
-        kernel.fault_force(x, 0.0, 1.0, 0.0, gamma, k, c, s, f, math.cos(a), math.sin(a), 1.0, 0.0, 1.0, 0.0,
+        contact.fault_force(x, 0.0, 1.0, 0.0, gamma, k, c, s, f, math.cos(a), math.sin(a), 1.0, 0.0, 1.0, 0.0,
                            loads)
         expected = k * (x - gamma - half_sine_drop(a, half)) ** 1.5
         # 1e-9: the angle passes through cos/sin/atan2, a few ulps of it
@@ -359,10 +360,10 @@ def test_waviness_adds_a_cos_n_theta_to_each_balls_deflection(race):
     order, amplitude = 4, 1e-6                  # 1 µm: its sign and size show at every loaded ball
     p = params(**{f"{race}_waviness_order": order, f"{race}_waviness_amplitude": amplitude})
     f = fault_array(p)
-    c, s = kernel.ball_tables(Z)
+    c, s = contact.ball_tables(Z)
     x, y, psi, phi = 12e-6, 5e-6, 0.3, 1.9
     loads = np.empty(Z)
-    kernel.fault_force(x, y, math.cos(psi), math.sin(psi), p.radial_clearance, p.contact_stiffness, c, s, f,
+    contact.fault_force(x, y, math.cos(psi), math.sin(psi), p.radial_clearance, p.contact_stiffness, c, s, f,
                        1.0, 0.0, math.cos(order * psi), math.sin(order * psi), math.cos(order * (psi - phi)),
                        math.sin(order * (psi - phi)), loads)
     expected = wavy_loads(x, y, psi, phi, **{race: (order, amplitude)})

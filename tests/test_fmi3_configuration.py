@@ -7,7 +7,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 
-from rotorbearing.parameters import MAX_BALLS
+from rotorbearing.bearing.limits import MAX_BALLS
 
 
 @pytest.fixture

@@ -51,9 +51,9 @@ UNBALANCE = 2e-6
 
 @pytest.fixture(scope="module")
 def run_up_reference():
-    from rotorbearing.coupled import simulate_coupled
-    from rotorbearing.motor import MotorParameters
-    from rotorbearing.unbalance import UnbalanceParameters
+    from rotorbearing.reference.coupled import simulate_coupled
+    from rotorbearing.drive.motor import MotorParameters
+    from rotorbearing.drive.unbalance import UnbalanceParameters
     motor = MotorParameters(**{k.split(".")[1]: v for k, v in RUN_UP.items()})
     return simulate_coupled(rb.RotorBearingParameters(unbalance=0.0), motor, UnbalanceParameters(unbalance=UNBALANCE),
                             stop_time=0.3, output_interval=1e-4)

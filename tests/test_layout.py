@@ -43,6 +43,39 @@ def imports(name: str, path: Path, known: dict) -> list[tuple[str, list[str], in
     return found
 
 
+#: the core's floors, lowest first: what every part uses (errors, units, the step split, what drives a rotor),
+#: one bearing and the drive, then each rotor model's own files (parameters, kernel, the compiled FMU step, the
+#: steppable model), the analyses and the references that use the models, and the package's front
+CORE_FLOORS = {"rotorbearing._jit": 0, "rotorbearing.errors": 0, "rotorbearing.units": 0,
+               "rotorbearing.stepping": 1, "rotorbearing.loads": 1,
+               "rotorbearing.bearing": 2, "rotorbearing.drive": 2,
+               "rotorbearing.analysis": 8, "rotorbearing.reference": 8}
+ROTOR_MODELS = ("rotorbearing.one_bearing", "rotorbearing.two_bearing")
+ROTOR_MODEL_FLOORS = {"parameters": 3, "kernel": 4, "fmu_step": 5, "model": 6, "": 7}
+#: a rotor model never uses another, but here: each bearing of TwoBearingRotor is still a whole
+#: RotorBearingParameters (of which the bearing's fields count) until one bearing has a parameter set of its own
+ROTOR_MODEL_CROSSINGS = {("rotorbearing.two_bearing.parameters", "rotorbearing.one_bearing.parameters"),
+                         ("rotorbearing.two_bearing.model", "rotorbearing.one_bearing.parameters")}
+
+
+def core_floor(name: str) -> int | None:
+    """The floor of a module of the core (None outside it)."""
+    if name == "rotorbearing":
+        return 9
+    if not name.startswith("rotorbearing."):
+        return None
+    for model in ROTOR_MODELS:
+        if name == model or name.startswith(model + "."):
+            return ROTOR_MODEL_FLOORS[name[len(model) + 1:]]
+    package = ".".join(name.split(".")[:2])
+    return CORE_FLOORS[package]
+
+
+def core_group(name: str) -> str:
+    """The sub-package (or top-level module) of the core that ``name`` belongs to."""
+    return ".".join(name.split(".")[:2])
+
+
 def floor(name: str) -> int | None:
     parts = name.split(".")
     if parts[0] != "harness":
@@ -104,6 +137,44 @@ def test_each_floor_uses_only_the_floors_below_it(graph):
     assert wrong == []
 
 
+def core_floor_violations(graph) -> list[str]:
+    """Each import of the core that goes up a floor, or sideways out of its sub-package."""
+    wrong = []
+    for m, found in graph.items():
+        if core_floor(m) is None:
+            continue
+        for target, _, line in found:
+            if core_floor(target) is None or target == m or (m, target) in ROTOR_MODEL_CROSSINGS:
+                continue
+            same_group = core_group(m) == core_group(target)
+            if core_floor(target) > core_floor(m) or (core_floor(target) == core_floor(m) and not same_group):
+                wrong.append(f"{m}:{line} imports {target}")
+    return wrong
+
+
+def test_each_floor_of_the_core_uses_only_the_floors_below_it(graph):
+    """Bearing physics below the rotor models, below their FMU steps; a module may also use its own
+    sub-package's modules of its floor (one bearing's contact from its interval outputs, say)."""
+    assert core_floor_violations(graph) == []
+
+
+def test_a_rotor_model_never_uses_another(graph):
+    wrong = [f"{m}:{line} imports {target}" for m, found in graph.items() for target, _, line in found
+             if core_group(m) in ROTOR_MODELS and core_group(target) in ROTOR_MODELS
+             and core_group(m) != core_group(target) and (m, target) not in ROTOR_MODEL_CROSSINGS]
+    assert wrong == []
+
+
+def test_one_bearing_uses_no_rotor_model(graph):
+    wrong = [f"{m}:{line} imports {target}" for m, found in graph.items() for target, _, line in found
+             if m.startswith("rotorbearing.bearing") and core_group(target) in ROTOR_MODELS + ("rotorbearing.drive",)]
+    assert wrong == []
+
+
+def test_every_module_of_the_core_has_a_floor():
+    assert [m for m in modules() if m.startswith("rotorbearing") and core_floor(m) is None] == []
+
+
 def test_a_study_never_uses_another_study(graph):
     studies = [m for m in graph if m.startswith("harness.studies.")]
     wrong = [f"{m}:{line} imports {target}" for m in studies for target, _, line in graph[m]
@@ -114,6 +185,17 @@ def test_a_study_never_uses_another_study(graph):
 def test_the_core_does_not_use_the_harness(graph):
     assert [f"{m} imports {t}" for m, found in graph.items() if m.startswith("rotorbearing")
             for t, _, _ in found if t.startswith("harness")] == []
+
+
+def test_the_core_floors_would_see_a_bearing_using_a_rotor_model_and_a_model_under_its_step():
+    upward = {"rotorbearing.bearing.interval_outputs": [("rotorbearing.one_bearing.parameters", [], 28)],
+              "rotorbearing.two_bearing.fmu_step": [("rotorbearing.two_bearing.model", [], 9)],
+              "rotorbearing.bearing.hertz": [("rotorbearing.bearing.life", [], 3)],          # same floor, allowed
+              "rotorbearing.drive.motor": [("rotorbearing.bearing.friction", [], 4)]}         # sideways
+    assert core_floor_violations(upward) == [
+        "rotorbearing.bearing.interval_outputs:28 imports rotorbearing.one_bearing.parameters",
+        "rotorbearing.two_bearing.fmu_step:9 imports rotorbearing.two_bearing.model",
+        "rotorbearing.drive.motor:4 imports rotorbearing.bearing.friction"]
 
 
 def test_the_checks_would_see_a_circle_and_a_private_name(tmp_path):

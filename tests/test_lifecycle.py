@@ -156,7 +156,7 @@ def test_variable_communication_steps_and_instances_side_by_side(fmu_dir, name):
     path = str(fmu_dir / f"{name}.fmu")
     # the state outputs: the interval statistics are over each step, so they differ with the steps by design
     # (a bearing's, bearing_a.x_mean, ..., and the rotor's sums of them)
-    from rotorbearing.interval import ENVELOPE_OUTPUTS, OUTPUTS as INTERVAL_OUTPUTS
+    from rotorbearing.bearing.interval_outputs import ENVELOPE_OUTPUTS, OUTPUTS as INTERVAL_OUTPUTS
     names = [n for n in outputs_of(path) if n.rpartition(".")[2] not in INTERVAL_OUTPUTS + ENVELOPE_OUTPUTS]
     times = np.cumsum(STEPS)
     alone = []

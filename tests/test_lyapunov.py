@@ -6,7 +6,7 @@ import pytest
 
 import rotorbearing as rb
 from rotorbearing._jit import njit
-from rotorbearing.lyapunov import benettin, rotor_lyapunov
+from rotorbearing.analysis.lyapunov import benettin, rotor_lyapunov
 
 
 @njit
@@ -83,7 +83,7 @@ def test_an_unbalance_of_2e_5_is_chaotic_for_every_ball_count(n_balls, exponent)
 
 
 def _run_states(p, stop_time):
-    from rotorbearing.lyapunov import run_states
+    from rotorbearing.analysis.lyapunov import run_states
     return run_states(rb.simulate(p, stop_time=stop_time, output_interval=1e-4))
 
 
@@ -111,7 +111,7 @@ def test_the_run_as_reference_is_chaotic_where_the_integrated_one_is():
 
 
 def test_a_reference_that_is_not_the_run_is_refused():
-    from rotorbearing.parameters import ParameterError
+    from rotorbearing.errors import ParameterError
     p = rb.RotorBearingParameters(n_balls=9)
     states, step = _run_states(p, 0.2)
     with pytest.raises(ParameterError, match="reference covers 0.2 s; the exponent needs transient"):

@@ -7,8 +7,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import rotorbearing as rb
-from rotorbearing.motor import MotorLoadModel, MotorParameters
-from rotorbearing.unbalance import UnbalanceParameters, fixed_frame_force, rotor_frame_force, rotor_frame_moment
+from rotorbearing.drive.motor import MotorLoadModel, MotorParameters
+from rotorbearing.drive.unbalance import UnbalanceParameters, fixed_frame_force, rotor_frame_force, rotor_frame_moment
 
 
 def test_pi_speed_step_follows_the_critically_damped_closed_form():

@@ -11,10 +11,11 @@ from fmpy.validation import validate_fmu
 
 from stepping import Stepper, max_relative_difference, run
 
+from rotorbearing.bearing import contact
 import rotorbearing as rb
-from rotorbearing import kernel, two_bearing
-from rotorbearing.two_bearing_model import TwoBearingRotorModel
-from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+from rotorbearing.two_bearing import kernel as two_bearing
+from rotorbearing.two_bearing.model import TwoBearingRotorModel
+from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
 
 FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 TOLERANCE = 1e-12     # of each output's peak-to-peak over the run (the bound)
@@ -337,9 +338,9 @@ def test_fmi3_ball_loads_are_the_kernels_and_sum_to_the_bearing_force(native):
         s.close()
     assert loads.shape == (9,)
     p = rb.RotorBearingParameters(n_balls=9)
-    ball_cos, ball_sin = kernel.ball_tables(9)
+    ball_cos, ball_sin = contact.ball_tables(9)
     expected = np.empty(9)
-    kernel.ball_loads(x, y, math.cos(cage), math.sin(cage), p.radial_clearance, p.contact_stiffness, ball_cos,
+    contact.ball_loads(x, y, math.cos(cage), math.sin(cage), p.radial_clearance, p.contact_stiffness, ball_cos,
                       ball_sin, expected)
     assert np.array_equal(loads, expected)
     theta = 2 * np.pi * np.arange(9) / 9 + cage

@@ -93,7 +93,7 @@ def test_papers_physical_claims(study):
 
 
 # -- an independent solution of the paper's equations ---------------------------------
-# Table 1 (K in N/m^1.5, see rotorbearing.parameters), eq. (4) for the cage,
+# Table 1 (K in N/m^1.5, see rotorbearing.one_bearing.parameters), eq. (4) for the cage,
 # eqs. (8)-(11) with F_u = 0, x0 = y0 = 1 µm at rest, 5500 rpm: transcribed here,
 # integrated by scipy's DOP853, sharing nothing with the project's kernel.
 PAPER = dict(m=1.2, c=200.0, W=6.0, K=7.055e9, gamma=2e-6, R_b=9.37e-3, R_a=14.43e-3, rpm=5500.0)

@@ -4,7 +4,7 @@ import math
 import pytest
 
 from rotorbearing import ParameterError, RotorBearingParameters
-from rotorbearing.parameters import field_names
+from rotorbearing.one_bearing.parameters import field_names
 
 
 def test_defaults_are_the_papers_table_1():

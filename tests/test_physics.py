@@ -8,7 +8,7 @@ from numpy.testing import assert_allclose
 from scipy.optimize import brentq
 
 import rotorbearing as rb
-from rotorbearing.reference import dop853
+from rotorbearing.reference.equations import dop853
 
 STILL = rb.Inputs(omega=0.0)   # rotor at rest: the balls stay where they are
 

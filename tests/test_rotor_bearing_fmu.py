@@ -26,8 +26,8 @@ INPUTS = ["omega", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase", "inner_ring_tem
           "oil_temperature", "viscosity_factor"]
 # the operating envelope's outputs come last: no earlier output's value reference moved
 OUTPUTS = ["x", "y", "vx", "vy", "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load",
-           "rotor_angle", "cage_angle", "f_vc", *rb.interval.OUTPUTS, "ax", "ay", "operating_clearance",
-           "operating_viscosity", *rb.interval.ENVELOPE_OUTPUTS]
+           "rotor_angle", "cage_angle", "f_vc", *rb.bearing.interval_outputs.OUTPUTS, "ax", "ay", "operating_clearance",
+           "operating_viscosity", *rb.bearing.interval_outputs.ENVELOPE_OUTPUTS]
 
 
 def test_fmpy_validate_finds_no_problem(rotor_bearing_fmu):
@@ -72,8 +72,8 @@ def test_core_module_is_bundled_under_a_unique_name(rotor_bearing_fmu):
         name = json.loads(z.read("resources/core.json"))["module"]
         files = z.namelist()
     assert name.startswith("rotorbearing_") and len(name) == len("rotorbearing_") + 12
-    assert f"resources/core/{name}/kernel.py" in files
-    assert "resources/core/rotorbearing/kernel.py" not in files
+    assert f"resources/core/{name}/one_bearing/kernel.py" in files
+    assert "resources/core/rotorbearing/one_bearing/kernel.py" not in files
 
 
 def test_fmu_reproduces_the_core_trajectory(rotor_bearing_fmu):
@@ -368,7 +368,7 @@ def test_two_versions_of_an_fmu_run_side_by_side_in_one_process(rotor_bearing_fm
     for part in ("rotorbearing", "fmu_src"):
         shutil.copytree(ROOT / part, source / part, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy2(ROOT / "build_fmu.py", source)
-    parameters = source / "rotorbearing" / "parameters.py"
+    parameters = source / "rotorbearing" / "one_bearing" / "parameters.py"
     text = parameters.read_text()
     assert "radial_load: float = field(default=6.0," in text
     parameters.write_text(text.replace("radial_load: float = field(default=6.0,",
@@ -450,16 +450,21 @@ f.terminate(); f.freeInstance()
 def test_the_first_start_loads_the_kernels_the_fmu_carries_and_compiles_nothing(rotor_bearing_fmu, tmp_path):
     with zipfile.ZipFile(rotor_bearing_fmu) as z:
         module = json.loads(z.read("resources/core.json"))["module"]
-        inside = f"resources/core/{module}/__pycache__/"
-        shipped = {n[len(inside):]: z.read(n) for n in z.namelist() if n.startswith(inside)}
-    assert any(n.startswith("communication.step-") and n.endswith(".nbi") for n in shipped), sorted(shipped)
+        inside = f"resources/core/{module}/"
+        # each package of the core keeps its kernels in its own __pycache__
+        shipped = {n[len(inside):]: z.read(n) for n in z.namelist()
+                   if n.startswith(inside) and "/__pycache__/" in f"/{n[len(inside):]}"}
+    assert any(n.startswith("one_bearing/__pycache__/fmu_step.step-") and n.endswith(".nbi") for n in shipped), \
+        sorted(shipped)
+    assert any(n.startswith("bearing/__pycache__/contact.") for n in shipped), sorted(shipped)
     env = {k: v for k, v in __import__("os").environ.items() if k != "NUMBA_CACHE_DIR"}
     run = subprocess.run([sys.executable, "-c", FIRST_START, rotor_bearing_fmu], capture_output=True, text=True,
                          timeout=600, env={**env, "ROTORBEARING_CACHE_DIR": str(tmp_path / "cores")})
     assert run.returncode == 0, run.stderr[-2000:]
     # numba rewrites a function's index when it compiles an overload: none was, none written
-    cache = tmp_path / "cores" / module / "__pycache__"
-    after = {p.name: p.read_bytes() for p in cache.iterdir() if p.suffix in (".nbi", ".nbc")}
+    cache = tmp_path / "cores" / module
+    after = {p.relative_to(cache).as_posix(): p.read_bytes() for p in cache.rglob("__pycache__/*")
+             if p.suffix in (".nbi", ".nbc")}
     assert after == shipped, (set(after) ^ set(shipped), [n for n in shipped if after.get(n) != shipped[n]])
 
 
@@ -481,6 +486,29 @@ def test_a_core_folder_made_by_another_fmu_gets_the_kernels_it_lacks(tmp_path):
     assert {p.name: p.read_bytes() for p in cache.iterdir()} == {
         "kernel.advance-1.py311.nbi": b"index a", "kernel.advance-1.py311.1.nbc": b"data a",
         "motor.step-5.py311.nbi": b"compiled here"}
+
+
+def test_a_core_folder_made_by_another_fmu_gets_each_sub_packages_kernels(tmp_path, monkeypatch):
+    from conftest import ROOT
+    sys.path.insert(0, str(ROOT / "fmu_src"))
+    try:
+        import rotorbearing_fmu_loader as loader
+    finally:
+        sys.path.remove(str(ROOT / "fmu_src"))
+    monkeypatch.setenv(loader.CACHE_ENV, str(tmp_path / "cores"))
+    name = "rotorbearing_000000000000"
+    shipped = tmp_path / "fmu" / name
+    for folder in (shipped, shipped / "bearing"):
+        (folder / "__pycache__").mkdir(parents=True)
+        (folder / "__init__.py").write_text("")
+    (shipped / "__pycache__" / "loads.f-1.py311.nbi").write_bytes(b"top")
+    (shipped / "bearing" / "__pycache__" / "contact.g-2.py311.nbi").write_bytes(b"sub")
+    made = tmp_path / "cores" / name          # by an FMU of the same core that carried no kernels
+    (made / "bearing").mkdir(parents=True)
+    (made / "__init__.py").write_text("")
+    assert loader._stable_copy(shipped, name) == tmp_path / "cores"
+    assert (made / "__pycache__" / "loads.f-1.py311.nbi").read_bytes() == b"top"
+    assert (made / "bearing" / "__pycache__" / "contact.g-2.py311.nbi").read_bytes() == b"sub"
 
 
 def test_the_fmu_needs_numpy_and_numba_only(rotor_bearing_fmu):

@@ -8,9 +8,9 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq
 
+from rotorbearing.bearing import contact
 import rotorbearing as rb
-from rotorbearing import kernel
-from rotorbearing import rotor_modes as rm
+from rotorbearing.analysis import rotor_modes as rm
 
 K = 7.055e9          # N/m^1.5, the paper's contact stiffness
 N = 9
@@ -54,9 +54,9 @@ def test_static_forces_balance_load_and_moment(load_position):
     # the bearings' own forces at the deflections found, summed over the pitch here
     forces = []
     for s, d in zip(r.supports, eq.deflections):
-        cos, sin = kernel.ball_tables(s.n_balls)
+        cos, sin = contact.ball_tables(s.n_balls)
         angles = 2 * np.pi / s.n_balls * np.arange(rm.ANGLES_PER_PITCH) / rm.ANGLES_PER_PITCH
-        forces.append(np.mean([kernel.bearing_force(d[0], d[1], math.cos(a), math.sin(a), s.radial_clearance, K,
+        forces.append(np.mean([contact.bearing_force(d[0], d[1], math.cos(a), math.sin(a), s.radial_clearance, K,
                                                     cos, sin)[:2] for a in angles], axis=0))
     forces = np.array(forces)
     # 1e-12 of the load: Newton's tolerance
@@ -80,8 +80,8 @@ def test_static_deflection_at_a_cage_angle_is_the_hertz_root(clearance, cage_ang
         assert_allclose(d[0], hertz_root(load, clearance), rtol=1e-11)
         assert abs(d[1]) < 1e-12 * d[0]
     # at any angle the kernel's own force carries the load
-    cos, sin = kernel.ball_tables(N)
-    f = kernel.bearing_force(d[0], d[1], math.cos(cage_angle), math.sin(cage_angle), clearance, K, cos, sin)
+    cos, sin = contact.ball_tables(N)
+    f = contact.bearing_force(d[0], d[1], math.cos(cage_angle), math.sin(cage_angle), clearance, K, cos, sin)
     assert_allclose(f[:2], (load, 0.0), atol=1e-11 * load)
 
 
@@ -89,8 +89,8 @@ def test_light_oblique_load_with_clearance_on_two_balls():
     # 0.2 N at 37 degrees with 10 um of clearance: two balls carry (or one, on its line)
     share = 0.2 * np.array([math.cos(0.65), math.sin(0.65)])
     d = rm.static_deflection(support(0.0, 1e-5), share, cage_angle=0.1)
-    cos, sin = kernel.ball_tables(N)
-    fx, fy, loaded, _ = kernel.bearing_force(d[0], d[1], math.cos(0.1), math.sin(0.1), 1e-5, K, cos, sin)
+    cos, sin = contact.ball_tables(N)
+    fx, fy, loaded, _ = contact.bearing_force(d[0], d[1], math.cos(0.1), math.sin(0.1), 1e-5, K, cos, sin)
     assert loaded <= 2
     assert_allclose((fx, fy), share, atol=1e-12)
 
@@ -102,10 +102,10 @@ def test_stiffness_is_the_derivative_of_the_force(cage_angle):
     k = rm.support_stiffness(s, d, cage_angle)
     angles = [cage_angle] if cage_angle is not None else \
         2 * np.pi / N * np.arange(rm.ANGLES_PER_PITCH) / rm.ANGLES_PER_PITCH
-    cos, sin = kernel.ball_tables(N)
+    cos, sin = contact.ball_tables(N)
 
     def force(point):
-        return np.mean([kernel.bearing_force(point[0], point[1], math.cos(a), math.sin(a), 2e-6, K, cos, sin)[:2]
+        return np.mean([contact.bearing_force(point[0], point[1], math.cos(a), math.sin(a), 2e-6, K, cos, sin)[:2]
                         for a in angles], axis=0)
 
     h = 1e-11             # m, against deflections of 2.5e-6 m: central differences good to ~1e-5
@@ -205,8 +205,8 @@ def test_the_two_bearing_model_vibrates_and_whirls_as_its_linear_modes(speed_rpm
     # its static equilibrium: the lines of (x + i y) and (tilt_x + i tilt_y) lie at the modes'
     # frequencies, and each mode's forward and backward circles have the amplitudes its whirl
     # ratio gives, sqrt((1 + w)/(1 - w)): the model's gyroscopic sign and the analysis's agree
-    from rotorbearing.two_bearing_model import TwoBearingInputs, simulate
-    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+    from rotorbearing.two_bearing.model import TwoBearingInputs, simulate
+    from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
     omega = speed_rpm * rb.RPM
     p = TwoBearingRotorParameters().replace(**{f"{b}.{name}": value for b in ("bearing_a", "bearing_b")
                                                for name, value in (("radial_clearance", 0.0), ("damping", 0.0),

@@ -12,7 +12,7 @@ import rotorbearing as rb
 from harness.errors import UserError
 from harness.methods.sweep_store import grid, parse_set, parse_vary
 from harness.studies.sweep import SweepSettings, evaluate_point, run_sweep
-from rotorbearing.hertz import _ellipse, bearing_stiffness, stribeck_ratio
+from rotorbearing.bearing.hertz import _ellipse, bearing_stiffness, stribeck_ratio
 
 FAST = SweepSettings(transient=0.3, window=0.3, revolutions=20, lyapunov=False)
 
@@ -281,7 +281,7 @@ def same(a, b):
 def test_contact_stiffness_from_geometry_in_a_sweep_point():
     # "geometry" is the Hertz stiffness of the point's own ball and races (conformity 0.52,
     # E = 208 GPa, nu = 0.3): the same point as with that number given
-    from rotorbearing.hertz import stiffness_for
+    from rotorbearing.bearing.hertz import stiffness_for
     k = bearing_stiffness(4.762e-3, 9.37e-3 + 14.43e-3, 0.52, 0.52, 208e9, 0.3).total
     assert_allclose(stiffness_for(4.762e-3, 9.37e-3, 14.43e-3), k, rtol=1e-12)
     _, geometry, error = evaluate_point({"speed_rpm": 5500.0, "contact_stiffness": "geometry"}, FAST)
@@ -365,7 +365,7 @@ def test_stiffness_command_prints_the_hertz_figures():
 
 
 def test_bearing_frequencies_against_a_published_bearing_and_the_papers_cage_ratio():
-    from rotorbearing.bearing_frequencies import characteristic_frequencies
+    from rotorbearing.bearing.frequencies import characteristic_frequencies
     # the Case Western Reserve bearing data centre's 6205-2RS (9 balls, D = 0.3126 in, pitch
     # 1.537 in), in multiples of the shaft speed: BPFI 5.4152, BPFO 3.5848, FTF 0.39828,
     # and 4.7135 for twice the ball spin

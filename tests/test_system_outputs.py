@@ -13,7 +13,7 @@ from scipy.special import ellipe, ellipk
 
 import harness
 import rotorbearing as rb
-from rotorbearing import friction, hertz, interval, life
+from rotorbearing.bearing import friction, hertz, interval_outputs as interval, life
 
 STEP = 1e-2          # the system-level communication step
 
@@ -199,7 +199,7 @@ def test_drive_cycle_writes_its_files_and_its_summary_is_the_tables(fmu_dir, tmp
 
 def test_drive_cycle_conditions_reach_the_bearing(fmu_dir, tmp_path, monkeypatch):
     from harness.studies.drive_cycle import read_profile, run_drive_cycle
-    from rotorbearing import clearance, lubrication
+    from rotorbearing.bearing import clearance, lubrication
     monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
     path = tmp_path / "p.csv"     # the temperatures in degC, the dilution; linearly interpolated
     path.write_text("time_s,speed_rpm,oil_temperature_c,inner_ring_temperature_c,outer_ring_temperature_c,"

@@ -2,7 +2,7 @@
 model it reduces to, the lever rule, the linearised 4x4 system's natural frequencies, the gyroscopic
 split of the conical whirl, and the forced response to a couple unbalance.
 
-Every reference is computed here from its own formula; only ``kernel.bearing_force`` (the paper's
+Every reference is computed here from its own formula; only ``contact.bearing_force`` (the paper's
 eqs. 8-9, tested in test_kernel.py) is shared with the model.
 """
 import math
@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from rotorbearing import Inputs, RotorBearingModel, RotorBearingParameters, simulate as one_bearing_run
-from rotorbearing.model import DivergenceError
-from rotorbearing.parameters import ParameterError
-from rotorbearing.two_bearing_model import TwoBearingInputs, TwoBearingRotorModel, simulate
-from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+from rotorbearing.stepping import DivergenceError
+from rotorbearing.errors import ParameterError
+from rotorbearing.two_bearing.model import TwoBearingInputs, TwoBearingRotorModel, simulate
+from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
 
 K = RotorBearingParameters().contact_stiffness
 N_BALLS = RotorBearingParameters().n_balls
@@ -250,7 +250,7 @@ def test_couple_unbalance_drives_the_conical_mode_with_antiphase_bearing_forces(
 
 def test_ball_loads_add_up_to_each_bearing_force():
     """What the FMI 3.0 ball_loads arrays hold: each ball's load along its angle sums to the force."""
-    from rotorbearing import two_bearing
+    from rotorbearing.two_bearing import kernel as two_bearing
     model = TwoBearingRotorModel(symmetric(load_position=0.02, **{"bearing_b.n_balls": 9}))
     model.advance(0.0123, TwoBearingInputs())
     row = model.record(TwoBearingInputs())

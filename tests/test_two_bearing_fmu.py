@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from rotorbearing import interval
-from rotorbearing.two_bearing_model import TwoBearingInputs, TwoBearingRotorModel, simulate
-from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+from rotorbearing.bearing import interval_outputs as interval
+from rotorbearing.two_bearing.model import TwoBearingInputs, TwoBearingRotorModel, simulate
+from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
 from test_rotor_bearing_fmu import open_slave, start
 
 BEARINGS = ("bearing_a", "bearing_b")
@@ -36,7 +36,7 @@ def test_fmpy_validate_finds_no_problem(two_bearing_fmu):
 
 
 def test_every_bearing_parameter_has_both_prefixes(two_bearing_fmu):
-    from rotorbearing.two_bearing_parameters import BEARING_FIELDS
+    from rotorbearing.two_bearing.parameters import BEARING_FIELDS
     names = {v.name for v in fmpy.read_model_description(two_bearing_fmu).modelVariables}
     for b in BEARINGS:
         assert {f"{b}.{n}" for n in BEARING_FIELDS} <= names
@@ -166,7 +166,7 @@ def test_a_warm_inner_ring_preloads_only_its_own_bearing(two_bearing_fmu):
         fmu.freeInstance()
     assert clearance_b == TwoBearingRotorParameters().bearing_b.radial_clearance
     assert clearance_a < clearance_b
-    from rotorbearing.clearance import operating_clearance
+    from rotorbearing.bearing.clearance import operating_clearance
     assert clearance_a == operating_clearance(TwoBearingRotorParameters().bearing_a, 353.15, 293.15)
 
 

@@ -116,8 +116,8 @@ def test_the_unbalance_fmu_s_static_and_couple_unbalance_act_as_the_rotor_s_own(
     are the rotor's own static and couple unbalance's reactions: the same run, bit for bit."""
     if "M_rot" not in {v.name for v in variable_table("Unbalance")}:
         pytest.skip("the Unbalance FMU has no couple")
-    from rotorbearing.two_bearing_model import simulate
-    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+    from rotorbearing.two_bearing.model import simulate
+    from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
     system = harness.simulate(ssp_2b, stop_time=0.05, friction_feedback=False, parameters={
         "Unbalance.unbalance": 1e-6, "Unbalance.couple_unbalance": 4e-8, "Unbalance.couple_phase": 0.5,
         f"{T}load_position": 0.01})

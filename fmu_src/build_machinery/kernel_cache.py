@@ -5,7 +5,7 @@ in an index keyed by the source's content hash, the signature and the CPU
 (target triple, CPU name and features).  The build starts the FMU once in a
 fresh process, as a host would (instantiate, initialize, one doStep), with an
 empty core cache; what numba wrote there goes into the FMU beside the bundled
-core (``resources/core/<module>/__pycache__``).  On a machine with the build's
+core (each ``__pycache__`` of ``resources/core/<module>/``).  On a machine with the build's
 CPU the first start then loads the kernels instead of compiling them; on any
 other CPU numba finds no entry for it and compiles, as without them.
 """
@@ -46,7 +46,8 @@ class KernelCacheError(Exception):
 
 
 def first_start_kernels(fmu: Path, name: str) -> dict[str, bytes]:
-    """{file name: content} of what numba compiles at the first start of ``fmu`` (model ``name``)."""
+    """{path inside the core package: content} of what numba compiles at the first start of ``fmu`` (model
+    ``name``)."""
     with zipfile.ZipFile(fmu) as z:
         module = json.loads(z.read("resources/core.json"))["module"]
     with tempfile.TemporaryDirectory(prefix=f"kernels-{name}-") as temp:
@@ -57,10 +58,12 @@ def first_start_kernels(fmu: Path, name: str) -> dict[str, bytes]:
                              capture_output=True, text=True, timeout=900, env=env)
         if run.returncode != 0:
             raise KernelCacheError(f"the first start of {fmu.name} failed: {run.stderr.strip()[-2000:]}")
-        cache = temp / "cores" / module / "__pycache__"
-        if not cache.is_dir():
+        package = temp / "cores" / module
+        if not package.is_dir():
             return {}
-        return {p.name: p.read_bytes() for p in sorted(cache.iterdir()) if p.suffix in SUFFIXES}
+        # each sub-package of the core keeps its kernels in its own __pycache__
+        return {p.relative_to(package).as_posix(): p.read_bytes() for p in sorted(package.rglob("__pycache__/*"))
+                if p.suffix in SUFFIXES}
 
 
 def add_kernels(fmu: Path, name: str) -> int:
@@ -71,6 +74,6 @@ def add_kernels(fmu: Path, name: str) -> int:
     with zipfile.ZipFile(fmu) as z:
         module = json.loads(z.read("resources/core.json"))["module"]
     with zipfile.ZipFile(fmu, "a", zipfile.ZIP_DEFLATED) as z:
-        for file_name, data in kernels.items():
-            z.writestr(f"resources/core/{module}/__pycache__/{file_name}", data)
+        for inside, data in kernels.items():
+            z.writestr(f"resources/core/{module}/{inside}", data)
     return len(kernels)

@@ -31,10 +31,10 @@ class DescriptionError(Exception):
 def declared_ranges(name: str, variables) -> dict[str, tuple[float, bool, float, bool]]:
     """(lower, lower inclusive, upper, upper inclusive) of each variable that has a range:
     inputs from their table entry, parameters from the model's validation ranges."""
-    from rotorbearing import parameters
-    from rotorbearing.motor import MOTOR_RANGES
-    from rotorbearing.unbalance import UNBALANCE_RANGES
-    from rotorbearing import two_bearing_parameters as two
+    from rotorbearing.one_bearing import parameters
+    from rotorbearing.drive.motor import MOTOR_RANGES
+    from rotorbearing.drive.unbalance import UNBALANCE_RANGES
+    from rotorbearing.two_bearing import parameters as two
     ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES,
               "TwoBearingRotor": {**two.RANGES, **{f"{b}.{n}": r for b in two.BEARINGS
                                                    for n, r in parameters.RANGES.items() if n in two.BEARING_FIELDS}}}[name]

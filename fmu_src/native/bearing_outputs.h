@@ -1,6 +1,6 @@
 /* One ball bearing in a native model: its parameters' relations, the kernel's bearing from them, its operating
  * clearance and viscosity from its envelope inputs, and its outputs of each communication interval, the
- * same arithmetic, operation for operation, as rotorbearing/interval.py.  Shared by the models with a
+ * same arithmetic, operation for operation, as rotorbearing/bearing/interval_outputs.py.  Shared by the models with a
  * bearing (rotor_bearing.c: one; two_bearing.c: two, their variables prefixed), which name the bearing's
  * variables by an RbBearingRefs. */
 #ifndef ROTORBEARING_BEARING_OUTPUTS_H

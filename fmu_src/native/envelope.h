@@ -1,7 +1,7 @@
 /* The bearing in its operating envelope: load ratings from the geometry, the
  * operating clearance, the oil's viscosity and film, the modified rating life
  * and the minimum load.  The same arithmetic, operation for operation, as
- * rotorbearing/ratings.py, clearance.py, lubrication.py and life.py. */
+ * rotorbearing/bearing/ratings.py, clearance.py, lubrication.py and life.py. */
 #ifndef ROTORBEARING_ENVELOPE_H
 #define ROTORBEARING_ENVELOPE_H
 

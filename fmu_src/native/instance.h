@@ -61,7 +61,7 @@ int instance_enter_initialization(Instance *inst);
 int instance_exit_initialization(Instance *inst);
 int instance_do_step(Instance *inst, double current_time, double step_size);
 /* for the models' model_check_step: a step of more than max_steps solver steps is refused (the
- * words of rotorbearing/split.py's step_count_problem); 0 if it can be taken */
+ * words of rotorbearing/stepping.py's step_count_problem); 0 if it can be taken */
 int step_count_problem(double h, double solver_step, double max_steps, char *msg, size_t size);
 int instance_terminate(Instance *inst);
 double instance_time(const Instance *inst);

@@ -80,7 +80,7 @@ ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double
     newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
-/* -- surface faults (rotorbearing/kernel.py fault_force, faults.py) ------------------ */
+/* -- surface faults (rotorbearing/bearing/contact.py fault_force, faults.py) ------------------ */
 #define RB_HALF_PI (0.5 * RB_PI)
 
 ALWAYS_INLINE void fault_force(double x, double y, double cpsi, double spsi, const RbBearing *b, double cd, double sd,
@@ -468,7 +468,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     return RB_OK;
 }
 
-/* rotorbearing/split.py: a duration within 1e-9 of whole steps counts as whole */
+/* rotorbearing/stepping.py: a duration within 1e-9 of whole steps counts as whole */
 void rb_split_duration(double duration, double solver_step, int64_t *n, double *rest) {
     double whole = nearbyint(duration / solver_step);     /* Python's round(): half to even */
     double a = whole * solver_step;
@@ -559,7 +559,7 @@ void unbalance_to_fixed_frame(double amplitude, double direction, double rotor_a
     *fy = amplitude * sin(rotor_angle + direction);
 }
 
-/* -- friction (rotorbearing/friction.py) ------------------------------------------ */
+/* -- friction (rotorbearing/bearing/friction.py) ------------------------------------------ */
 double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0) {
     double nu_n = viscosity * 1e6 * fabs(omega) * 60.0 / (2.0 * RB_PI);    /* cSt * rpm */
     double dm3 = pow(pitch_diameter * 1e3, 3.0);                             /* mm^3 */
@@ -571,7 +571,7 @@ double rb_load_torque_coefficient(double pitch_diameter, double static_load_rati
     return 0.0007 * pitch_diameter / sqrt(static_load_rating);
 }
 
-/* -- Hertz contact pressure (rotorbearing/hertz.py) ----------------------------------- */
+/* -- Hertz contact pressure (rotorbearing/bearing/hertz.py) ----------------------------------- */
 /* complete elliptic integrals K(m), E(m) by the arithmetic-geometric mean */
 static void elliptic_integrals(double m, double *k_integral, double *e_integral) {
     double a = 1.0, b = sqrt(1.0 - m), sum = 0.5 * m, power = 0.5;
@@ -625,7 +625,7 @@ double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, doub
     return largest;
 }
 
-/* -- rating life (rotorbearing/life.py) ------------------------------------------------ */
+/* -- rating life (rotorbearing/bearing/life.py) ------------------------------------------------ */
 static double rating_life_hours(double dynamic_load_rating, double equivalent_load, double speed_rpm) {
     if (!(equivalent_load > 0.0 && fabs(speed_rpm) > 0.0)) return RB_UNLOADED_LIFE_H;
     double hours = pow(dynamic_load_rating / equivalent_load, 3.0) * 1e6 / (60.0 * fabs(speed_rpm));

@@ -1,6 +1,6 @@
 /* The native kernel: the same equations, in the same order of operations,
- * as the numba kernel in rotorbearing/kernel.py (bearing force, RK4 advance),
- * rotorbearing/motor.py (drive) and rotorbearing/unbalance.py.  A test holds
+ * as the numba kernel in rotorbearing/one_bearing/kernel.py (bearing force, RK4 advance),
+ * rotorbearing/drive/motor.py (drive) and rotorbearing/drive/unbalance.py.  A test holds
  * the two equal; any change to the physics goes into both. */
 #ifndef ROTORBEARING_KERNEL_H
 #define ROTORBEARING_KERNEL_H
@@ -15,7 +15,7 @@
 /* rb_advance status codes, as kernel.OK, NOT_FINITE, BEYOND_LIMIT */
 enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2 };
 
-/* surface faults, as rotorbearing/faults.py's fault array: a localized defect
+/* surface faults, as rotorbearing/bearing/faults.py's fault array: a localized defect
  * (kind 0 none, 1 outer race, 2 inner race, 3 ball) and race waviness */
 typedef struct {
     int on;                      /* any fault acts: else the defect-free arithmetic */
@@ -80,7 +80,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, double *stats,
                int64_t *done);
 
-/* -- friction, contact stress, life (rotorbearing/friction.py, hertz.py, life.py) -- */
+/* -- friction, contact stress, life (rotorbearing/bearing/friction.py, hertz.py, life.py) -- */
 double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0);
 double rb_load_torque_coefficient(double pitch_diameter, double static_load_rating);
 double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, double conformity, double modulus,
@@ -100,7 +100,7 @@ void rb_split_duration(double duration, double solver_step, int64_t *n, double *
 double rb_cage_ratio(double inner_race_radius, double outer_race_radius);
 double rb_varying_compliance_frequency(double omega, int n_balls, double inner, double outer);
 
-/* -- the drive (rotorbearing/motor.py) ------------------------------------ */
+/* -- the drive (rotorbearing/drive/motor.py) ------------------------------------ */
 enum { MP_J, MP_T0, MP_K_LOAD, MP_T_MAX, MP_KP, MP_KI, MP_SPEED, MP_SPEED_START, MP_SPEED_END,
        MP_RAMP_START, MP_RAMP_TIME, MP_SIZE };
 
@@ -111,7 +111,7 @@ void motor_drive(double t, double omega, double integral, const double *mp, int 
 void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_last, const double *mp,
                    int use_command, double command, double bearing_torque);
 
-/* -- the unbalance (rotorbearing/unbalance.py) ------------------------------ */
+/* -- the unbalance (rotorbearing/drive/unbalance.py) ------------------------------ */
 void unbalance_rotor_frame_force(double unbalance, double phase, double omega, double alpha,
                                  double *amplitude, double *direction);
 void unbalance_to_fixed_frame(double amplitude, double direction, double rotor_angle, double *fx, double *fy);

@@ -1,5 +1,5 @@
 /* MotorLoad: the e-compressor drive (inertia, PI speed loop, load torque);
- * the same adapter as fmu_src/MotorLoad.py over rotorbearing/motor.py. */
+ * the same adapter as fmu_src/MotorLoad.py over rotorbearing/drive/motor.py. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -8,7 +8,7 @@
 #include "model.h"
 
 #define V(name) VALUE(inst, VR_##name)
-/* rotorbearing/motor.py's DIVERGED_SPEED: beyond it [rad/s] the run stops as diverged */
+/* rotorbearing/drive/motor.py's DIVERGED_SPEED: beyond it [rad/s] the run stops as diverged */
 #define DIVERGED_SPEED 1e6
 /* motor.py's MIN_INTEGRAL_GAIN [N.m]: the integral starts at the load torque over the gain */
 #define MIN_INTEGRAL_GAIN 1e-6

@@ -1,6 +1,6 @@
 /* RotorBearing: a rigid rotor on a deep-groove ball bearing, stepped by the
  * native kernel; the same adapter as fmu_src/RotorBearing.py over
- * rotorbearing/model.py (RotorBearingModel). */
+ * rotorbearing/one_bearing/model.py (RotorBearingModel). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -1,6 +1,6 @@
 /* TwoBearingRotor: a rigid rotor (4 degrees of freedom) on two deep-groove ball bearings, stepped by the
  * native kernel (two_bearing_kernel.c); the same adapter as fmu_src/TwoBearingRotor.py over
- * rotorbearing/two_bearing_communication.py and two_bearing_model.py.  Each bearing's parameters, envelope
+ * rotorbearing/two_bearing/fmu_step.py and model.py.  Each bearing's parameters, envelope
  * inputs and outputs carry its prefix, bearing_a. or bearing_b. (VR_bearing_a_... in model_config.h). */
 #include <math.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* The native kernel of the rigid rotor on two ball bearings (TwoBearingRotor): the same equations, in the
- * same order of operations, as the numba kernel in rotorbearing/two_bearing.py (advance, write_record,
+ * same order of operations, as the numba kernel in rotorbearing/two_bearing/kernel.py (advance, write_record,
  * station_ball_loads), over the bearing force and fault functions of kernel.c.  A test holds the two
  * equal; any change to the physics goes into both. */
 #ifndef ROTORBEARING_TWO_BEARING_KERNEL_H

@@ -1,6 +1,6 @@
 /* Unbalance: the rotor's unbalance as a force and its couple unbalance as
  * a moment (algebraic, direct feedthrough); the same adapter as
- * fmu_src/Unbalance.py over rotorbearing/unbalance.py. */
+ * fmu_src/Unbalance.py over rotorbearing/drive/unbalance.py. */
 #include <math.h>
 #include <stdio.h>
 
@@ -35,7 +35,7 @@ int model_inputs_changed(Instance *inst, char *msg, size_t size) {
     unbalance_to_fixed_frame(amplitude, direction, V(rotor_angle), &fx, &fy);
     V(F_x) = fx;
     V(F_y) = fy;
-    /* the couple: the same law (rotorbearing.unbalance.rotor_frame_moment) */
+    /* the couple: the same law (rotorbearing.drive.unbalance.rotor_frame_moment) */
     unbalance_rotor_frame_force(V(couple_unbalance), V(couple_phase), V(omega), V(alpha), &amplitude, &direction);
     V(M_rot) = amplitude;
     V(M_rot_phase) = direction;

@@ -48,7 +48,7 @@ from pythonfmu.default_experiment import DefaultExperiment  # noqa: F401  (the s
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from . import __version__, fmi_exit_guard
-from .split import step_count_problem
+from .stepping import step_count_problem
 from .fmi_variables import CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
 
 STATE_FORMAT = "rotorbearing-fmu-state"

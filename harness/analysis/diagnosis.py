@@ -15,7 +15,7 @@ SNR_FOUND = 6.0         # a line counts as found this far above the noise floor 
 
 def kinematic_frequencies(params) -> dict[str, float]:
     """FTF, BPFO, BPFI, BSF [Hz] of the bearing at its speed, with the model's cage ratio."""
-    from rotorbearing.faults import model_frequencies
+    from rotorbearing.bearing.faults import model_frequencies
     f = model_frequencies(abs(params.omega) / (2 * math.pi), params.n_balls, params.inner_race_radius,
                           params.outer_race_radius, params.ball_diameter)
     return {"FTF": f.ftf, "BPFO": f.bpfo, "BPFI": f.bpfi, "BSF": f.bsf}

@@ -140,7 +140,7 @@ def bifurcation_figure(name, balls, branches, filename=None, section="revolution
 def runup_figure(frequency, speed_rpm, amplitude, n_balls, filename=None, f_max=2000.0,
                  ball_diameter=4.762e-3, inner_race_radius=9.37e-3, outer_race_radius=14.43e-3):
     """Spectrogram of x over the run-up (amplitude in dB re 1 µm) with order lines."""
-    from rotorbearing.bearing_frequencies import characteristic_frequencies
+    from rotorbearing.bearing.frequencies import characteristic_frequencies
     keep = frequency <= f_max
     fig, ax = plt.subplots(figsize=(11, 6.5), constrained_layout=True)
     level = 20 * np.log10(np.maximum(amplitude[keep] * UM, 1e-6))
@@ -423,7 +423,7 @@ _MODE_STYLES = {"cylindrical backward": ("tab:blue", "--"), "cylindrical forward
 
 def campbell_figure(campbell, running_rpm, note="", filename=None):
     """The Campbell diagram: natural frequencies against speed, the 1x and varying-compliance lines,
-    their crossings marked; ``campbell`` is a ``rotorbearing.rotor_modes.Campbell``."""
+    their crossings marked; ``campbell`` is a ``rotorbearing.analysis.rotor_modes.Campbell``."""
     rpm = campbell.speeds_rpm
     fig, ax = plt.subplots(figsize=(11, 6.5), constrained_layout=True)
     top = 1.4 * max(np.nanmax(f) for f in campbell.frequencies.values())     # room for the legend

@@ -100,7 +100,7 @@ def case_lyapunov(n_balls: int, unbalance: float, transient: float, params=None)
     coupling tests), so the core computes it (with ``params``, when given, in
     place of the paper's)."""
     import rotorbearing as rb
-    from rotorbearing.lyapunov import rotor_lyapunov
+    from rotorbearing.analysis.lyapunov import rotor_lyapunov
     if params is None:
         params = rb.RotorBearingParameters(n_balls=n_balls, unbalance=unbalance, omega=SPEED_RPM * rb.RPM)
     return rotor_lyapunov(params, transient=transient, measure=2.0)

@@ -59,8 +59,8 @@ class SweepModel:
 
 def with_geometry_stiffness(values: dict, defaults) -> dict:
     """``values`` with each ``[prefix.]contact_stiffness = "geometry"`` computed from that bearing's ball
-    diameter and race radii (given, or ``defaults``'): Hertz theory (``rotorbearing.hertz``)."""
-    from rotorbearing.hertz import stiffness_for
+    diameter and race radii (given, or ``defaults``'): Hertz theory (``rotorbearing.bearing.hertz``)."""
+    from rotorbearing.bearing.hertz import stiffness_for
     values = dict(values)
     for name, value in values.items():
         if field_of(name) == "contact_stiffness" and value == "geometry":
@@ -73,7 +73,7 @@ def with_geometry_stiffness(values: dict, defaults) -> dict:
 
 # -- the rotor on one bearing -------------------------------------------------------------
 def _rb_names() -> list:
-    from rotorbearing.parameters import field_names
+    from rotorbearing.one_bearing.parameters import field_names
     return [n for n in field_names() if n != "omega"]
 
 
@@ -88,7 +88,7 @@ def _rb_simulate(params, stop_time, output_interval, state0=None):
 
 
 def _rb_lyapunov(params, transient, measure):
-    from rotorbearing.lyapunov import rotor_lyapunov
+    from rotorbearing.analysis.lyapunov import rotor_lyapunov
     return rotor_lyapunov(params, transient=transient, measure=measure)
 
 
@@ -100,36 +100,36 @@ def _rb_fmu_values(params) -> dict:
 @dataclass(frozen=True)
 class TwoBearingPoint:
     """A two-bearing point: the rotor's parameters and its constant speed."""
-    params: object            # rotorbearing.two_bearing_parameters.TwoBearingRotorParameters
+    params: object            # rotorbearing.two_bearing.parameters.TwoBearingRotorParameters
     omega: float              # rad/s
 
 
 def _tb_names() -> list:
-    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+    from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
     return list(TwoBearingRotorParameters().flat())
 
 
 def _tb_known() -> str:
-    from rotorbearing.two_bearing_parameters import BEARING_FIELDS, ROTOR_FIELDS
+    from rotorbearing.two_bearing.parameters import BEARING_FIELDS, ROTOR_FIELDS
     return (f"speed_rpm, the rotor's {', '.join(ROTOR_FIELDS)}, and per bearing bearing_a.<name> and "
             f"bearing_b.<name> with <name> one of {', '.join(BEARING_FIELDS)}")
 
 
 def _tb_build(values: dict, omega: float) -> TwoBearingPoint:
-    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters, default_bearing
+    from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters, default_bearing
     return TwoBearingPoint(TwoBearingRotorParameters.from_flat(with_geometry_stiffness(values, default_bearing())),
                            omega)
 
 
 def _tb_simulate(point: TwoBearingPoint, stop_time, output_interval, state0=None):
-    from rotorbearing.two_bearing_model import TwoBearingInputs, simulate
+    from rotorbearing.two_bearing.model import TwoBearingInputs, simulate
     return simulate(point.params, stop_time=stop_time, output_interval=output_interval,
                     inputs=TwoBearingInputs(omega=point.omega), state0=state0)
 
 
 def _tb_lyapunov(point: TwoBearingPoint, transient, measure):
-    from rotorbearing.lyapunov import two_bearing_lyapunov
-    from rotorbearing.two_bearing_model import TwoBearingInputs
+    from rotorbearing.analysis.lyapunov import two_bearing_lyapunov
+    from rotorbearing.two_bearing.model import TwoBearingInputs
     return two_bearing_lyapunov(point.params, TwoBearingInputs(omega=point.omega), transient=transient,
                                 measure=measure)
 
@@ -140,7 +140,7 @@ def _tb_fmu_values(point: TwoBearingPoint) -> dict:
 
 def _tb_finish(run, point: TwoBearingPoint):
     """The run with each station's velocity (vx + z tilt_rate_y, vy - z tilt_rate_x) beside its x and y."""
-    from rotorbearing.two_bearing_parameters import BEARINGS
+    from rotorbearing.two_bearing.parameters import BEARINGS
     p = point.params
     positions = dict(zip(BEARINGS, (p.bearing_a_position, p.bearing_b_position)))
     added = [(f"{b}.{v}", "f8") for b in BEARINGS for v in ("vx", "vy")]
@@ -176,7 +176,7 @@ def sweep_model(name: str) -> SweepModel:
 def point_model(point: dict, model: str = DEFAULT_MODEL):
     """The core's (validated) parameters of a sweep point of ``model``: for rotor-bearing a
     RotorBearingParameters, for two-bearing a TwoBearingPoint."""
-    from rotorbearing.parameters import RPM
+    from rotorbearing.units import RPM
     values = dict(point)
     speed = values.pop("speed_rpm", DEFAULT_SPEED_RPM)
     return sweep_model(model).build(values, speed * RPM)

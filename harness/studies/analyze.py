@@ -97,7 +97,7 @@ def envelope_report(raw, data, n_balls: int, transient: float, station: str | No
     """The envelope analysis of the acceleration along the load (column ax, or the
     derivative of vx, or the second of x; with ``station``, that station's): ``envelope_peaks``
     and ``fault_lines`` against the kinematic frequencies of the 6002 at the file's mean speed."""
-    from rotorbearing.faults import model_frequencies
+    from rotorbearing.bearing.faults import model_frequencies
 
     from harness.analysis.diagnosis import diagnose
     t = data["time"]

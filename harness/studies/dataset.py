@@ -95,7 +95,7 @@ def sample_id(task: dict, names) -> str:
 def sample_parameters(task: dict, seed: int):
     """The model parameters of a sample: the point's, the class's defect (its width and depth
     the point's or DEFAULT_DEFECT), the defect's position drawn from the seed."""
-    from rotorbearing.faults import LOCATIONS
+    from rotorbearing.bearing.faults import LOCATIONS
 
     from harness.methods.sweep_store import point_parameters
     point = {k: v for k, v in task.items() if k not in ("fault", "sample")}
@@ -118,7 +118,7 @@ def sample_parameters(task: dict, seed: int):
 def evaluate_sample(task: dict, names, settings: DatasetSettings):
     """(task, (labels, ax, ay), None) or (task, None, error message): never raises."""
     try:
-        from rotorbearing.faults import effective_depths
+        from rotorbearing.bearing.faults import effective_depths
 
         from harness.methods.fault_signals import acceleration_signal
         seed = sample_seed(task, names, settings.seed)

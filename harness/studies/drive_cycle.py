@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from rotorbearing import RPM
-from rotorbearing.interval import ENVELOPE_OUTPUTS, OUTPUTS
-from rotorbearing.parameters import TEMPERATURE_RANGE, VISCOSITY_FACTOR_RANGE
+from rotorbearing.bearing.interval_outputs import ENVELOPE_OUTPUTS, OUTPUTS
+from rotorbearing.bearing.limits import TEMPERATURE_RANGE, VISCOSITY_FACTOR_RANGE
 
 from harness.errors import UserError
 from harness.files import atomic_write

@@ -91,7 +91,7 @@ class Input:
 
 @functools.lru_cache(maxsize=None)
 def _hertz(conformity: float) -> float:
-    from rotorbearing.hertz import bearing_stiffness
+    from rotorbearing.bearing.hertz import bearing_stiffness
     return bearing_stiffness(BALL_DIAMETER, PITCH_DIAMETER, conformity, conformity).total
 
 
@@ -117,7 +117,7 @@ def default_inputs(speed_rpm: float = paper_cases.SPEED_RPM) -> list[Input]:
               "The paper gives K = 7.055e9 N/m^1.5 but not the conformity it follows from. Deep-groove ball "
               "bearings have groove radii of 0.515–0.535 D (Harris & Kotzalas, *Rolling Bearing Analysis*; "
               "Hamrock & Anderson, NASA RP-1105); both grooves take the same value. Hertz theory "
-              "(`rotorbearing.hertz`) gives the paper's K at r/D = 0.5213, and K from 7.97e9 (0.515) to "
+              "(`rotorbearing.bearing.hertz`) gives the paper's K at r/D = 0.5213, and K from 7.97e9 (0.515) to "
               "5.97e9 N/m^1.5 (0.535): +13 % to −15 %."),
         Input("radial_clearance", "radial clearance γ", "µm", 2e-6, "uniform", 1.5e-6, 9e-6,
               "ISO 5753-1, group N (normal clearance), bore over 10 up to 18 mm (the 6002's is 15 mm): a "
@@ -217,9 +217,9 @@ def case_lyapunov(params, result, settings: RobustnessSettings) -> float:
     """The case's largest Lyapunov exponent as the paper study computes it, with the run just made
     as the reference trajectory when it covers the transient and the measure (then only the
     neighbour is integrated; the same exponent to the rounding of the angles, see
-    ``rotorbearing.lyapunov.rotor_lyapunov``)."""
-    from rotorbearing.lyapunov import rotor_lyapunov, run_states
-    from rotorbearing.parameters import ParameterError
+    ``rotorbearing.analysis.lyapunov.rotor_lyapunov``)."""
+    from rotorbearing.analysis.lyapunov import rotor_lyapunov, run_states
+    from rotorbearing.errors import ParameterError
     if settings.transient + LYAPUNOV_MEASURE <= settings.stop_time:
         states, step = run_states(result, "RotorBearing.")
         try:

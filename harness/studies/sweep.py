@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rotorbearing.parameters import RPM
+from rotorbearing.units import RPM
 
 from harness.errors import UserError
 from harness.methods.sweep_models import DEFAULT_MODEL, DEFAULT_SPEED_RPM, point_model, sweep_model

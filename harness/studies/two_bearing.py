@@ -8,11 +8,11 @@ the centre of mass, the paper's radial load off the centre so that the bearings 
 unequally, and the unbalance of balance quality grade G 2.5 (ISO 21940-11) at the running speed,
 split into a static and a couple part.
 
-It runs the TwoBearingRotor model's kernel (rotorbearing.two_bearing_model.simulate: the one the
+It runs the TwoBearingRotor model's kernel (rotorbearing.two_bearing.model.simulate: the one the
 FMUs carry) at constant speed and analyses the settled part: each bearing's mean load against
 the lever rule, the peak-to-peak of its force and its station's displacement, the lines of the
 force's spectrum, and the rating life L10 from the force's history.  The linear analysis
-(rotorbearing.rotor_modes: the pitch-averaged bearing stiffness at the static equilibrium) gives
+(rotorbearing.analysis.rotor_modes: the pitch-averaged bearing stiffness at the static equilibrium) gives
 the natural frequencies against speed, the Campbell diagram with the 1x and varying-compliance
 lines, and where they cross.
 
@@ -66,8 +66,10 @@ def study_parameters(n_balls: int = N_BALLS, speed_rpm: float = SPEED_RPM, grade
                      plane_phase: float = PLANE_PHASE, load_position: float = LOAD_POSITION,
                      radial_load: float | None = None):
     """(TwoBearingRotorParameters of the case, the unbalance's split as a dict)."""
-    from rotorbearing.parameters import RPM, ParameterError, RotorBearingParameters
-    from rotorbearing.two_bearing_parameters import TwoBearingRotorParameters
+    from rotorbearing.errors import ParameterError
+    from rotorbearing.one_bearing.parameters import RotorBearingParameters
+    from rotorbearing.units import RPM
+    from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
     base = TwoBearingRotorParameters()
     _check("speed-rpm", speed_rpm, math.isfinite(speed_rpm) and 500.0 <= speed_rpm <= 30000.0,
            "a number in [500, 30000] rpm")
@@ -138,9 +140,9 @@ def run_two_bearing_study(out, speed_rpm: float = SPEED_RPM, n_balls: int = N_BA
     """Run the case, analyse it, and write two_bearing_report.json, two_bearing_report.md,
     two_bearing_campbell.png and two_bearing.png into ``out`` (each whole or not at all, and none
     before every figure is computed)."""
-    from rotorbearing import rotor_modes
-    from rotorbearing.parameters import RPM
-    from rotorbearing.two_bearing_model import TwoBearingInputs, simulate
+    from rotorbearing.analysis import rotor_modes
+    from rotorbearing.units import RPM
+    from rotorbearing.two_bearing.model import TwoBearingInputs, simulate
 
     started = _time.perf_counter()
     params, split = study_parameters(n_balls, speed_rpm, grade, plane_phase, load_position, radial_load)
@@ -163,7 +165,7 @@ def run_two_bearing_study(out, speed_rpm: float = SPEED_RPM, n_balls: int = N_BA
     doc = {
         "study": {"speed_rpm": speed_rpm, "n_balls": n_balls, "stop_time_s": stop_time, "transient_s": transient,
                   "step_s": step, "solver_step_s": params.solver_step,
-                  "model": "TwoBearingRotor (rotorbearing.two_bearing_model.simulate, constant speed)"},
+                  "model": "TwoBearingRotor (rotorbearing.two_bearing.model.simulate, constant speed)"},
         "rotor": {"mass_kg": params.rotor_mass, "transverse_inertia_kg_m2": params.transverse_inertia,
                   "polar_inertia_kg_m2": params.polar_inertia,
                   "inertia_source": "TwoBearingRotor's defaults: a solid steel cylinder of the rotor's mass, 80 mm "
@@ -204,8 +206,8 @@ def bearing_figures(result, params, name: str, index: int, eq, omega: float, tra
                     modes) -> dict:
     """One bearing's figures over the settled part of the run (``spectra``: of its force x and y;
     ``modes``: the linear modes at speed, to name a line near one)."""
-    from rotorbearing import life, ratings
-    from rotorbearing.kinematics import varying_compliance_frequency
+    from rotorbearing.bearing import life, ratings
+    from rotorbearing.bearing.kinematics import varying_compliance_frequency
 
     from harness.analysis.signals import amplitude_at, find_peaks, line_phasor, settled_mask
     bearing = getattr(params, name)
@@ -275,7 +277,7 @@ def _phase_difference(one_x: dict, axis: str) -> float:
 
 def linear_figures(rotor, eq, campbell, at_speed, damped, speed_rpm: float) -> dict:
     """The linear analysis's figures: statics, stiffness, modes at speed, the Campbell diagram."""
-    from rotorbearing import rotor_modes
+    from rotorbearing.analysis import rotor_modes
     stations = {}
     for name, support, d, k in zip(BEARINGS, rotor.supports, eq.deflections, eq.stiffness):
         over = [rotor_modes.support_stiffness(support, d, angle)

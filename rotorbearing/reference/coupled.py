@@ -1,8 +1,8 @@
 """Monolithic reference of the coupled system: drive, unbalance and rotor on
 its bearing integrated together as one ODE by RK4 at one fixed step.
 
-It shares the physics (``kernel.bearing_force``, ``kernel._acceleration``,
-``kernel.unbalance_force``, ``motor.drive``) with the FMUs but none of the
+It shares the physics (``contact.bearing_force``, ``kernel._acceleration``,
+``loads.unbalance_force``, ``motor.drive``) with the FMUs but none of the
 coupling: no communication step, no held inputs.  The co-simulation is
 verified against it.
 """
@@ -12,16 +12,17 @@ import math
 
 import numpy as np
 
-from . import friction as friction_model   # as a name apart: ``friction`` is an argument below
-from . import kernel
-from ._jit import njit
-from .kinematics import cage_ratio
-from .model import DivergenceError
-from .ratings import ratings_used
-from .split import split_duration
-from .motor import MotorLoadModel, MotorParameters, drive
-from .parameters import ParameterError, RotorBearingParameters
-from .unbalance import UnbalanceParameters
+from .. import loads
+from .._jit import njit
+from ..bearing import contact, friction as friction_model   # as a name apart: ``friction`` is an argument below
+from ..bearing.kinematics import cage_ratio
+from ..bearing.ratings import ratings_used
+from ..drive.motor import MotorLoadModel, MotorParameters, drive
+from ..drive.unbalance import UnbalanceParameters
+from ..errors import ParameterError
+from ..one_bearing import kernel
+from ..one_bearing.parameters import RotorBearingParameters
+from ..stepping import DivergenceError, split_duration
 
 #: columns of ``simulate_coupled``'s result after ``time``
 COLUMNS = ("x", "y", "vx", "vy", "rotor_angle", "cage_angle", "omega", "alpha", "torque",
@@ -42,10 +43,10 @@ def _friction(omega, fbx, fby, fc):
 def _derivatives(t, s, mp, ratio, inv_mass, damping, clearance, stiffness, load, unbalance, phase,
                  ball_cos, ball_sin, fc, out):
     omega = s[6]
-    fbx, fby, _, _ = kernel.bearing_force(s[0], s[1], math.cos(s[5]), math.sin(s[5]), clearance, stiffness,
+    fbx, fby, _, _ = contact.bearing_force(s[0], s[1], math.cos(s[5]), math.sin(s[5]), clearance, stiffness,
                                           ball_cos, ball_sin)
     alpha, d_integral, _ = drive(t, omega, s[7], mp, False, 0.0, _friction(omega, fbx, fby, fc))
-    along, ahead = kernel.unbalance_force(unbalance, omega, alpha)
+    along, ahead = loads.unbalance_force(unbalance, omega, alpha)
     rot_a = along * math.cos(phase) - ahead * math.sin(phase)
     rot_b = along * math.sin(phase) + ahead * math.cos(phase)
     ax, ay = kernel._acceleration(s[0], s[1], s[2], s[3], math.cos(s[5]), math.sin(s[5]), math.cos(s[4]),
@@ -87,7 +88,7 @@ def _integrate(s, t0, h, n_records, steps_per_record, mp, ratio, inv_mass, dampi
             if not (abs(s[0]) < limit and abs(s[1]) < limit):
                 return i
         t = t0 + n * h
-        fbx, fby, _, _ = kernel.bearing_force(s[0], s[1], math.cos(s[5]), math.sin(s[5]), clearance,
+        fbx, fby, _, _ = contact.bearing_force(s[0], s[1], math.cos(s[5]), math.sin(s[5]), clearance,
                                               stiffness, ball_cos, ball_sin)
         friction_torque = _friction(s[6], fbx, fby, fc)
         alpha, _, torque = drive(t, s[6], s[7], mp, False, 0.0, friction_torque)
@@ -126,12 +127,12 @@ def simulate_coupled(bearing: RotorBearingParameters | None = None, motor: Motor
     omega0, _, integral0 = MotorLoadModel(motor, start_time).state     # starts in equilibrium, as the FMU
     s = np.array([bearing.x_start, bearing.y_start, bearing.vx_start, bearing.vy_start, 0.0, 0.0,
                   omega0, integral0])
-    ball_cos, ball_sin = kernel.ball_tables(bearing.n_balls)
+    ball_cos, ball_sin = contact.ball_tables(bearing.n_balls)
     record = np.empty((n_records + 1, len(COLUMNS)))
     dm = bearing.inner_race_radius + bearing.outer_race_radius
     fc = np.array([bearing.lubricant_viscosity, dm, bearing.viscous_friction_factor,
                    friction_model.load_torque_coefficient(dm, ratings_used(bearing)[1]), float(friction)])
-    fbx, fby, _, _ = kernel.bearing_force(s[0], s[1], 1.0, 0.0, bearing.radial_clearance,
+    fbx, fby, _, _ = contact.bearing_force(s[0], s[1], 1.0, 0.0, bearing.radial_clearance,
                                           bearing.contact_stiffness, ball_cos, ball_sin)
     # the FMUs start with no friction known yet: the first interval's mean arrives one step later
     alpha0, _, torque0 = drive(start_time, omega0, integral0, mp, False, 0.0, 0.0)

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .parameters import ParameterError
+from ..errors import ParameterError
 
 DEFAULT_CONFORMITY = 0.52
 STEEL_MODULUS = 208e9     # Pa, the paper's Table 1

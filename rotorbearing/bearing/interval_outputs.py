@@ -20,11 +20,10 @@ from dataclasses import astuple, dataclass
 
 import numpy as np
 
-from . import friction, kernel, life, ratings
-from ._jit import njit
+from .._jit import njit
+from . import contact, friction, life, ratings
 from .hertz import pressure_coefficient
 from .lubrication import FilmConstants, film_thickness_of, rated_viscosity
-from .parameters import RotorBearingParameters
 
 #: the interval outputs, in the FMU's order
 OUTPUTS = ("x_mean", "y_mean", "x_p2p", "y_p2p", "displacement_rms", "acceleration_rms", "max_ball_load_peak",
@@ -56,7 +55,8 @@ class BearingConstants:
     contamination: float           # e_C
 
     @classmethod
-    def of(cls, p: RotorBearingParameters) -> "BearingConstants":
+    def of(cls, p) -> "BearingConstants":
+        """Of one bearing's parameters ``p`` (a RotorBearingParameters, or a bearing of TwoBearingRotor's)."""
         dm = p.inner_race_radius + p.outer_race_radius
         c, c0, cu = ratings.ratings_used(p)
         return cls(dm, pressure_coefficient(p.ball_diameter, dm, p.groove_conformity),
@@ -142,25 +142,25 @@ def write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at)
     its smallest over the interval at constant speed and a lower bound on a ramp; kappa, a_ISO
     and the minimum load are at the interval's mean speed and its loads' means (cube mean per
     revolution for the life, plain mean for the minimum load)."""
-    w = stats[kernel.ST_WEIGHT]
+    w = stats[contact.ST_WEIGHT]
     if w == 0.0:
         return
     end = omega + alpha * duration
     slowest = 0.0 if omega * end <= 0.0 else min(abs(omega), abs(end))
-    film = _film(stats[kernel.ST_LOAD_PEAK], slowest, viscosity, c)
-    mean_speed = stats[kernel.ST_SPEED] / w
+    film = _film(stats[contact.ST_LOAD_PEAK], slowest, viscosity, c)
+    mean_speed = stats[contact.ST_SPEED] / w
     kappa = _kappa(viscosity, mean_speed, c[C_PITCH_DIAMETER])
-    equivalent = (stats[kernel.ST_FR3_SPEED] / stats[kernel.ST_SPEED]) ** (1.0 / 3.0) \
-        if stats[kernel.ST_SPEED] > 0.0 else 0.0
+    equivalent = (stats[contact.ST_FR3_SPEED] / stats[contact.ST_SPEED]) ** (1.0 / 3.0) \
+        if stats[contact.ST_SPEED] > 0.0 else 0.0
     a_iso = life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], equivalent)
-    totals[T_MODIFIED_DAMAGE] += stats[kernel.ST_FR3_SPEED] / a_iso
+    totals[T_MODIFIED_DAMAGE] += stats[contact.ST_FR3_SPEED] / a_iso
     out[at] = film
     out[at + 1] = film / c[C_ROUGHNESS]
     out[at + 2] = kappa
     out[at + 3] = a_iso
     out[at + 4] = life.modified_life_from_history(c[C_DYNAMIC_LOAD_RATING], totals[T_MODIFIED_DAMAGE],
                                                   totals[T_DURATION])
-    out[at + 5] = _minimum_load_ratio(stats[kernel.ST_FR] / w, mean_speed, viscosity, c[C_PITCH_DIAMETER])
+    out[at + 5] = _minimum_load_ratio(stats[contact.ST_FR] / w, mean_speed, viscosity, c[C_PITCH_DIAMETER])
 
 
 @njit
@@ -199,13 +199,13 @@ def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, to
     An interval without a solver step (shorter than split_duration's 1e-9 of
     one, e.g. the leftover a master's rounding makes) has no sample: it
     changes nothing, and the outputs keep their last values."""
-    w = stats[kernel.ST_WEIGHT]
+    w = stats[contact.ST_WEIGHT]
     if w == 0.0:
         return
-    mx, my = stats[kernel.ST_X] / w, stats[kernel.ST_Y] / w
-    var = _positive(stats[kernel.ST_XX] / w - mx * mx) + _positive(stats[kernel.ST_YY] / w - my * my)
-    mean_ax, mean_ay = stats[kernel.ST_AX] / w, stats[kernel.ST_AY] / w
-    var_a = _positive(stats[kernel.ST_AXX] / w - mean_ax * mean_ax) + _positive(stats[kernel.ST_AYY] / w - mean_ay * mean_ay)
+    mx, my = stats[contact.ST_X] / w, stats[contact.ST_Y] / w
+    var = _positive(stats[contact.ST_XX] / w - mx * mx) + _positive(stats[contact.ST_YY] / w - my * my)
+    mean_ax, mean_ay = stats[contact.ST_AX] / w, stats[contact.ST_AY] / w
+    var_a = _positive(stats[contact.ST_AXX] / w - mean_ax * mean_ax) + _positive(stats[contact.ST_AYY] / w - mean_ay * mean_ay)
     # the speed term follows the speed, omega + alpha*t over the interval: Simpson's rule (exact at constant speed)
     s0, s1, s2 = omega, omega + 0.5 * alpha * duration, omega + alpha * duration
     dm, f0 = c[C_PITCH_DIAMETER], c[C_F0]
@@ -214,17 +214,17 @@ def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, to
     v2 = friction.viscous_torque(s2, viscosity, dm, f0)
     m0 = (v0 + 4.0 * v1 + v2) / 6.0
     p0 = (v0 * abs(s0) + 4.0 * v1 * abs(s1) + v2 * abs(s2)) / 6.0
-    torque = m0 + c[C_LOAD_FRICTION] * stats[kernel.ST_FR15] / w
-    power = p0 + c[C_LOAD_FRICTION] * stats[kernel.ST_FR15_SPEED] / w
+    torque = m0 + c[C_LOAD_FRICTION] * stats[contact.ST_FR15] / w
+    power = p0 + c[C_LOAD_FRICTION] * stats[contact.ST_FR15_SPEED] / w
     totals[T_ENERGY] += power * duration
-    totals[T_CUBE_LOAD_REVOLUTIONS] += stats[kernel.ST_FR3_SPEED]
-    totals[T_REVOLUTIONS] += stats[kernel.ST_SPEED]
+    totals[T_CUBE_LOAD_REVOLUTIONS] += stats[contact.ST_FR3_SPEED]
+    totals[T_REVOLUTIONS] += stats[contact.ST_SPEED]
     totals[T_DURATION] += w
-    peak = stats[kernel.ST_LOAD_PEAK]
+    peak = stats[contact.ST_LOAD_PEAK]
     out[at] = x_ref + mx
     out[at + 1] = y_ref + my
-    out[at + 2] = stats[kernel.ST_X_MAX] - stats[kernel.ST_X_MIN]
-    out[at + 3] = stats[kernel.ST_Y_MAX] - stats[kernel.ST_Y_MIN]
+    out[at + 2] = stats[contact.ST_X_MAX] - stats[contact.ST_X_MIN]
+    out[at + 3] = stats[contact.ST_Y_MAX] - stats[contact.ST_Y_MIN]
     out[at + 4] = math.sqrt(var)
     out[at + 5] = math.sqrt(var_a)
     out[at + 6] = peak

@@ -14,9 +14,11 @@ import math
 
 import numpy as np
 
-from . import interval, kernel
-from ._jit import njit
-from .kinematics import ball_passage_frequency, cage_ratio
+from .. import stepping
+from .._jit import njit
+from ..bearing import contact, interval_outputs as interval
+from ..bearing.kinematics import ball_passage_frequency, cage_ratio
+from . import kernel
 
 #: the outputs at the communication point (a kernel record, then f_vc), then the interval's
 STATE_OUTPUTS = kernel.RECORD_COLUMNS + ("f_vc",)
@@ -30,7 +32,7 @@ P_BEARING = 9
 P_BALLS = P_BEARING + interval.C_SIZE
 
 #: the work array's layout: kernel statistics, the run's totals (interval.T_*), OUTPUTS
-W_TOTALS = kernel.STATS_SIZE
+W_TOTALS = contact.STATS_SIZE
 W_OUTPUTS = W_TOTALS + interval.T_SIZE
 W_SIZE = W_OUTPUTS + len(OUTPUTS)
 
@@ -39,7 +41,7 @@ _passage = njit(ball_passage_frequency)
 
 def pack(p, constants: interval.BearingConstants) -> np.ndarray:
     """The constants of parameters ``p`` and the bearing's ``constants`` as ``step`` takes them."""
-    ball_cos, ball_sin = kernel.ball_tables(p.n_balls)
+    ball_cos, ball_sin = contact.ball_tables(p.n_balls)
     model = (p.solver_step, cage_ratio(p.inner_race_radius, p.outer_race_radius), p.rotor_mass, p.damping,
              p.contact_stiffness, p.radial_load, p.unbalance, p.displacement_limit, float(p.n_balls))
     return np.concatenate((np.array(model), constants.as_array(), ball_cos, ball_sin))
@@ -77,12 +79,12 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
     fix_x = packed[P_RADIAL_LOAD] + f_ext_x
     rot_a = f_rot * math.cos(f_rot_phase)
     rot_b = f_rot * math.sin(f_rot_phase)
-    kernel.reset_stats(stats)
+    contact.reset_stats(stats)
     status, done = kernel.advance(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha, packed[P_CAGE_RATIO],
                                   packed[P_MASS], packed[P_DAMPING], clearance, packed[P_STIFFNESS], fix_x, f_ext_y,
                                   rot_a, rot_b, packed[P_UNBALANCE], ball_cos, ball_sin, packed[P_LIMIT], stats,
                                   fault)
-    if status != kernel.OK:
+    if status != stepping.OK:
         return status, done, False
     interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, _INTERVAL_AT)
     interval.write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out,

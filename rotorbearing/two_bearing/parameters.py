@@ -17,8 +17,10 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from .parameters import (INT32_MAX, MAX_SOLVER_STEPS_PER_STEP, RPM, ParameterError, RotorBearingParameters,
-                         check_int, check_real)
+from ..errors import ParameterError, check_int, check_real
+from ..one_bearing.parameters import RotorBearingParameters
+from ..stepping import MAX_SOLVER_STEPS_PER_STEP, STEP_LIMIT_RANGE
+from ..units import RPM
 
 BEARINGS = ("bearing_a", "bearing_b")
 #: RotorBearingParameters' fields that belong to the rotor, not to a bearing: the rotor has its own
@@ -166,7 +168,7 @@ RANGES = {
     "tilt_rate_y_start": (-1e3, True, 1e3, True),
     "displacement_limit": (1e-9, True, 1e-2, True),
 }
-INTEGER_RANGES = {"max_solver_steps_per_step": (1, INT32_MAX)}
+INTEGER_RANGES = {"max_solver_steps_per_step": STEP_LIMIT_RANGE}
 
 
 def unit_of(name: str) -> str:

@@ -20,7 +20,7 @@ Part III*, J. Lubr. Technol. 99(2):264-276, eq. for H_min:
 
 at the inner-race contact (the more severe, smaller R_x) of a radial ball
 bearing, outer ring fixed: R_x = D (d_m - D) / (2 d_m), R_y = f D / (2 f - 1),
-k the ellipticity a/b (exact, as rotorbearing.hertz solves it), E' =
+k the ellipticity a/b (exact, as rotorbearing.bearing.hertz solves it), E' =
 E / (1 - nu^2), eta0 = rho nu, and the entrainment (mean surface) speed
 u = (d_m^2 - D^2) / (4 d_m) |omega| (Hamrock, *Fundamentals of Fluid Film
 Lubrication*, NASA RP-1255, 1991, ch. 24).
@@ -37,7 +37,7 @@ import math
 from dataclasses import astuple, dataclass
 
 from . import hertz
-from ._jit import njit
+from .._jit import njit
 
 #: the temperatures of a datasheet's two viscosities [K]
 T40 = 313.15

@@ -8,26 +8,18 @@ the same kernel.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from . import communication, kernel
-from .faults import fault_array
-from .kinematics import cage_ratio, varying_compliance_frequency
-from .parameters import ParameterError, RotorBearingParameters
-from .stepping import DivergenceError, SteppedModel, record_counts
-
-
-@dataclass
-class Inputs:
-    """What drives the rotor over a step (held constant during it)."""
-    omega: float = 5500 * 2.0 * math.pi / 60.0   # rad/s, at the start of the step
-    alpha: float = 0.0        # rad/s2, the speed is omega + alpha*t over the step
-    F_ext_x: float = 0.0      # N, fixed in space
-    F_ext_y: float = 0.0      # N, fixed in space
-    F_rot: float = 0.0        # N, fixed in the rotor
-    F_rot_phase: float = 0.0  # rad, relative to the rotor angle
+from .. import stepping
+from ..bearing import contact
+from ..bearing.faults import fault_array
+from ..bearing.kinematics import cage_ratio, varying_compliance_frequency
+from ..errors import ParameterError
+from ..loads import Inputs
+from ..stepping import DivergenceError, SteppedModel, record_counts
+from . import fmu_step as communication, kernel
+from .parameters import RotorBearingParameters
 
 
 class RotorBearingModel(SteppedModel):
@@ -37,14 +29,14 @@ class RotorBearingModel(SteppedModel):
         super().__init__()
         self.params = params if params is not None else RotorBearingParameters()
         p = self.params
-        self._ball_cos, self._ball_sin = kernel.ball_tables(p.n_balls)
+        self._ball_cos, self._ball_sin = contact.ball_tables(p.n_balls)
         self._cage_ratio = cage_ratio(p.inner_race_radius, p.outer_race_radius)
         self.state = np.array([p.x_start, p.y_start, p.vx_start, p.vy_start, 0.0, 0.0])
         # the kernel's constant arguments, packed once (this is on every doStep's path)
         self._bearing = (p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness)
         self._tables = (p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
         self._fault = fault_array(p)   # empty without a defect or waviness: the defect-free kernel path
-        self.stats = kernel.new_stats()   # the last advance's interval statistics (when collected)
+        self.stats = contact.new_stats()   # the last advance's interval statistics (when collected)
 
     @property
     def clearance(self) -> float:
@@ -69,11 +61,11 @@ class RotorBearingModel(SteppedModel):
         With ``collect`` the interval's statistics go to ``self.stats``."""
         n_steps, h_last = self.split(duration)
         if collect:
-            kernel.reset_stats(self.stats)
+            contact.reset_stats(self.stats)
         p = self.params
         status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
                                       self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,
-                                      self.stats if collect else kernel.NO_STATS, self._fault)
+                                      self.stats if collect else contact.NO_STATS, self._fault)
         self.count(status, done, n_steps, h_last)
 
     def advance_with_outputs(self, duration: float, omega: float, alpha: float, F_ext_x: float, F_ext_y: float,
@@ -97,7 +89,7 @@ class RotorBearingModel(SteppedModel):
     def divergence_message(self, status: int, t_fail: float) -> str:
         p = self.params
         x, y = self.state[0], self.state[1]
-        why = ("the state became non-finite" if status == kernel.NOT_FINITE else
+        why = ("the state became non-finite" if status == stepping.NOT_FINITE else
                f"the displacement exceeded displacement_limit = {p.displacement_limit:.6g} m")
         return (f"the run diverged {t_fail:.9g} s after the start: {why} "
                 f"(last good state x = {x:.6g} m, y = {y:.6g} m; operating clearance = "
@@ -108,7 +100,7 @@ class RotorBearingModel(SteppedModel):
         """(Fx, Fy, loaded balls, largest ball load) at the current state."""
         if self._fault.size == 0:
             x, y, cage = self.state[0], self.state[1], self.state[5]
-            return kernel.bearing_force(x, y, math.cos(cage), math.sin(cage), self._bearing[2], self._bearing[3],
+            return contact.bearing_force(x, y, math.cos(cage), math.sin(cage), self._bearing[2], self._bearing[3],
                                         self._ball_cos, self._ball_sin)
         return self.state_outputs(Inputs())[:4]
 
@@ -154,7 +146,7 @@ def simulate(params: RotorBearingParameters | None = None, stop_time: float = 1.
         params.rotor_mass, params.damping, params.radial_clearance, params.contact_stiffness,
         fix_x, fix_y, rot_a, rot_b, params.unbalance, model._ball_cos, model._ball_sin,
         params.displacement_limit, model._fault, record[1:])
-    if status != kernel.OK:
+    if status != stepping.OK:
         raise DivergenceError(model.divergence_message(status, rows * output_interval))
     dtype = [("time", "f8")] + [(name, "f8") for name in kernel.RECORD_COLUMNS]
     result = np.empty(n_records + 1, dtype=dtype)

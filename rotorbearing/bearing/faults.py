@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from .bearing_frequencies import BearingFrequencies
+from .frequencies import BearingFrequencies
 from .kinematics import cage_ratio
 
 NONE, OUTER, INNER, BALL = 0, 1, 2, 3

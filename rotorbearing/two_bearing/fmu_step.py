@@ -7,26 +7,28 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import interval, kernel, two_bearing
-from ._jit import njit
-from .kinematics import ball_passage_frequency
+from .. import stepping
+from .._jit import njit
+from ..bearing import contact, interval_outputs as interval
+from ..bearing.kinematics import ball_passage_frequency
+from . import kernel
 
 #: the rotor's outputs, then each bearing's (prefixed): its station's record columns, f_vc, the interval's
-ROTOR_OUTPUTS = two_bearing.ROTOR_COLUMNS + ("friction_torque", "power_loss", "energy_loss")
-BEARING_OUTPUTS = two_bearing.BEARING_COLUMNS + ("f_vc",) + interval.OUTPUTS + interval.ENVELOPE_OUTPUTS
-OUTPUTS = ROTOR_OUTPUTS + tuple(f"{b}.{n}" for b in two_bearing.BEARINGS for n in BEARING_OUTPUTS)
+ROTOR_OUTPUTS = kernel.ROTOR_COLUMNS + ("friction_torque", "power_loss", "energy_loss")
+BEARING_OUTPUTS = kernel.BEARING_COLUMNS + ("f_vc",) + interval.OUTPUTS + interval.ENVELOPE_OUTPUTS
+OUTPUTS = ROTOR_OUTPUTS + tuple(f"{b}.{n}" for b in kernel.BEARINGS for n in BEARING_OUTPUTS)
 #: where each bearing's outputs start in OUTPUTS, and where its interval's start within them
 BEARING_AT = (len(ROTOR_OUTPUTS), len(ROTOR_OUTPUTS) + len(BEARING_OUTPUTS))
-_INTERVAL_AT = len(two_bearing.BEARING_COLUMNS) + 1
+_INTERVAL_AT = len(kernel.BEARING_COLUMNS) + 1
 _FRICTION_AT = _INTERVAL_AT + interval.OUTPUTS.index("friction_torque")
 _RATIO_AT = _INTERVAL_AT + interval.ENVELOPE_AT + interval.ENVELOPE_OUTPUTS.index("minimum_load_ratio")
 _ROTOR_FRICTION_AT = ROTOR_OUTPUTS.index("friction_torque")
 
-#: the work array's layout: each bearing's statistics (kernel.STATS_SIZE), each bearing's run totals
+#: the work array's layout: each bearing's statistics (contact.STATS_SIZE), each bearing's run totals
 #: (interval.T_SIZE), OUTPUTS, each bearing's warning flag
-W_STATS = (0, kernel.STATS_SIZE)
-W_TOTALS = (2 * kernel.STATS_SIZE, 2 * kernel.STATS_SIZE + interval.T_SIZE)
-W_OUTPUTS = 2 * kernel.STATS_SIZE + 2 * interval.T_SIZE
+W_STATS = (0, contact.STATS_SIZE)
+W_TOTALS = (2 * contact.STATS_SIZE, 2 * contact.STATS_SIZE + interval.T_SIZE)
+W_OUTPUTS = 2 * contact.STATS_SIZE + 2 * interval.T_SIZE
 W_SIZE = W_OUTPUTS + len(OUTPUTS)
 
 _passage = njit(ball_passage_frequency)
@@ -52,16 +54,16 @@ def step(s, rotor, ba, bb, fault_a, fault_b, const_a, const_b, work, n_steps, h,
     ``const_*``: each bearing's interval.BearingConstants array, ``viscosity_*`` [m^2/s] its oil's.
     Returns (status, steps done, bearing a's and b's minimum-load warning is due now); on a fault the
     outputs are left as they were."""
-    stats_a = work[W_STATS[0]:W_STATS[0] + kernel.STATS_SIZE]
-    stats_b = work[W_STATS[1]:W_STATS[1] + kernel.STATS_SIZE]
+    stats_a = work[W_STATS[0]:W_STATS[0] + contact.STATS_SIZE]
+    stats_b = work[W_STATS[1]:W_STATS[1] + contact.STATS_SIZE]
     out = work[W_OUTPUTS:]
-    za, zb = ba[two_bearing.B_POSITION], bb[two_bearing.B_POSITION]
+    za, zb = ba[kernel.B_POSITION], bb[kernel.B_POSITION]
     refs = (s[0] + za * s[5], s[1] - za * s[4], s[0] + zb * s[5], s[1] - zb * s[4])
-    kernel.reset_stats(stats_a)
-    kernel.reset_stats(stats_b)
-    status, done = two_bearing.advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b, fix_x,
+    contact.reset_stats(stats_a)
+    contact.reset_stats(stats_b)
+    status, done = kernel.advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b, fix_x,
                                        fix_y, rot_a, rot_b, mom_a, mom_b, stats_a, stats_b)
-    if status != kernel.OK:
+    if status != stepping.OK:
         return status, done, False, False
     warn_a = _write_interval(work, 0, stats_a, refs[0], refs[1], omega, alpha, duration, viscosity_a, const_a, out)
     warn_b = _write_interval(work, 1, stats_b, refs[2], refs[3], omega, alpha, duration, viscosity_b, const_b, out)
@@ -89,15 +91,15 @@ def _write_interval(work, i, stats, x_ref, y_ref, omega, alpha, duration, viscos
 def write_state_outputs(s, rotor, ba, bb, fault_a, fault_b, out, speed, alpha, fix_x, fix_y, rot_a, rot_b, mom_a,
                         mom_b):
     """The outputs at the communication point (the record's columns and each bearing's f_vc) into ``out``."""
-    row = np.empty(len(two_bearing.RECORD_COLUMNS))
-    two_bearing.write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y, rot_a, rot_b, mom_a,
+    row = np.empty(len(kernel.RECORD_COLUMNS))
+    kernel.write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y, rot_a, rot_b, mom_a,
                              mom_b, row)
-    n_rotor = len(two_bearing.ROTOR_COLUMNS)
-    n_bearing = len(two_bearing.BEARING_COLUMNS)
+    n_rotor = len(kernel.ROTOR_COLUMNS)
+    n_bearing = len(kernel.BEARING_COLUMNS)
     for j in range(n_rotor):
         out[j] = row[j]
     for i in range(2):
         b = ba if i == 0 else bb
         for j in range(n_bearing):
             out[BEARING_AT[i] + j] = row[n_rotor + i * n_bearing + j]
-        out[BEARING_AT[i] + n_bearing] = _passage(speed, b[two_bearing.B_N_BALLS], b[two_bearing.B_CAGE_RATIO])
+        out[BEARING_AT[i] + n_bearing] = _passage(speed, b[kernel.B_N_BALLS], b[kernel.B_CAGE_RATIO])

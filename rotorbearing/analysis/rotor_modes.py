@@ -14,14 +14,14 @@ The equations, linearised about the static equilibrium,
     G[2, 3] = Ip,  G[3, 2] = -Ip     (It tilt_x'' = Mx - Ip Omega tilt_y',
                                        It tilt_y'' = My + Ip Omega tilt_x'),
 
-are those of rotorbearing/two_bearing.py's model about its equilibrium.  For Omega > 0 the
+are those of rotorbearing/two_bearing/kernel.py's model about its equilibrium.  For Omega > 0 the
 forward whirl (tilt_x + i tilt_y = e^{i nu t}, nu > 0) is stiffened: It nu^2 - Ip Omega nu -
 k_theta = 0.
 
 **Statics.**  The rotor is rigid on two supports, so the bearing forces follow from the load
 alone (the lever rule), whatever the bearings' stiffness: a load W at z_L takes
 W (z_b - z_L)/(z_b - z_a) at bearing a and W (z_L - z_a)/(z_b - z_a) at bearing b.  Each
-station's deflection then solves bearing_force(x_s, y_s) = its share (rotorbearing.kernel's
+station's deflection then solves bearing_force(x_s, y_s) = its share (rotorbearing.bearing.contact's
 Hertz sum), by Newton's method on the convex contact potential sum 2/5 K delta_j^2.5 (its
 gradient is the force, so a Newton step with backtracking always converges, also when, with
 clearance and a light load, only two or three balls carry).
@@ -45,8 +45,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from . import kernel
-from .kinematics import cage_ratio
+from ..bearing import contact
+from ..bearing.kinematics import cage_ratio
 
 #: cage angles of the uniform rule over one ball pitch (the force is periodic with the pitch)
 ANGLES_PER_PITCH = 64
@@ -70,7 +70,7 @@ class Support:
     contact_stiffness: float   # N/m^1.5, K of F = K delta^1.5 per ball
     n_balls: int
     radial_clearance: float    # m (negative: a preload)
-    cage_ratio: float          # omega_cage / omega (rotorbearing.kinematics.cage_ratio)
+    cage_ratio: float          # omega_cage / omega (rotorbearing.bearing.kinematics.cage_ratio)
     damping: float = 0.0       # N.s/m, viscous, at the station
 
     @classmethod
@@ -127,13 +127,13 @@ def _cage_angles(n_balls: int, cage_angle) -> np.ndarray:
 
 def _contacts(support: Support, deflection, angles):
     """(mean force, mean Jacobian, mean potential) of the Hertz contacts at ``deflection`` over the
-    cage angles ``angles``; the force from rotorbearing.kernel.bearing_force, the Jacobian and the
+    cage angles ``angles``; the force from rotorbearing.bearing.contact.bearing_force, the Jacobian and the
     potential sum 2/5 K delta^2.5 from the same sum written here."""
     x, y = float(deflection[0]), float(deflection[1])
-    ball_cos, ball_sin = kernel.ball_tables(support.n_balls)
+    ball_cos, ball_sin = contact.ball_tables(support.n_balls)
     force = np.zeros(2)
     for psi in angles:
-        fx, fy, _, _ = kernel.bearing_force(x, y, math.cos(psi), math.sin(psi), support.radial_clearance,
+        fx, fy, _, _ = contact.bearing_force(x, y, math.cos(psi), math.sin(psi), support.radial_clearance,
                                             support.contact_stiffness, ball_cos, ball_sin)
         force += (fx, fy)
     theta = 2.0 * np.pi * np.arange(support.n_balls)[None, :] / support.n_balls + angles[:, None]

@@ -1,6 +1,6 @@
 """Numerical kernel of the rigid rotor on two ball bearings (TwoBearingRotor): 4 degrees of freedom, RK4.
 
-Each bearing is the paper's (``kernel.bearing_force``, or ``kernel.fault_force`` with its faults) at its
+Each bearing is the paper's (``contact.bearing_force``, or ``contact.fault_force`` with its faults) at its
 own axial station z, with its own cage angle; the rotor is rigid, so a station moves by
 
     x_s = x + z*tilt_y,   y_s = y - z*tilt_x
@@ -16,16 +16,17 @@ State ``s`` (float64[11]): x, y [m], vx, vy [m/s], tilt_x, tilt_y [rad], tilt_ra
 rotor angle, cage angle of bearing a, of bearing b [rad].  Over one call the speed is omega + alpha*t and
 the external loads are constant, as in ``kernel.advance``; within a step at constant speed the angles at
 t+h/2 and t+h come from those at t by fixed rotations, and a faulty bearing's fault angles are computed
-at every stage (``kernel.fault_angles``).  The native kernel (fmu_src/native/two_bearing_kernel.c)
+at every stage (``contact.fault_angles``).  The native kernel (fmu_src/native/two_bearing_kernel.c)
 computes the same, operation for operation.
 """
 import math
 
 import numpy as np
 
-from ._jit import njit
-from .kernel import BEYOND_LIMIT, NOT_FINITE, OK, accumulate, ball_loads, bearing_force, fault_angles, fault_force, \
-    unbalance_force
+from .._jit import njit
+from ..bearing.contact import accumulate, ball_loads, bearing_force, fault_angles, fault_force
+from ..loads import unbalance_force
+from ..stepping import BEYOND_LIMIT, NOT_FINITE, OK
 
 STATE_SIZE = 11
 (S_X, S_Y, S_VX, S_VY, S_TILT_X, S_TILT_Y, S_RATE_X, S_RATE_Y, S_ROTOR, S_CAGE_A, S_CAGE_B) = range(STATE_SIZE)
@@ -52,7 +53,7 @@ _BEARING_AT = (len(ROTOR_COLUMNS), len(ROTOR_COLUMNS) + len(BEARING_COLUMNS))
 @njit(inline="always")
 def _rotor_loads(speed, alpha, rc, loads):
     """The force and the moment fixed in the rotor, in rotor axes, at this speed and acceleration: the
-    inputs' and the unbalances' reactions (kernel.unbalance_force; the couple's turned by its phase)."""
+    inputs' and the unbalances' reactions (loads.unbalance_force; the couple's turned by its phase)."""
     _, _, rot_a, rot_b, mom_a, mom_b = loads
     ua, ub = unbalance_force(rc[5], speed, alpha)
     ca, cb = unbalance_force(rc[6], speed, alpha)
@@ -142,7 +143,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
     Over the call the speed is omega + alpha*tau, the force fixed in space (fix_*, at the load's
     position) and the force and moment fixed in the rotor (rot_*, at the unbalance's position, and
     mom_*; in rotor axes) are constant; the unbalances add their reactions at the current speed.
-    ``stats_a``, ``stats_b`` (kernel.STATS_SIZE, or empty) accumulate each bearing's interval
+    ``stats_a``, ``stats_b`` (contact.STATS_SIZE, or empty) accumulate each bearing's interval
     statistics of its station (displacement about the call's first sample, acceleration, forces).
     Returns (status, steps done) as kernel.advance; on a fault ``s`` holds the last good state.
     """

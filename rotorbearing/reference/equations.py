@@ -6,8 +6,8 @@ write (benchmarks).  scipy is imported here only."""
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .parameters import RotorBearingParameters
-from .ratings import ratings_used
+from ..one_bearing.parameters import RotorBearingParameters
+from ..bearing.ratings import ratings_used
 
 
 def paper_rhs(t, s, p: RotorBearingParameters, omega: float):

@@ -20,8 +20,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .kernel import unbalance_force
-from .parameters import RPM, ParameterError, check_real
+from ..loads import unbalance_force
+from ..errors import ParameterError, check_real
+from ..units import RPM
 
 
 def _meta(unit, doc):

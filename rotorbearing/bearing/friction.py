@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from .._jit import njit
 
 #: Palmgren's load factor of deep-groove ball bearings, f1 = F1 * (P0/C0)^0.5
 LOAD_FACTOR = 0.0007

@@ -24,9 +24,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._jit import njit
-from .parameters import INTEGER_RANGES, MAX_SOLVER_STEPS_PER_STEP, RPM, ParameterError, check_int, check_real
-from .split import checked_split
+from .._jit import njit
+from ..errors import ParameterError, check_int, check_real
+from ..stepping import MAX_SOLVER_STEPS_PER_STEP, STEP_LIMIT_RANGE, checked_split
+from ..units import RPM
 
 
 def _meta(unit, doc):
@@ -63,7 +64,7 @@ class MotorParameters:
         if self.use_speed_command not in (0, 1) or isinstance(self.use_speed_command, bool):
             raise ParameterError(f"use_speed_command = {self.use_speed_command!r} is not allowed: must be 0 or 1")
         name = "max_solver_steps_per_step"
-        object.__setattr__(self, name, check_int(name, getattr(self, name), *INTEGER_RANGES[name]))
+        object.__setattr__(self, name, check_int(name, getattr(self, name), *STEP_LIMIT_RANGE))
         if 0.0 < self.speed_integral_gain < MIN_INTEGRAL_GAIN:
             raise ParameterError(
                 f"speed_integral_gain = {self.speed_integral_gain!r} is not allowed: must be 0 or at least "

@@ -10,32 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import numbers
 from dataclasses import dataclass, field
 
-RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
-
-#: Largest ball count accepted; a deep-groove bearing has far fewer.
-MAX_BALLS = 100
-#: Largest waviness order accepted (waves round a race)
-MAX_WAVINESS_ORDER = 1000
-#: Temperatures accepted [K]: -100 to 300 degC, beyond what a bearing steel and an oil survive
-TEMPERATURE_RANGE = (173.15, 573.15)
-#: The refrigerant dilution factors accepted (a viscosity cut a hundredfold is no longer an oil's)
-VISCOSITY_FACTOR_RANGE = (0.01, 1.0)
-#: A given viscosity curve's smallest datasheet viscosity [m^2/s]: Walther's line holds down to 2 mm^2/s
-SMALLEST_CURVE_VISCOSITY = 2e-6
-#: Default of max_solver_steps_per_step: about 10 s of the native kernel's work (it does about
-#: 9.5 million RK4 steps a second), so that a host's mistake (a communication step of 1e10 s, or
-#: a solver_step far too small for it) is refused at once instead of hanging the host
-MAX_SOLVER_STEPS_PER_STEP = 100_000_000
-#: Largest value of max_solver_steps_per_step: an FMI 2.0 Integer is 32 bits
-INT32_MAX = 2**31 - 1
-
-
-class ParameterError(ValueError):
-    """A parameter value outside its allowed range (the message names both)."""
-
+from ..bearing.limits import MAX_BALLS, MAX_WAVINESS_ORDER, TEMPERATURE_RANGE, check_envelope
+from ..errors import ParameterError, check_int, check_real
+from ..stepping import MAX_SOLVER_STEPS_PER_STEP, STEP_LIMIT_RANGE
+from ..units import RPM
 
 def _meta(unit: str, doc: str) -> dict:
     return {"unit": unit, "doc": doc}
@@ -80,7 +60,7 @@ class RotorBearingParameters:
                                          "(the NSK 6002's catalogue gives 2830 N)"))
     groove_conformity: float = field(
         default=0.52, metadata=_meta("", "groove radius over ball diameter of both races (Hertz contact stress)"))
-    # -- surface faults (rotorbearing/faults.py): none by default
+    # -- surface faults (rotorbearing/bearing/faults.py): none by default
     defect_location: int = field(
         default=0, metadata=_meta("", "localized defect: 0 none, 1 outer race, 2 inner race, 3 ball (ball 1)"))
     defect_width: float = field(
@@ -88,7 +68,7 @@ class RotorBearingParameters:
     defect_depth: float = field(
         default=0.0, metadata=_meta("m", "depth of the defect (the ball drops at most as far as ball and race "
                                          "close bridging its edges: about (w/2)^2/2 (2/D - 1/R_out) at the outer "
-                                         "race, (w/2)^2/2 (2/D + 1/R_in) at the inner; rotorbearing/faults.py)"))
+                                         "race, (w/2)^2/2 (2/D + 1/R_in) at the inner; rotorbearing/bearing/faults.py)"))
     defect_angle: float = field(
         default=0.0, metadata=_meta("rad", "position of the defect: on the outer race from +x (the load); on the "
                                            "inner race and the ball, at t = 0"))
@@ -100,7 +80,7 @@ class RotorBearingParameters:
         default=0, metadata=_meta("", "number of waves round the inner race (sinusoidal waviness)"))
     inner_waviness_amplitude: float = field(
         default=0.0, metadata=_meta("m", "amplitude of the inner race's waviness (radius change A cos(N theta))"))
-    # -- the operating envelope (rotorbearing/clearance.py, lubrication.py, life.py)
+    # -- the operating envelope (rotorbearing/bearing/clearance.py, lubrication.py, life.py)
     reference_temperature: float = field(
         default=293.15, metadata=_meta("K", "temperature at which radial_clearance is given (the ring "
                                             "temperature inputs start here)"))
@@ -212,35 +192,8 @@ INTEGER_RANGES = {
     "defect_location": (0, 3),
     "outer_waviness_order": (0, MAX_WAVINESS_ORDER),
     "inner_waviness_order": (0, MAX_WAVINESS_ORDER),
-    "max_solver_steps_per_step": (1, INT32_MAX),
+    "max_solver_steps_per_step": STEP_LIMIT_RANGE,
 }
-
-
-def _describe_range(lo, lo_inc, hi, hi_inc) -> str:
-    return f"a finite number in {'[' if lo_inc else '('}{lo:g}, {hi:g}{']' if hi_inc else ')'}"
-
-
-def check_real(name: str, value, lo, lo_inc, hi, hi_inc, unit: str) -> float:
-    """Return ``value`` as float, or raise ParameterError naming it."""
-    if type(value) is not float and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
-        raise ParameterError(f"{name} = {value!r} is not allowed: must be "
-                             f"{_describe_range(lo, lo_inc, hi, hi_inc)} [{unit}]")
-    value = float(value)
-    ok = math.isfinite(value) and (value > lo or (lo_inc and value == lo)) \
-        and (value < hi or (hi_inc and value == hi))
-    if not ok:
-        raise ParameterError(f"{name} = {value!r} is not allowed: must be "
-                             f"{_describe_range(lo, lo_inc, hi, hi_inc)} [{unit}]")
-    return value
-
-
-def check_int(name: str, value, lo: int, hi: int) -> int:
-    """Return ``value`` as int (an integral float is accepted), or raise ParameterError."""
-    integral = isinstance(value, numbers.Integral) or (
-        isinstance(value, numbers.Real) and math.isfinite(value) and float(value).is_integer())
-    if isinstance(value, bool) or not integral or not lo <= value <= hi:
-        raise ParameterError(f"{name} = {value!r} is not allowed: must be an integer in [{lo}, {hi}]")
-    return int(value)
 
 
 def check_field(name: str, value):
@@ -280,32 +233,8 @@ def validate(p: RotorBearingParameters) -> None:
         raise ParameterError(
             f"defect_width = {p.defect_width!r} is not allowed: must be smaller than "
             f"ball_diameter = {p.ball_diameter!r} [m] (a wider defect is no longer a localized one)")
-    _check_envelope(p, pitch_radius)
+    check_envelope(p, pitch_radius)
 
-
-def _check_envelope(p: RotorBearingParameters, pitch_radius: float) -> None:
-    """The viscosity curve's two points, and the geometry the rating tables cover."""
-    given = (p.viscosity_40 > 0.0, p.viscosity_100 > 0.0)
-    if given[0] != given[1]:
-        name, value = ("viscosity_40", p.viscosity_40) if given[0] else ("viscosity_100", p.viscosity_100)
-        other = "viscosity_100" if name == "viscosity_40" else "viscosity_40"
-        raise ParameterError(f"{name} = {value!r} is not allowed with {other} = {getattr(p, other)!r}: a viscosity "
-                             f"curve needs both (or neither, and lubricant_viscosity holds) [m2/s]")
-    if given[0]:
-        for name in ("viscosity_40", "viscosity_100"):
-            if getattr(p, name) < SMALLEST_CURVE_VISCOSITY:
-                raise ParameterError(f"{name} = {getattr(p, name)!r} is not allowed: a viscosity curve's points must "
-                                     f"be at least {SMALLEST_CURVE_VISCOSITY:g} [m2/s] (ASTM D341's range)")
-        if p.viscosity_100 >= p.viscosity_40:
-            raise ParameterError(f"viscosity_100 = {p.viscosity_100!r} is not allowed: must be smaller than "
-                                 f"viscosity_40 = {p.viscosity_40!r} [m2/s] (an oil thins as it warms)")
-    from .ratings import GAMMA_RANGE
-    gamma = p.ball_diameter / (2.0 * pitch_radius)
-    for name in ("dynamic_load_rating", "static_load_rating"):
-        if getattr(p, name) == 0.0 and not GAMMA_RANGE[0] <= gamma <= GAMMA_RANGE[1]:
-            raise ParameterError(
-                f"{name} = 0.0 is not allowed with ball_diameter / pitch diameter = {gamma:.6g}: the ratings' "
-                f"tables (ISO 281, ISO 76) cover {GAMMA_RANGE[0]:g} to {GAMMA_RANGE[1]:g}; give the rating [N]")
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}

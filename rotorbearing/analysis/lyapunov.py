@@ -16,11 +16,15 @@ import math
 
 import numpy as np
 
-from . import kernel
-from ._jit import njit
-from .model import DivergenceError, Inputs, RotorBearingModel
-from .parameters import ParameterError, RotorBearingParameters
-from .split import split_duration
+from .. import stepping
+from .._jit import njit
+from ..bearing import contact
+from ..errors import ParameterError
+from ..loads import Inputs
+from ..one_bearing import kernel
+from ..one_bearing.model import RotorBearingModel
+from ..one_bearing.parameters import RotorBearingParameters
+from ..stepping import DivergenceError, split_duration
 
 #: ``_neighbour_on_run``'s status when the neighbour collapsed onto the reference or diverged
 COLLAPSED = -1
@@ -99,13 +103,13 @@ def rotor_lyapunov(params: RotorBearingParameters, inputs: Inputs | None = None,
 def two_bearing_lyapunov(params, inputs=None, transient: float = 0.5, measure: float = 1.0, tau: float = 1e-3,
                          d0: float = 1e-12) -> float:
     """Largest Lyapunov exponent [1/s] of the rigid rotor on two bearings at constant speed
-    (``rotorbearing.two_bearing_model``; ``params`` its TwoBearingRotorParameters, ``inputs`` its
+    (``rotorbearing.two_bearing.model``; ``params`` its TwoBearingRotorParameters, ``inputs`` its
     TwoBearingInputs), by ``benettin``.
 
     Distance as ``rotor_lyapunov``'s, the tilts counted as the displacements they give at half the
     bearing spacing L: sqrt(dx^2 + dy^2 + (L dtilt_x)^2 + (L dtilt_y)^2 + the same of the rates over w),
     w = 2 pi f_vc of the faster-passing bearing; the angles are shared, not perturbed."""
-    from .two_bearing_model import TwoBearingInputs, TwoBearingRotorModel
+    from ..two_bearing.model import TwoBearingInputs, TwoBearingRotorModel
     inputs = inputs if inputs is not None else TwoBearingInputs()
     model = TwoBearingRotorModel(params)
     w = max(2 * math.pi * max(model.f_vc(0, inputs.omega), model.f_vc(1, inputs.omega)), 1.0)
@@ -157,7 +161,7 @@ def _on_run(model, inputs, states, step, tau, d0, n_transient, n_intervals, weig
     same = np.array_equal(states[0], model.state)
     for row in (first, first + n_intervals * per_interval - 1):
         check = states[row].copy()
-        kernel.advance(check, steps, p.solver_step, 0.0, inputs.omega, 0.0, *args, kernel.NO_STATS, model._fault)
+        kernel.advance(check, steps, p.solver_step, 0.0, inputs.omega, 0.0, *args, contact.NO_STATS, model._fault)
         same = same and np.array_equal(check, states[row + 1])
     if not same:
         raise ParameterError("reference is not a run of these parameters and inputs from their start values "
@@ -168,7 +172,7 @@ def _on_run(model, inputs, states, step, tau, d0, n_transient, n_intervals, weig
                                             p.solver_step, inputs.omega, *args, model._fault, weights, d0)
     if status == COLLAPSED:
         raise ArithmeticError("the neighbour trajectory collapsed onto the reference or diverged")
-    if status != kernel.OK:
+    if status != stepping.OK:
         model.state[:] = neighbour           # its last good state
         raise DivergenceError("the neighbour trajectory: " + model.divergence_message(
             status, (first + (done + 1) * per_interval) * step))
@@ -190,7 +194,7 @@ def _neighbour_on_run(states, neighbour, first, per_interval, n_intervals, steps
             status, _ = kernel.advance(neighbour, steps, h, 0.0, omega, 0.0, cage_ratio, mass, damping, clearance,
                                        stiffness, fix_x, fix_y, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit,
                                        no_stats, fault)
-            if status != kernel.OK:
+            if status != stepping.OK:
                 return status, i, total
         ref = states[first + (i + 1) * per_interval]
         square = 0.0
@@ -204,4 +208,4 @@ def _neighbour_on_run(states, neighbour, first, per_interval, n_intervals, steps
         for j in range(4):
             neighbour[j] = ref[j] + ((neighbour[j] - ref[j]) * weights[j] * (d0 / distance)) / weights[j]
         neighbour[4], neighbour[5] = ref[4], ref[5]
-    return kernel.OK, n_intervals, total
+    return stepping.OK, n_intervals, total

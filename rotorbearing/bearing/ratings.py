@@ -18,7 +18,7 @@ for operation.
 """
 from __future__ import annotations
 
-from ._jit import njit
+from .._jit import njit
 
 #: ISO 281:2007 Table 2, single-row radial contact groove ball bearings: (D cos(alpha)/d_m, f_c)
 FC_TABLE = ((0.01, 29.1), (0.02, 35.8), (0.03, 40.3), (0.04, 43.8), (0.05, 46.7), (0.06, 49.1), (0.07, 51.1),

@@ -1,4 +1,4 @@
-"""The rotor on two bearings as a steppable object, and a recorded run (see two_bearing.py's kernel).
+"""The rotor on two bearings as a steppable object, and a recorded run (see kernel.py's kernel).
 
 ``TwoBearingRotorModel`` owns the state and advances it by any duration with the inputs held (an
 FMU's doStep); ``simulate`` records a run at constant speed (tests, sweeps, studies).
@@ -10,13 +10,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernel, two_bearing
-from .faults import fault_array
-from .kinematics import cage_ratio, varying_compliance_frequency
-from .model import Inputs
-from .parameters import ParameterError, RotorBearingParameters
-from .stepping import DivergenceError, SteppedModel, record_counts
-from .two_bearing_parameters import BEARINGS, TwoBearingRotorParameters, default_omega
+from .. import stepping
+from ..bearing import contact
+from ..bearing.faults import fault_array
+from ..bearing.kinematics import cage_ratio, varying_compliance_frequency
+from ..errors import ParameterError
+from ..loads import Inputs
+from ..one_bearing.parameters import RotorBearingParameters
+from ..stepping import DivergenceError, SteppedModel, record_counts
+from . import kernel
+from .parameters import BEARINGS, TwoBearingRotorParameters, default_omega
 
 
 @dataclass
@@ -29,20 +32,20 @@ class TwoBearingInputs(Inputs):
 
 
 def rotor_array(p: TwoBearingRotorParameters) -> np.ndarray:
-    """The rotor's constants as the kernel takes them (two_bearing.R_*)."""
+    """The rotor's constants as the kernel takes them (kernel.R_*)."""
     values = (p.rotor_mass, p.transverse_inertia, p.polar_inertia, p.load_position, p.unbalance_position,
               p.static_unbalance, p.couple_unbalance, math.cos(p.couple_unbalance_phase),
               math.sin(p.couple_unbalance_phase), p.displacement_limit)
-    assert len(values) == two_bearing.R_SIZE
+    assert len(values) == kernel.R_SIZE
     return np.array(values, dtype=np.float64)
 
 
 def bearing_array(b: RotorBearingParameters, position: float) -> np.ndarray:
-    """A bearing's constants at axial ``position`` [m] as the kernel takes them (two_bearing.B_*)."""
-    ball_cos, ball_sin = kernel.ball_tables(b.n_balls)
+    """A bearing's constants at axial ``position`` [m] as the kernel takes them (kernel.B_*)."""
+    ball_cos, ball_sin = contact.ball_tables(b.n_balls)
     values = (position, b.damping, b.radial_clearance, b.contact_stiffness,
               cage_ratio(b.inner_race_radius, b.outer_race_radius), float(b.n_balls))
-    assert len(values) == two_bearing.B_BALLS
+    assert len(values) == kernel.B_BALLS
     return np.concatenate((np.array(values), ball_cos, ball_sin))
 
 
@@ -74,18 +77,18 @@ class TwoBearingRotorModel(SteppedModel):
                          bearing_array(p.bearing_b, p.bearing_b_position))
         self.faults = (fault_array(p.bearing_a), fault_array(p.bearing_b))
         self.state = start_state(p)
-        self.stats = (kernel.new_stats(), kernel.new_stats())
+        self.stats = (contact.new_stats(), contact.new_stats())
 
     def bearing_params(self, i: int) -> RotorBearingParameters:
         return getattr(self.params, BEARINGS[i])
 
     def clearance(self, i: int) -> float:
         """Bearing i's clearance [m] the contact uses: its radial_clearance, or the operating one set."""
-        return float(self.bearings[i][two_bearing.B_CLEARANCE])
+        return float(self.bearings[i][kernel.B_CLEARANCE])
 
     def set_clearance(self, i: int, clearance: float) -> None:
         """Bearing i uses the operating clearance ``clearance`` [m] from now on (negative: a preload)."""
-        self.bearings[i][two_bearing.B_CLEARANCE] = clearance
+        self.bearings[i][kernel.B_CLEARANCE] = clearance
 
     def advance(self, duration: float, inputs: TwoBearingInputs, collect: bool = False) -> None:
         """Advance by ``duration`` [s]; DivergenceError if the run leaves the physical range (the state
@@ -94,9 +97,9 @@ class TwoBearingRotorModel(SteppedModel):
         n_steps, h_last = self.split(duration)
         if collect:
             for stats in self.stats:
-                kernel.reset_stats(stats)
-        stats = self.stats if collect else (kernel.NO_STATS, kernel.NO_STATS)
-        status, done = two_bearing.advance(self.state, n_steps, self.params.solver_step, h_last, inputs.omega,
+                contact.reset_stats(stats)
+        stats = self.stats if collect else (contact.NO_STATS, contact.NO_STATS)
+        status, done = kernel.advance(self.state, n_steps, self.params.solver_step, h_last, inputs.omega,
                                            inputs.alpha, self.rotor, *self.bearings, *self.faults,
                                            *external_loads(self.params, inputs), *stats)
         self.count(status, done, n_steps, h_last)
@@ -104,7 +107,7 @@ class TwoBearingRotorModel(SteppedModel):
     def divergence_message(self, status: int, t_fail: float) -> str:
         p = self.params
         s = self.state
-        why = ("the state became non-finite" if status == kernel.NOT_FINITE else
+        why = ("the state became non-finite" if status == stepping.NOT_FINITE else
                f"a displacement (of the centre or a bearing station) exceeded displacement_limit = "
                f"{p.displacement_limit:.6g} m")
         return (f"the run diverged {t_fail:.9g} s after the start: {why} (last good state x = {s[0]:.6g} m, "
@@ -114,10 +117,10 @@ class TwoBearingRotorModel(SteppedModel):
 
     def record(self, inputs: TwoBearingInputs, speed: float | None = None) -> dict:
         """RECORD_COLUMNS at the current state, the loads of ``inputs`` at ``speed`` (default inputs.omega)."""
-        row = np.empty(len(two_bearing.RECORD_COLUMNS))
-        two_bearing.write_record(self.state, inputs.omega if speed is None else speed, inputs.alpha, self.rotor,
+        row = np.empty(len(kernel.RECORD_COLUMNS))
+        kernel.write_record(self.state, inputs.omega if speed is None else speed, inputs.alpha, self.rotor,
                                  *self.bearings, *self.faults, *external_loads(self.params, inputs), row)
-        return dict(zip(two_bearing.RECORD_COLUMNS, row.tolist()))
+        return dict(zip(kernel.RECORD_COLUMNS, row.tolist()))
 
     def f_vc(self, i: int, omega: float) -> float:
         b = self.bearing_params(i)
@@ -126,8 +129,8 @@ class TwoBearingRotorModel(SteppedModel):
 
 def simulate(params: TwoBearingRotorParameters | None = None, stop_time: float = 1.0,
              output_interval: float = 1e-4, inputs: TwoBearingInputs | None = None, state0=None) -> np.ndarray:
-    """Run at constant speed and loads; a structured array with ``time`` then two_bearing.RECORD_COLUMNS,
-    one row per output point, t = 0 first.  ``state0`` (two_bearing.STATE_NAMES) continues from a state."""
+    """Run at constant speed and loads; a structured array with ``time`` then kernel.RECORD_COLUMNS,
+    one row per output point, t = 0 first.  ``state0`` (kernel.STATE_NAMES) continues from a state."""
     params = params if params is not None else TwoBearingRotorParameters()
     inputs = inputs if inputs is not None else TwoBearingInputs()
     if inputs.alpha != 0.0:
@@ -138,15 +141,15 @@ def simulate(params: TwoBearingRotorParameters | None = None, stop_time: float =
         model.start_from(state0)
     steps_per_record, n_records = record_counts(stop_time, output_interval, params.solver_step)
     loads = external_loads(params, inputs)
-    record = np.empty((n_records + 1, len(two_bearing.RECORD_COLUMNS)))
-    two_bearing.write_record(model.state, inputs.omega, 0.0, model.rotor, *model.bearings, *model.faults, *loads,
+    record = np.empty((n_records + 1, len(kernel.RECORD_COLUMNS)))
+    kernel.write_record(model.state, inputs.omega, 0.0, model.rotor, *model.bearings, *model.faults, *loads,
                              record[0])
-    status, rows = two_bearing.integrate(model.state, n_records, steps_per_record, params.solver_step, inputs.omega,
+    status, rows = kernel.integrate(model.state, n_records, steps_per_record, params.solver_step, inputs.omega,
                                          model.rotor, *model.bearings, *model.faults, *loads, record[1:])
-    if status != kernel.OK:
+    if status != stepping.OK:
         raise DivergenceError(model.divergence_message(status, rows * output_interval))
-    result = np.empty(n_records + 1, dtype=[("time", "f8")] + [(n, "f8") for n in two_bearing.RECORD_COLUMNS])
+    result = np.empty(n_records + 1, dtype=[("time", "f8")] + [(n, "f8") for n in kernel.RECORD_COLUMNS])
     result["time"] = np.arange(n_records + 1) * (steps_per_record * params.solver_step)
-    for j, name in enumerate(two_bearing.RECORD_COLUMNS):
+    for j, name in enumerate(kernel.RECORD_COLUMNS):
         result[name] = record[:, j]
     return result

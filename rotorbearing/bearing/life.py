@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from .._jit import njit
 
 #: L10 [h] reported before any load or rotation (an unloaded bearing does not wear)
 UNLOADED_LIFE_H = 1e12

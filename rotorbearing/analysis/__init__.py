@@ -1,0 +1,1 @@
+"""Analyses of the rotor models: their linearised modes (Campbell diagram) and Lyapunov exponents."""
