@@ -1,6 +1,6 @@
 """Build the project's FMUs (FMI 2.0 co-simulation, pythonfmu) into dist/.
 
-    python build_fmu.py [--dest DIR] [NAME ...]
+    python build_fmu.py [--dest DIR] [--if-stale] [NAME ...]
 
 Each FMU carries the model core under a name unique to its content, plus
 the small loader that imports it (see fmu_src/rotorbearing_fmu_loader.py).
@@ -26,7 +26,8 @@ ROOT = Path(__file__).resolve().parent
 FMU_SRC = ROOT / "fmu_src"
 sys.path.insert(0, str(FMU_SRC))                       # the slaves and their FMI layer
 sys.path.insert(0, str(FMU_SRC / "build_machinery"))   # how an FMU is made of them
-from build_inputs import inputs_digest, write_record  # noqa: E402  (fmu_src/ is not a package)
+from build_inputs import inputs_digest, recorded_digest, write_record  # noqa: E402  (fmu_src/ is not a package)
+from build_lock import build_lock  # noqa: E402
 import container_build  # noqa: E402
 from fmu_bundle import core_module_name, stage_bundle  # noqa: E402
 from fmu_documentation import extra_files  # noqa: E402
@@ -110,6 +111,9 @@ def main(argv=None) -> int:
     parser.add_argument("--dest", type=Path, default=ROOT / "dist", help="output folder (default: dist/)")
     parser.add_argument("--no-native", action="store_true",
                         help="build the pythonfmu FMUs only, not the native ones in DEST/native/")
+    parser.add_argument("--if-stale", action="store_true",
+                        help="build only if DEST was not built from these sources (another build running beside "
+                             "this one is waited for, and what it built is not built again)")
     args = parser.parse_args(argv)
     names = args.names or list(FMUS)
     unknown = [n for n in names if n not in FMUS]
@@ -117,7 +121,19 @@ def main(argv=None) -> int:
         print(f"build_fmu: unknown FMU {unknown[0]!r}; known: {', '.join(FMUS)}", file=sys.stderr)
         return 2
     sys.path.insert(0, str(ROOT))
-    digest = inputs_digest()        # before building: an edit made meanwhile shows next time
+
+    def waiting():
+        print(f"another build of {args.dest} is running; waiting for it", flush=True)
+
+    with build_lock(args.dest, on_wait=waiting):      # one build of a folder at a time
+        digest = inputs_digest()        # before building: an edit made meanwhile shows next time
+        if args.if_stale and recorded_digest(args.dest) == digest:
+            print(f"{args.dest} is up to date")
+            return 0
+        return _build_all(names, args, digest)
+
+
+def _build_all(names, args, digest: str) -> int:
     for name in names:
         try:
             path = build(name, args.dest)

@@ -277,13 +277,17 @@ def _one_line_error(command: str):
     return error
 
 
-def build_parser() -> argparse.ArgumentParser:
+#: the console command pip installs beside ``python -m harness`` ([project.scripts] in pyproject.toml)
+CONSOLE_COMMAND = "ecompressor-rotorbearing"
+
+
+def build_parser(prog: str = "python -m harness") -> argparse.ArgumentParser:
     from harness.engine.builtin_system import BY_MODEL
     from harness.methods.sweep_models import MODELS as SWEEP_MODELS
     from harness.engine.run import ENGINES
     from harness.engine.master import ALGORITHMS
     from harness.engine.system import DEFAULT_STEP
-    parser = argparse.ArgumentParser(prog="python -m harness",
+    parser = argparse.ArgumentParser(prog=prog,
                                      description="Co-simulation and studies of the EV e-compressor rotor-bearing FMUs.")
     parser.add_argument("-v", "--verbose", action="store_true", help="show the FMUs' informational messages")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -528,8 +532,8 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
-    parser = build_parser()
+def main(argv=None, prog: str = "python -m harness") -> int:
+    parser = build_parser(prog)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(message)s", stream=sys.stderr)
@@ -544,3 +548,8 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"harness {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def console_main() -> int:
+    """The console command's entry point: ``main`` with the command's own name in its usage."""
+    return main(prog=CONSOLE_COMMAND)

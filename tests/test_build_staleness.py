@@ -51,3 +51,44 @@ def test_an_edited_c_source_rebuilds_the_native_fmus(tmp_path, fmu_dir):
     assert b"an edit after the build" not in _native_kernel_source(copy)
     _ensure(copy)
     assert b"an edit after the build" in _native_kernel_source(copy)
+
+
+def _ensure_saying(copy: Path) -> str:
+    env = {**os.environ, "PYTHONPATH": str(copy), "ROTORBEARING_DIST": str(copy / "dist")}
+    run = subprocess.run([sys.executable, "-c", ENSURE], cwd=copy, env=env, capture_output=True, text=True,
+                         timeout=900)
+    assert run.returncode == 0, run.stderr
+    return run.stderr
+
+
+def test_a_rebuild_says_what_it_builds_while_it_builds_it(tmp_path, fmu_dir):
+    copy = _copy_of_the_project(tmp_path, fmu_dir)
+    assert _ensure_saying(copy) == ""                 # current: silent
+    (copy / "rotorbearing" / "units.py").write_text((copy / "rotorbearing" / "units.py").read_text() + "\n# edited\n")
+    said = _ensure_saying(copy)
+    assert said.startswith(f"building the FMUs and systems into {copy / 'dist'}"), said
+    assert f"  built {copy / 'dist' / 'RotorBearing.fmu'}" in said.splitlines(), said
+    assert said.splitlines()[-1].startswith("built in "), said
+
+
+def test_two_builds_into_one_folder_at_once_both_succeed_one_after_the_other(tmp_path):
+    dest = tmp_path / "dist"
+    command = [sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dest), "--no-native", "MotorLoad"]
+    first = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    second = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    runs = [(p, *p.communicate(timeout=900)) for p in (first, second)]
+    for process, out, err in runs:
+        assert process.returncode == 0, err
+        assert f"built {dest / 'MotorLoad.fmu'}" in out
+    assert sum("waiting for it" in out for _, out, _ in runs) == 1      # the one started second waited
+    assert sorted(p.name for p in dest.iterdir()) == [".build.lock", "MotorLoad.fmu"]   # no partial file left
+    with zipfile.ZipFile(dest / "MotorLoad.fmu") as fmu:
+        assert fmu.testzip() is None
+
+
+def test_a_complete_dist_is_not_built_again_if_stale_is_asked(tmp_path, fmu_dir):
+    copy = _copy_of_the_project(tmp_path, fmu_dir)
+    run = subprocess.run([sys.executable, str(copy / "build_fmu.py"), "--dest", str(copy / "dist"), "--if-stale"],
+                         capture_output=True, text=True, timeout=300, cwd=copy, env={**os.environ, "PYTHONPATH": str(copy)})
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == f"{copy / 'dist'} is up to date\n"

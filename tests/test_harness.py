@@ -156,3 +156,19 @@ def test_a_system_built_from_other_sources_is_seen_as_stale(fmu_dir, tmp_path):
     assert is_stale(old)
     (old / "build-inputs.json").write_text(json.dumps(record))
     assert not is_stale(old)
+
+
+def test_the_console_command_is_python_m_harness_under_its_own_name():
+    from pathlib import Path
+    from harness.cli import CONSOLE_COMMAND
+    command = Path(sys.executable).with_name(CONSOLE_COMMAND + (".exe" if sys.platform == "win32" else ""))
+    assert command.is_file(), f"{command}: pip install -e . installs it ([project.scripts])"
+    ours = subprocess.run([str(command), "stiffness", "--help"], capture_output=True, text=True, timeout=120)
+    module = subprocess.run([sys.executable, "-m", "harness", "stiffness", "--help"], capture_output=True, text=True,
+                            timeout=120)
+    assert ours.returncode == module.returncode == 0, ours.stderr
+    assert ours.stdout.startswith(f"usage: {CONSOLE_COMMAND} stiffness")
+    words = ours.stdout.replace(CONSOLE_COMMAND, "python -m harness").split()   # argparse wraps by the name's length
+    assert words == module.stdout.split()
+    wrong = subprocess.run([str(command), "no-such-command"], capture_output=True, text=True, timeout=120)
+    assert wrong.returncode == 2 and "invalid choice: 'no-such-command'" in wrong.stderr

@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 from harness.errors import HarnessError
@@ -44,11 +46,33 @@ def default_ssp(build_if_missing: bool = True, native: bool = False, name: str =
     stale = not path.is_file() or is_stale(dist_dir())
     notes = ""
     if build_if_missing and stale:
-        run = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--dest", str(dist_dir())],
-                             capture_output=True, text=True)
-        if run.returncode != 0:
-            raise HarnessError(f"building the FMUs failed: {run.stderr.strip()}")
-        notes = " ".join(line for line in run.stderr.splitlines() if ssp_name in line)
+        errors = build_dist(dist_dir())
+        notes = " ".join(line for line in errors.splitlines() if ssp_name in line)
     if not path.is_file():
         raise HarnessError(f"{path} does not exist: " + (notes or "run `python build_fmu.py` first"))
     return path
+
+
+#: what the first build takes on a 2-core machine, as the message says it [min]
+FIRST_BUILD_MINUTES = 2
+
+
+def build_dist(dist: Path, stream=None) -> str:
+    """Build every FMU and system into ``dist`` (``build_fmu.py --if-stale``: a build running beside
+    this one is waited for, not repeated), saying on ``stream`` (stderr) what it builds while it
+    builds it; its warnings (stderr) are returned, a failure raised as HarnessError."""
+    stream = stream if stream is not None else sys.stderr
+    start = time.perf_counter()
+    print(f"building the FMUs and systems into {dist} (on the first run, or after the sources changed: about "
+          f"{FIRST_BUILD_MINUTES} minutes)", file=stream, flush=True)
+    with tempfile.TemporaryFile("w+", encoding="utf-8") as errors:
+        with subprocess.Popen([sys.executable, "-u", str(ROOT / "build_fmu.py"), "--dest", str(dist), "--if-stale"],
+                              stdout=subprocess.PIPE, stderr=errors, text=True) as build:
+            for line in build.stdout:
+                print(f"  {line.rstrip()}", file=stream, flush=True)
+        errors.seek(0)
+        said = errors.read().strip()
+    if build.returncode != 0:
+        raise HarnessError(f"building the FMUs failed: {said}")
+    print(f"built in {time.perf_counter() - start:.0f} s", file=stream, flush=True)
+    return said
