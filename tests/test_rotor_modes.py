@@ -171,14 +171,55 @@ def test_campbell_crossings_of_the_1x_line_in_closed_form():
     for x in c.crossings:
         assert_allclose(rm.mode_frequency(r, x.speed, x.mode), x.frequency_hz, rtol=1e-8)
         assert_allclose(c.lines[x.line] * x.speed, x.frequency_hz, rtol=1e-12)
-    assert set(c.lines) == {"1x", "f_vc", "2 f_vc"}
+    assert set(c.lines) == {"1x", "f_vc/2", "f_vc", "2 f_vc"}
     assert_allclose(c.lines["f_vc"] * 5500 * rb.RPM,
                     rb.varying_compliance_frequency(5500 * rb.RPM, N, 9.37e-3, 14.43e-3), rtol=1e-14)
+    # the principal parametric resonance: a mode at half the stiffness's pulsation, f_vc/2 = N f_cage / 2;
+    # the isotropic cylindrical mode sqrt(2k/m)/2pi meets it at that speed, in closed form
+    f_cage = rb.cage_ratio(9.37e-3, 14.43e-3) / (2 * math.pi)          # Hz per rad/s
+    assert_allclose(c.lines["f_vc/2"], N * f_cage / 2, rtol=1e-14)
+    half = crossings[("cylindrical forward", "f_vc/2")]
+    assert_allclose(half.speed, math.sqrt(2 * k / MASS) / (2 * math.pi) / (N * f_cage / 2), rtol=1e-9)
     # bearings of other ball counts have a line each
     unlike = rm.RigidRotor(MASS, IT, IP, (support(-Z, n_balls=9), support(Z, n_balls=11)))
     lines = rm.excitation_lines(unlike)
-    assert set(lines) == {"1x", "f_vc bearing_a", "2 f_vc bearing_a", "f_vc bearing_b", "2 f_vc bearing_b"}
+    assert set(lines) == {"1x", "f_vc/2 bearing_a", "f_vc bearing_a", "2 f_vc bearing_a", "f_vc/2 bearing_b",
+                          "f_vc bearing_b", "2 f_vc bearing_b"}
     assert_allclose(lines["2 f_vc bearing_b"] / lines["f_vc bearing_a"], 2 * 11 / 9, rtol=1e-14)
+
+
+def _sampled_ellipticity(r, shape) -> float:
+    """Minor over major semi-axis of the orbit at the station that moves most, from the orbit itself:
+    (x_s, y_s)(t) = Re(T(z) v e^{i nu t}) sampled over one period, its extreme distances from the centre."""
+    t = np.linspace(0.0, 2 * np.pi, 20001)
+    best = None
+    for s in r.supports:
+        xs, ys = rm.transform(s.position) @ shape
+        radius = np.hypot((xs * np.exp(1j * t)).real, (ys * np.exp(1j * t)).real)
+        if best is None or radius.max() > best[0]:
+            best = (radius.max(), radius.min())
+    return best[1] / best[0]
+
+
+@pytest.mark.parametrize("speed_rpm", [0.0, 5500.0, 30000.0])
+def test_orbit_ellipticity_is_that_of_the_sampled_orbit(speed_rpm):
+    # the paper's loaded bearings (clearance, 3 N each): much stiffer along the load than across it
+    for r in (rotor(), rotor(load_position=0.02, za=-0.03, zb=0.05)):
+        for m in rm.modes(r, speed_rpm * rb.RPM):
+            assert_allclose(m.orbit_ellipticity, _sampled_ellipticity(r, m.shape), rtol=0, atol=2e-7,
+                            err_msg=f"{m.label} at {speed_rpm} rpm")
+
+
+def test_orbits_are_circles_on_isotropic_bearings_and_lines_at_rest_on_loaded_ones():
+    r, _ = preloaded()                # isotropic: at speed the conical modes, split by the gyroscopic
+    found = {m.label: m for m in rm.modes(r, 5500 * rb.RPM)}      # moment, whirl on circles (the cylindrical
+    for label in ("conical forward", "conical backward"):           # pair shares one frequency: any
+        assert_allclose(found[label].orbit_ellipticity, 1.0, rtol=0, atol=1e-9)   # mix of it is a mode)
+    at_rest = rm.modes(rotor(), 0.0)   # anisotropic and not turning: each mode a straight line along x or y
+    assert_allclose([m.orbit_ellipticity for m in at_rest], 0.0, rtol=0, atol=1e-9)
+    turning = rm.campbell(rotor(), np.array([0.0, 5500 * rb.RPM, 30000 * rb.RPM]))
+    conical = turning.ellipticities["conical forward"]     # the gyroscopic coupling opens the line into an ellipse
+    assert conical[0] < 1e-9 < conical[1] < conical[2] < 1.0
 
 
 def test_damping_ratio_of_the_cylindrical_mode():

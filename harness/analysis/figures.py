@@ -422,24 +422,31 @@ _MODE_STYLES = {"cylindrical backward": ("tab:blue", "--"), "cylindrical forward
 
 
 def campbell_figure(campbell, running_rpm, note="", filename=None):
-    """The Campbell diagram: natural frequencies against speed, the 1x and varying-compliance lines,
-    their crossings marked; ``campbell`` is a ``rotorbearing.analysis.rotor_modes.Campbell``."""
+    """The Campbell diagram: natural frequencies against speed (each mode's orbit ellipticity at the
+    running speed in the legend), the 1x and varying-compliance lines (f_vc/2, f_vc, 2 f_vc), their
+    crossings marked; ``campbell`` is a ``rotorbearing.analysis.rotor_modes.Campbell``."""
     rpm = campbell.speeds_rpm
     fig, ax = plt.subplots(figsize=(11, 6.5), constrained_layout=True)
     top = 1.4 * max(np.nanmax(f) for f in campbell.frequencies.values())     # room for the legend
+    at_running = int(np.argmin(np.abs(rpm - running_rpm)))
     for label, freq in campbell.frequencies.items():
         colour, style = _MODE_STYLES.get(label, ("0.3", "-"))
         along_x = np.nanmean(campbell.x_fractions[label])
-        moves = " (along x)" if along_x > 0.9 else (" (along y)" if along_x < 0.1 else "")
-        ax.plot(rpm, freq, style, color=colour, lw=1.6, label=label + moves)
+        moves = "along x, " if along_x > 0.9 else ("along y, " if along_x < 0.1 else "")
+        ellipticity = campbell.ellipticities[label][at_running]
+        ax.plot(rpm, freq, style, color=colour, lw=1.6, label=f"{label} ({moves}orbit b/a {ellipticity:.2g})")
     for name in campbell.lines:
-        colour, style = ("k", "-") if name == "1x" else ("tab:red", "--" if name.startswith("2 ") else "-")
+        if name == "1x":
+            colour, style = "k", "-"
+        else:
+            colour, style = "tab:red", "--" if name.startswith("2 ") else (":" if name.startswith("f_vc/2") else "-")
         ax.plot(rpm, campbell.line(name), style, color=colour, lw=0.9, label=name)
     for c in campbell.crossings:
         if c.frequency_hz <= top:
             ax.plot(c.speed_rpm, c.frequency_hz, "o", mfc="none", mec="k", ms=7, mew=1.1)
-            ax.annotate(f"{c.speed_rpm:.0f} rpm", (c.speed_rpm, c.frequency_hz), xytext=(5, -11),
-                        textcoords="offset points", fontsize=7)
+            near_edge = c.speed_rpm > rpm[0] + 0.92 * (rpm[-1] - rpm[0])     # label inside the axes
+            ax.annotate(f"{c.speed_rpm:.0f} rpm", (c.speed_rpm, c.frequency_hz), xytext=(-5 if near_edge else 5, -11),
+                        textcoords="offset points", fontsize=7, ha="right" if near_edge else "left")
     ax.axvline(running_rpm, color="0.4", lw=0.8, ls=":")
     ax.annotate(f"running speed {running_rpm:g} rpm", (running_rpm, top * 0.97), xytext=(4, 0),
                 textcoords="offset points", fontsize=8, va="top", color="0.3")
@@ -447,7 +454,8 @@ def campbell_figure(campbell, running_rpm, note="", filename=None):
     ax.set_ylim(0, top)
     ax.set_xlabel("speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9, ncol=2)
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9, ncol=2, title_fontsize=8,
+              title=f"orbit b/a: minor over major semi-axis at {running_rpm:g} rpm (1 a circle, 0 a line)")
     ax.grid(alpha=0.25)
     ax.set_title("Campbell diagram of the rotor on two bearings" + (f": {note}" if note else "")
                  + "; circles: crossings", fontsize=9, loc="left")

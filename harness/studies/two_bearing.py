@@ -297,6 +297,7 @@ def linear_figures(rotor, eq, campbell, at_speed, damped, speed_rpm: float) -> d
         "centre_static": {"x_um": float(eq.q[0] * 1e6), "y_um": float(eq.q[1] * 1e6),
                           "tilt_x_urad": float(eq.q[2] * 1e6), "tilt_y_urad": float(eq.q[3] * 1e6)},
         "modes_at_speed": [{"label": m.label, "frequency_hz": m.frequency_hz, "whirl_ratio": m.whirl_ratio,
+                            "orbit_ellipticity": m.orbit_ellipticity,
                             "x_fraction": m.x_fraction, "translation_fraction": m.translation_fraction,
                             "damped_frequency_hz": damped[m.label].frequency_hz if m.label in damped else None,
                             "damping_ratio": damped[m.label].damping_ratio if m.label in damped else None}
@@ -407,14 +408,17 @@ def report_markdown(doc) -> str:
     rows += ["", f"With clearance and a light load only the balls near the load carry, so each bearing is far "
                  f"stiffer along the load than across it. The modes are then nearly straight-line motions along x or "
                  f"y; the gyroscopic coupling turns them into flat ellipses (whirl ratio: +1 a forward circle, -1 a "
-                 f"backward one, 0 a line), and forward/backward names the sense of that ellipse.", "",
+                 f"backward one, 0 a line), and forward/backward names the sense of that ellipse; orbit b/a is the "
+                 f"ellipse's minor over major semi-axis at the bearing station that moves most (1 a circle, 0 a "
+                 f"line).", "",
              f"Natural frequencies at {s['speed_rpm']:g} rpm:", "",
-             "| mode | moves | undamped [Hz] | damped [Hz] | damping ratio | whirl ratio |", "|---|---|---:|---:|---:|---:|"]
+             "| mode | moves | undamped [Hz] | damped [Hz] | damping ratio | whirl ratio | orbit b/a |",
+             "|---|---|---:|---:|---:|---:|---:|"]
     for m in lin["modes_at_speed"]:
         damped = f"{m['damped_frequency_hz']:.2f}" if m["damped_frequency_hz"] is not None else "overdamped"
         zeta = f"{m['damping_ratio']:.4f}" if m["damping_ratio"] is not None else ""
         rows.append(f"| {m['label']} | {_direction(m)} | {m['frequency_hz']:.2f} | {damped} | {zeta} | "
-                    f"{m['whirl_ratio']:+.4f} |")
+                    f"{m['whirl_ratio']:+.4f} | {m['orbit_ellipticity']:.4f} |")
     rows += ["", f"Where the excitation lines cross the natural frequencies (0 to "
                  f"{lin['campbell']['speeds_rpm'][-1]:g} rpm, `two_bearing_campbell.png`):", "",
              "| speed [rpm] | frequency [Hz] | mode | line | from the running speed |", "|---:|---:|---|---|---:|"]

@@ -257,6 +257,8 @@ class Mode:
     x_fraction: float           # of the kinetic energy in the motion along x (x and tilt_y)
     whirl_ratio: float          # (F - B)/(F + B) of the forward and backward whirl energies: +1 a
     #                             forward circle, -1 a backward one, 0 a straight line
+    orbit_ellipticity: float    # minor over major semi-axis of the orbit at the bearing station that moves
+    #                             most (see orbit_ellipticity): 1 a circle, 0 a straight line
     shape: np.ndarray = field(repr=False)  # complex (x, y, tilt_x, tilt_y), unit norm
 
 
@@ -279,6 +281,21 @@ def _energies(mats: Matrices, v: np.ndarray) -> tuple[float, float, float]:
     backward = m * abs(v[0] - 1j * v[1]) ** 2 + it * abs(v[2] - 1j * v[3]) ** 2
     total = e.sum()
     return (e[0] + e[1]) / total, (e[0] + e[3]) / total, (forward - backward) / (forward + backward)
+
+
+def orbit_ellipticity(rotor: RigidRotor, v: np.ndarray) -> float:
+    """Minor over major semi-axis of the orbit of mode shape ``v`` ~ e^{i nu t} at the bearing station
+    that moves most.  The station moves by (x_s, y_s) = T(z) v, its whirl a forward circle of radius
+    r_f = |x_s + i y_s|/2 and a backward one of r_b = |x_s - i y_s|/2 (see _energies), so its orbit is
+    the ellipse of semi-axes r_f + r_b and |r_f - r_b|."""
+    best = None
+    for support in rotor.supports:
+        xs, ys = transform(support.position) @ v
+        forward, backward = abs(xs + 1j * ys) / 2.0, abs(xs - 1j * ys) / 2.0
+        major = forward + backward
+        if best is None or major > best[0]:
+            best = (major, abs(forward - backward))
+    return best[1] / best[0] if best[0] > 0.0 else 0.0
 
 
 def modes(rotor: RigidRotor, speed: float, damping: bool = False, eq: Equilibrium | None = None,
@@ -312,7 +329,8 @@ def modes(rotor: RigidRotor, speed: float, damping: bool = False, eq: Equilibriu
             whirl = WHIRLS[rank] if len(pair) == 2 else WHIRLS[int(ratio > 0.0)]
             result.append(Mode(label=f"{kind} {whirl}", frequency_hz=lam.imag / (2.0 * math.pi),
                                damping_ratio=-lam.real / abs(lam), translation_fraction=translation,
-                               x_fraction=along_x, whirl_ratio=ratio, shape=shape))
+                               x_fraction=along_x, whirl_ratio=ratio,
+                               orbit_ellipticity=orbit_ellipticity(rotor, shape), shape=shape))
     return sorted(result, key=lambda mode: mode.frequency_hz)
 
 
@@ -345,6 +363,7 @@ class Campbell:
     speeds: np.ndarray            # rad/s
     frequencies: dict             # mode label -> natural frequency [Hz] at each speed
     x_fractions: dict             # mode label -> its kinetic energy's fraction along x at each speed
+    ellipticities: dict           # mode label -> its orbit's minor over major semi-axis at each speed
     lines: dict                   # line name -> its frequency per rad/s of speed [Hz.s/rad]
     crossings: list               # Crossing, by speed
 
@@ -358,14 +377,17 @@ class Campbell:
 
 
 def excitation_lines(rotor: RigidRotor, names=("bearing_a", "bearing_b")) -> dict:
-    """The 1x line and each bearing's varying-compliance line f_vc = N f_cage and its 2x, as
-    frequency per rad/s of speed: "f_vc" and "2 f_vc" where the bearings share them (the same ball
-    count and cage ratio), else "f_vc bearing_a", "2 f_vc bearing_a", ... of each."""
+    """The 1x line and each bearing's varying-compliance line f_vc = N f_cage with its half and
+    its 2x, as frequency per rad/s of speed: "f_vc/2", "f_vc" and "2 f_vc" where the bearings share
+    them (the same ball count and cage ratio), else "f_vc/2 bearing_a", "f_vc bearing_a", ... of each.
+    The stiffness varies at f_vc, so a mode at f_vc/2 is the principal parametric resonance (the
+    Mathieu equation's first instability tongue), at f_vc the varying compliance forces it directly."""
     lines = {"1x": 1.0 / (2.0 * math.pi)}
     per_speed = [support.f_vc_per_speed() for support in rotor.supports]
     shared = len(set(per_speed)) == 1
     for name, value in zip(names, per_speed):
         whose = "" if shared else f" {name}"
+        lines[f"f_vc/2{whose}"] = 0.5 * value
         lines[f"f_vc{whose}"] = value
         lines[f"2 f_vc{whose}"] = 2.0 * value
     return lines
@@ -379,10 +401,12 @@ def campbell(rotor: RigidRotor, speeds, damping: bool = False, eq: Equilibrium |
     mats = matrices(rotor, eq)
     table = {label: np.full(speeds.shape, np.nan) for label in MODE_LABELS}
     along_x = {label: np.full(speeds.shape, np.nan) for label in MODE_LABELS}
+    ellipticity = {label: np.full(speeds.shape, np.nan) for label in MODE_LABELS}
     for i, speed in enumerate(speeds):
         for mode in modes(rotor, speed, damping, mats=mats):
             table[mode.label][i] = mode.frequency_hz
             along_x[mode.label][i] = mode.x_fraction
+            ellipticity[mode.label][i] = mode.orbit_ellipticity
     lines = excitation_lines(rotor)
     crossings = []
     for label, freq in table.items():
@@ -396,4 +420,5 @@ def campbell(rotor: RigidRotor, speeds, damping: bool = False, eq: Equilibrium |
             for i in np.nonzero(gap == 0.0)[0]:
                 crossings.append(Crossing(mode=label, line=name, speed=speeds[i], frequency_hz=freq[i]))
     crossings.sort(key=lambda c: (c.speed, c.mode, c.line))
-    return Campbell(speeds=speeds, frequencies=table, x_fractions=along_x, lines=lines, crossings=crossings)
+    return Campbell(speeds=speeds, frequencies=table, x_fractions=along_x, ellipticities=ellipticity, lines=lines,
+                    crossings=crossings)
