@@ -8,15 +8,19 @@ RotorBearing FMUs side by side).  Each station is analysed on its own
 columns (``stations``), the rotor's speed and angle shared."""
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from pathlib import Path
 
 import numpy as np
 
+from harness.engine.results import read_result
 from harness.errors import UserError
 from harness.files import atomic_write
-from harness.engine.results import read_result
+from harness.methods.cli_options import one_line_error
+from harness.methods.paper_cases import TRANSIENT
+
 
 DEFAULT_RADII = (9.37e-3, 14.43e-3)   # the NSK 6002's race radii [m]
 #: the columns that belong to a station (the others, the rotor's angle and speed, are shared)
@@ -157,3 +161,40 @@ def _station_report(raw, station, n_balls, speed_rpm, transient):
     report = case.report()
     report.update(envelope_report(raw, data, n_balls, transient, station))
     return report, case
+
+
+# -- the command line: ``python -m harness analyze`` ------------------------------------------
+
+COMMAND = "analyze"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    analyze = commands.add_parser("analyze", help="spectra, Poincaré maps and motion class of a result file")
+    analyze.add_argument("result", type=Path, metavar="RESULT.csv",
+                         help="a CSV (time first) or result.npz with x and y columns (names x or Component.x; "
+                              "each bearing station of a TwoBearingRotor, Component.bearing_a.x, ..., on its own)")
+    analyze.add_argument("--out", dest="out", type=Path, default=Path("out/analysis"), help="output folder")
+    analyze.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="number of balls (default 11)")
+    analyze.add_argument("--speed-rpm", dest="speed_rpm", type=float, default=None,
+                         help="constant speed, when the file has no rotor_angle column [rpm]")
+    analyze.add_argument("--transient", dest="transient", type=float, default=TRANSIENT,
+                         help=f"start transient left out [s] (default {TRANSIENT:g})")
+    analyze.set_defaults(run=run)
+    analyze.error = one_line_error("analyze")
+    return analyze
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    report = analyze_file(args.result, args.out, n_balls=args.n_balls, speed_rpm=args.speed_rpm,
+                          transient=args.transient)
+    line = lambda r: (f"f_vc {r['f_vc_hz']:.2f} Hz, mean x {r['mean_x_um']:.4f} µm, p2p x {r['p2p_x_um']:.4f} µm, "
+                      f"motion {r['motion_class']} / {r['motion_class_ball_passage']}")
+    if "stations" not in report:
+        print(f"{line(report)}; wrote {args.out}/analysis_report.json and analysis.png")
+        return 0
+    for station, r in report["stations"].items():
+        print(f"{station}: {line(r)}")
+    print(f"wrote {args.out}/analysis_report.json and a figure a station, {args.out}/analysis_*.png")
+    return 0

@@ -6,15 +6,17 @@ samples and the response curves are written as CSV, with the figure.
 """
 from __future__ import annotations
 
+import argparse
 import csv
 import io
+import time
 from pathlib import Path
 
-from harness.files import atomic_write
 from harness.errors import UserError
+from harness.files import atomic_write
 from harness.methods.cluster import Cluster
 from harness.methods.continuation import BranchSettings, branch_stop_time, run_branch
-from harness.methods.sweep_store import parse_vary, point_parameters
+from harness.methods.sweep_store import parse_set, parse_vary, point_parameters
 
 
 def run_bifurcation(vary: str, n_balls, sets: dict, out, workers=None, scheduler=None,
@@ -83,3 +85,44 @@ def _branch_task(args):
         return label, direction, run_branch(name, values, base, direction, settings), None
     except Exception as error:
         return label, direction, None, f"{type(error).__name__}: {error}"
+
+
+# -- the command line: ``python -m harness bifurcation`` ------------------------------------------
+
+COMMAND = "bifurcation"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    bif = commands.add_parser("bifurcation", help="bifurcation diagram and response curve, up- and down-sweep")
+    bif.add_argument("--vary", dest="vary", default="speed_rpm=1000:16000:151", metavar="NAME=START:STOP:COUNT",
+                     help="the parameter swept (default speed_rpm=1000:16000:151)")
+    bif.add_argument("--n-balls", dest="n_balls", default="9,10,11", help="ball counts, one branch pair each")
+    bif.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE", help="fixed parameters")
+    bif.add_argument("--settle", dest="settle", type=float, default=0.3, help="run before sampling at each value [s]")
+    bif.add_argument("--revolutions", dest="revolutions", type=int, default=60, help="revolutions sampled per value")
+    bif.add_argument("--section", dest="section", choices=("revolution", "ball-passage"), default="revolution",
+                     help="Poincaré section: once per revolution (default) or per ball passage")
+    bif.add_argument("--out", dest="out", type=Path, default=Path("out/bifurcation"), help="output folder")
+    bif.add_argument("--workers", dest="workers", type=int, default=None, help="local cluster processes")
+    bif.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS", help="an existing scheduler")
+    bif.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    bif.set_defaults(run=run)
+    return bif
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    try:
+        balls = [int(b) for b in args.n_balls.split(",")]
+    except ValueError:
+        raise UserError(f"--n-balls {args.n_balls!r}: expected whole numbers separated by commas") from None
+    sets = dict(parse_set(s) for s in args.set)
+    started = time.perf_counter()
+    info = run_bifurcation(args.vary, balls, sets, args.out, workers=args.workers, scheduler=args.scheduler,
+                           settings=BranchSettings(settle=args.settle, revolutions=args.revolutions,
+                                                   section=args.section),
+                           progress=not args.quiet)
+    print(f"{info['branches']} branches x {info['values']} values of {info['parameter']}: wrote "
+          f"{args.out}/bifurcation.csv, response.csv, bifurcation.png ({time.perf_counter() - started:.1f} s)")
+    return 0

@@ -26,17 +26,21 @@ so a rerun reproduces every sample.
 """
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import hashlib
 import json
 import math
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from harness.errors import UserError
+from harness.methods.sweep_store import parse_set, parse_vary
+
 
 CLASSES = ("none", "outer", "inner", "ball")
 #: the journal's figures of each sample (the labels derived from the point, and a few features)
@@ -274,3 +278,51 @@ def dataset_figure(out: Path, index, settings: DatasetSettings) -> None:
         signals[f"{fault} ({row['speed_rpm']:g} rpm)"] = (t, ax, d)
     fig = faults_figure(signals, out / "dataset.png")
     close(fig)
+
+
+# -- the command line: ``python -m harness dataset`` ------------------------------------------
+
+COMMAND = "dataset"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    data = commands.add_parser("dataset", help="labelled vibration data of faulty and healthy bearings, on Dask")
+    data.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
+                      help="a parameter to vary (repeat for a grid); speed as speed_rpm, defect size as "
+                           "defect_depth / defect_width")
+    data.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE",
+                      help="a parameter held fixed")
+    data.add_argument("--faults", dest="faults", default="none,outer,inner,ball",
+                      help="fault classes, comma separated (default none,outer,inner,ball)")
+    data.add_argument("--samples-per-point", dest="samples_per_point", type=int, default=1,
+                      help="samples per grid point and class (each with its own seed: defect position and noise)")
+    data.add_argument("--sample-rate", dest="sample_rate", type=float, default=1e5, help="[Hz] (default 100000)")
+    data.add_argument("--duration", dest="duration", type=float, default=0.5, help="signal kept per sample [s]")
+    data.add_argument("--transient", dest="transient", type=float, default=0.3,
+                      help="run before the kept signal [s] (default 0.3)")
+    data.add_argument("--noise", dest="noise", type=float, default=0.02, help="sensor noise [m/s2 rms]")
+    data.add_argument("--seed", dest="seed", type=int, default=0, help="the dataset's base seed")
+    data.add_argument("--out", dest="out", type=Path, default=Path("out/dataset"), help="output folder")
+    data.add_argument("--workers", dest="workers", type=int, default=None, help="local cluster processes")
+    data.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS", help="an existing scheduler")
+    data.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    data.set_defaults(run=run)
+    return data
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    varies = [parse_vary(v) for v in args.vary]
+    sets = dict(parse_set(s) for s in args.set)
+    faults = [f.strip() for f in args.faults.split(",") if f.strip()]
+    settings = DatasetSettings(samples_per_point=args.samples_per_point, sample_rate=args.sample_rate,
+                               duration=args.duration, transient=args.transient, noise=args.noise, seed=args.seed)
+    started = time.perf_counter()
+    counts = run_dataset(varies, sets, faults, args.out, workers=args.workers, scheduler=args.scheduler,
+                         settings=settings, progress=not args.quiet)
+    wall = time.perf_counter() - started
+    print(f"{counts['samples']} samples: {counts['computed']} computed, {counts['skipped']} already in "
+          f"{args.out}, {counts['failed']} failed ({wall:.1f} s); wrote {args.out}/dataset.json, index.parquet, "
+          f"samples/, dataset.png")
+    return 1 if counts["failed"] else 0

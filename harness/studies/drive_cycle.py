@@ -18,6 +18,7 @@ warms up (see THERMAL_HISTORY).
 """
 from __future__ import annotations
 
+import argparse
 import csv
 import io
 import json
@@ -31,8 +32,10 @@ from rotorbearing import RPM
 from rotorbearing.bearing.interval_outputs import ENVELOPE_OUTPUTS, OUTPUTS
 from rotorbearing.bearing.limits import TEMPERATURE_RANGE, VISCOSITY_FACTOR_RANGE
 
+from harness.engine.run import ENGINES
 from harness.errors import UserError
 from harness.files import atomic_write
+from harness.methods.cli_options import ENGINE_HELP, NATIVE_HELP
 
 #: (time [s], speed [rpm]) of the built-in cycle
 DEFAULT_PROFILE = ((0.0, 0.0), (4.0, 8000.0), (25.0, 8000.0), (28.0, 5000.0), (33.0, 6000.0), (38.0, 4000.0),
@@ -232,3 +235,51 @@ def _summary(table, duration, step, wall, balance_grade, n_balls, native) -> dic
             "l10m_life_h": float(table["l10m_life_h"][-1]),
             "time_below_minimum_load_s": float(np.count_nonzero(table["minimum_load_ratio_1"][stepping] < 1.0) * step),
             "wall_time_s": wall, "real_time_factor": duration / wall}
+
+
+# -- the command line: ``python -m harness drive-cycle`` ------------------------------------------
+
+COMMAND = "drive-cycle"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    cycle = commands.add_parser("drive-cycle", help="the coupled system through a compressor speed profile: "
+                                "vibration, contact stress, friction losses and rating life over the cycle")
+    cycle.add_argument("--profile", dest="profile", type=Path, default=None, metavar="FILE.csv",
+                       help="speed profile, CSV columns time_s, speed_rpm and, optional, oil_temperature_c, "
+                            "inner_ring_temperature_c, outer_ring_temperature_c, viscosity_factor (default: the "
+                            "built-in 60 s cycle with a cold start)")
+    cycle.add_argument("--viscosity-40", dest="viscosity_40", type=float, default=CYCLE_OIL[0], metavar="M2_S",
+                       help=f"the oil's kinematic viscosity at 40 °C [m²/s] (default {CYCLE_OIL[0]:g}, ISO VG 68; "
+                            f"0 with --viscosity-100 0: RotorBearing's lubricant_viscosity holds)")
+    cycle.add_argument("--viscosity-100", dest="viscosity_100", type=float, default=CYCLE_OIL[1], metavar="M2_S",
+                       help=f"the oil's kinematic viscosity at 100 °C [m²/s] (default {CYCLE_OIL[1]:g})")
+    cycle.add_argument("--step", dest="step", type=float, default=DEFAULT_STEP,
+                       help=f"communication step [s] (default {DEFAULT_STEP:g})")
+    cycle.add_argument("--balance-grade", dest="balance_grade", type=float, default=2.5,
+                       help="the rotor's ISO 21940-11 balance grade G [mm/s] at the profile's top speed "
+                            "(default 2.5)")
+    cycle.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="number of balls (default 11)")
+    cycle.add_argument("--out", dest="out", type=Path, default=Path("out/cycle"), help="output folder")
+    cycle.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    cycle.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    cycle.add_argument("--engine", dest="engine", choices=ENGINES, default="harness", help=ENGINE_HELP)
+    cycle.set_defaults(run=run)
+    return cycle
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    profile = read_profile(args.profile) if args.profile is not None else None
+    s = run_drive_cycle(args.out, profile=profile, step=args.step, balance_grade=args.balance_grade,
+                        n_balls=args.n_balls, progress=not args.quiet, native=args.native,
+                        viscosity_40=args.viscosity_40, viscosity_100=args.viscosity_100, engine=args.engine)
+    print(f"drive cycle of {s['duration_s']:g} s: friction energy {s['energy_loss_j']:.1f} J (mean "
+          f"{s['mean_power_loss_w']:.2f} W), vibration up to {s['max_displacement_rms_um']:.3f} µm rms, contact "
+          f"pressure up to {s['max_contact_pressure_mpa']:.0f} MPa, L10 {s['l10_life_h']:.3g} h, L10m "
+          f"{s['l10m_life_h']:.3g} h; least lambda {s['min_lambda']:.2f}, least operating clearance "
+          f"{s['min_operating_clearance_um']:.2f} µm, {s['time_below_minimum_load_s']:g} s below the minimum load; "
+          f"{s['real_time_factor']:.0f}x real time")
+    print(f"wrote {args.out}/drive_cycle.csv, drive_cycle.json, drive_cycle.png")
+    return 0

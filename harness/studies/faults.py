@@ -10,6 +10,7 @@ any band, at levels no sensor resolves).
 """
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import time as _time
@@ -108,3 +109,35 @@ def report_markdown(doc) -> str:
             rows += ["No fault line above the noise floor." if sig["ok"] else
                      f"Lines above the noise floor: {', '.join(sig['shown'])}.", ""]
     return "\n".join(rows) + "\n"
+
+
+# -- the command line: ``python -m harness faults`` ------------------------------------------
+
+COMMAND = "faults"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    faults = commands.add_parser("faults", help="one case of each bearing fault, diagnosed by envelope analysis")
+    faults.add_argument("--out", dest="out", type=Path, default=Path("out/faults"), help="output folder")
+    faults.add_argument("--speed-rpm", dest="speed_rpm", type=float, default=5500.0, help="speed (default 5500 rpm)")
+    faults.add_argument("--n-balls", dest="n_balls", type=int, default=9, help="number of balls (default 9)")
+    faults.add_argument("--noise", dest="noise", type=float, default=0.02,
+                        help="accelerometer noise [m/s2 rms] added to the signal (default 0.02)")
+    faults.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    faults.set_defaults(run=run)
+    return faults
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    doc = run_faults_study(args.out, speed_rpm=args.speed_rpm, n_balls=args.n_balls, noise=args.noise,
+                           progress=not args.quiet)
+    print(f"{'case':16s} {'band [kHz]':>12s}  signature")
+    for name, case in doc["cases"].items():
+        sig = case["signature"]
+        said = ("none above the noise floor" if sig["ok"] else "lines: " + ", ".join(sig["shown"])) \
+            if name == "none" else (", ".join(sig["shown"]) or "-") + (" (all expected)" if sig["ok"] else "")
+        print(f"{name:16s} {case['band_hz'][0] / 1e3:5.1f}-{case['band_hz'][1] / 1e3:5.1f}  {said}")
+    print(f"wrote {args.out}/faults_report.json, faults_report.md, faults.png ({doc['study']['wall_time_s']:.1f} s)")
+    return 0

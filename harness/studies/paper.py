@@ -3,14 +3,17 @@
 reported beside what the paper says."""
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import time as clock
 from pathlib import Path
 
-from harness.methods.paper_cases import CASES, SPEED_RPM, STOP_TIME, TRANSIENT, CaseAnalysis, analyse_case, case_lyapunov
+from harness.engine.system import DEFAULT_STEP
 from harness.errors import UserError
 from harness.files import atomic_write
+from harness.methods.cli_options import NATIVE_HELP, integer
+from harness.methods.paper_cases import CASES, CaseAnalysis, SPEED_RPM, STOP_TIME, TRANSIENT, analyse_case, case_lyapunov
 from harness.methods.tasks import StudyGraph
 
 
@@ -322,3 +325,56 @@ def markdown_report(doc: dict) -> str:
         "",
     ]
     return "\n".join(text)
+
+
+# -- the command line: ``python -m harness paper`` ------------------------------------------
+
+COMMAND = "paper"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    paper = commands.add_parser("paper", help="the paper's study: 9, 10, 11 balls at 5500 rpm, report and figures")
+    paper.add_argument("--out", dest="out", type=Path, default=Path("out/paper"), help="output folder (default out/paper)")
+    paper.add_argument("--unbalance", dest="unbalance", type=float, default=0.0,
+                       help="rotor unbalance [kg.m] (default 0: a balanced rotor)")
+    paper.add_argument("--stop-time", dest="stop_time", type=float, default=STOP_TIME,
+                       help=f"length of each run [s] (default {STOP_TIME:g})")
+    paper.add_argument("--transient", dest="transient", type=float, default=TRANSIENT,
+                       help=f"start transient left out of the analysis [s] (default {TRANSIENT:g})")
+    paper.add_argument("--step", dest="step", type=float, default=DEFAULT_STEP,
+                       help=f"communication step [s] (default {DEFAULT_STEP:g})")
+    paper.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    paper.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    paper.add_argument("--workers", dest="workers", type=integer, default=None,
+                       help="processes for the cases and continuations (default: one per core; 1: in this process)")
+    paper.set_defaults(run=run)
+    return paper
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    doc = run_paper_study(args.out, unbalance=args.unbalance, stop_time=args.stop_time,
+                          transient=args.transient, step=args.step, progress=not args.quiet, native=args.native,
+                          workers=args.workers)
+    print(f"{'balls':>5} {'f_vc [Hz]':>10} {'mean x [µm]':>12} {'p2p x [µm]':>11} {'p2p y [µm]':>11} "
+          f"{'amp f_vc x':>11} {'amp f_vc y':>11}  motion (revolution / ball passage)")
+    for n in CASES:
+        c = doc[str(n)]
+        print(f"{n:>5} {c['f_vc_hz']:>10.2f} {c['mean_x_um']:>12.4f} {c['p2p_x_um']:>11.4f} {c['p2p_y_um']:>11.4f} "
+              f"{c['amp_fvc_x_um']:>11.4f} {c['amp_fvc_y_um']:>11.4f}  {c['motion_class']} / "
+              f"{c['motion_class_ball_passage']}")
+    jumps = [(n, doc[str(n)]["nearest_jump"]) for n in CASES if "nearest_jump" in doc[str(n)]]
+    if jumps:
+        print("nearest jump of the response curve: " + "; ".join(f"{n} balls {_jump_words(j)}" for n, j in jumps))
+    print(f"wrote {args.out}/paper_report.json, paper_report.md, fig_n9.png, fig_n10.png, fig_n11.png "
+          f"({doc['study']['wall_time_s']:.1f} s)")
+    return 0
+
+
+def _jump_words(jump: dict) -> str:
+    if jump["distance_rpm"] is None:
+        lo, hi = jump["searched_rpm"]
+        return f"none in {lo:g}-{hi:g} rpm"
+    coexist = ", two responses at this speed" if jump["coexisting_responses"] else ""
+    return f"{jump['distance_rpm']:g} rpm away ({jump['direction']}-sweep{coexist})"

@@ -20,6 +20,7 @@ intervals, and needs nothing beyond numpy and scipy.
 """
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import functools
 import json
@@ -31,11 +32,14 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.methods import paper_cases
 from harness.errors import HarnessError, UserError
 from harness.files import atomic_write
+from harness.methods import paper_cases
+from harness.methods.cli_options import integer, number, one_line_error
+from harness.methods.paper_cases import SPEED_RPM, STOP_TIME, TRANSIENT
 from harness.methods.sweep_store import SweepStore, compute_points, parse_cell, point_parameters
 from harness.timing import timed
+
 
 CASES = paper_cases.CASES
 #: the figures of each case, as the paper study reports them, and the Lyapunov exponent
@@ -711,3 +715,55 @@ def markdown_report(doc: dict) -> str:
               "How near each case sits to a jump of its response curve: `python -m harness paper` "
               "(`paper_report.md`).", ""]
     return "\n".join(lines)
+
+
+# -- the command line: ``python -m harness robustness`` ------------------------------------------
+
+COMMAND = "robustness"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    rob = commands.add_parser("robustness", help="sensitivity and uncertainty of the paper's study (Sobol indices, "
+                                                 "claim probabilities) on Dask")
+    rob.add_argument("--samples", dest="samples", type=integer, default=DEFAULT_SAMPLES,
+                     help=f"Saltelli's base sample N, a power of 2 (default {DEFAULT_SAMPLES}); N (D + 2) input sets")
+    rob.add_argument("--speed-rpm", dest="speed_rpm", type=number, default=SPEED_RPM,
+                     help=f"the set speed the study is centred on [rpm] (default {SPEED_RPM:g}, ±1 %% drawn)")
+    rob.add_argument("--fix", dest="fix", action="append", default=[], metavar="NAME[,NAME]|all",
+                     help="hold inputs at the paper's values (all: the paper's study itself)")
+    rob.add_argument("--seed", dest="seed", type=integer, default=DEFAULT_SEED,
+                     help=f"seed of the scrambled Sobol' sequence (default {DEFAULT_SEED})")
+    rob.add_argument("--stop-time", dest="stop_time", type=number, default=STOP_TIME,
+                     help=f"length of each run [s] (default {STOP_TIME:g}, as the paper study)")
+    rob.add_argument("--transient", dest="transient", type=number, default=TRANSIENT,
+                     help=f"start transient left out [s] (default {TRANSIENT:g})")
+    rob.add_argument("--out", dest="out", type=Path, default=Path("out/robustness"), help="output folder")
+    rob.add_argument("--workers", dest="workers", type=integer, default=None,
+                     help="processes of the local cluster (default: the machine's cores)")
+    rob.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS",
+                     help="run on an existing Dask scheduler, e.g. tcp://host:8786")
+    rob.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    rob.set_defaults(run=run)
+    rob.error = one_line_error("robustness")
+    return rob
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    inputs = fixed_inputs([n for text in args.fix for n in text.split(",") if n], args.speed_rpm) \
+        if args.fix else None
+    doc = run_robustness(args.out, samples=args.samples, speed_rpm=args.speed_rpm, workers=args.workers,
+                         scheduler=args.scheduler, inputs=inputs, seed=args.seed,
+                         settings=RobustnessSettings(stop_time=args.stop_time, transient=args.transient),
+                         progress=not args.quiet)
+    study = doc["study"]
+    for claim in doc["claims"]:
+        lo, hi = claim["interval_95"]
+        decided = ", ".join(claim["deciding_inputs"][:3]) or (
+            "no single input" if study["inputs_varied"] else "nothing (no input varies)")
+        print(f"P = {claim['probability']:.2f} ({lo:.2f}-{hi:.2f}): {claim['claim']}; decided by {decided}")
+    print(f"{study['evaluations']} runs ({len(CASES)} cases x {study['input_sets']} input sets + the paper's), "
+          f"{study['computed_now']} computed now, {study['failed']} failed ({study['wall_time_s']:.1f} s): wrote "
+          f"{args.out}/robustness.json, robustness.md, robustness.png")
+    return 1 if study["failed"] else 0

@@ -2,14 +2,17 @@
 order lines: 1x, f_vc, 2 f_vc and the bearing's FTF, BPFO, BPFI, BSF."""
 from __future__ import annotations
 
+import argparse
 import math
 from pathlib import Path
 
 import numpy as np
 
+from harness.engine.results import write_results
+from harness.engine.system import DEFAULT_STEP
 from harness.errors import UserError
 from harness.files import atomic_write
-from harness.engine.results import write_results
+from harness.methods.cli_options import NATIVE_HELP
 
 
 def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: float = 4.0, n_balls: int = 11,
@@ -44,3 +47,36 @@ def run_runup(out, start_rpm: float = 0.0, end_rpm: float = 12000.0, duration: f
     save_figure(fig, out / "runup.png")
     close(fig)
     return {"rows": len(result), "segments": len(centres), "speed_rpm": (float(speed_rpm[0]), float(speed_rpm[-1]))}
+
+
+# -- the command line: ``python -m harness runup`` ------------------------------------------
+
+COMMAND = "runup"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    runup = commands.add_parser("runup", help="a motor run-up through the coupled system, with its spectrogram")
+    runup.add_argument("--start-rpm", dest="start_rpm", type=float, default=0.0, help="start speed (default 0)")
+    runup.add_argument("--end-rpm", dest="end_rpm", type=float, default=12000.0, help="end speed (default 12000)")
+    runup.add_argument("--duration", dest="duration", type=float, default=4.0, help="ramp time [s] (default 4)")
+    runup.add_argument("--n-balls", dest="n_balls", type=int, default=11, help="number of balls (default 11)")
+    runup.add_argument("--unbalance", dest="unbalance", type=float, default=1e-6,
+                       help="unbalance [kg.m] (default 1e-6, so that the 1x line shows)")
+    runup.add_argument("--step", dest="step", type=float, default=DEFAULT_STEP, help="communication step [s]")
+    runup.add_argument("--window", dest="window", type=float, default=0.1, help="spectrogram window [s]")
+    runup.add_argument("--out", dest="out", type=Path, default=Path("out/runup"), help="output folder")
+    runup.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    runup.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
+    runup.set_defaults(run=run)
+    return runup
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    info = run_runup(args.out, start_rpm=args.start_rpm, end_rpm=args.end_rpm, duration=args.duration,
+                     n_balls=args.n_balls, unbalance=args.unbalance, step=args.step, window=args.window,
+                     progress=not args.quiet, native=args.native)
+    print(f"run-up {info['speed_rpm'][0]:.0f} -> {info['speed_rpm'][1]:.0f} rpm, {info['segments']} spectra: wrote "
+          f"{args.out}/runup.png, runup.npz, result.csv, result.npz")
+    return 0

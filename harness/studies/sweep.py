@@ -10,19 +10,21 @@ twice, and a rerun computes only the missing points.
 """
 from __future__ import annotations
 
+import argparse
 import csv
 import dataclasses
 import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from rotorbearing.units import RPM
-
 from harness.errors import UserError
-from harness.methods.sweep_models import DEFAULT_MODEL, DEFAULT_SPEED_RPM, point_model, sweep_model
-from harness.methods.sweep_store import SweepStore, check_samples, compute_points, grid
+from harness.methods.cli_options import one_line_error
+from harness.methods.sweep_models import DEFAULT_MODEL, DEFAULT_SPEED_RPM, MODELS, point_model, sweep_model
+from harness.methods.sweep_store import SweepStore, check_samples, compute_points, grid, parse_set, parse_vary
 from harness.timing import timed
 
 
@@ -172,3 +174,56 @@ def _figure(store: SweepStore, varied, stations=("",)):
     fig = sweep_figure(rows, varied, stations=stations)
     save_figure(fig, store.out / "sweep.png")
     close(fig)
+
+
+# -- the command line: ``python -m harness sweep`` ------------------------------------------
+
+COMMAND = "sweep"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    sweep = commands.add_parser("sweep", help="a parameter sweep on Dask (a local cluster or --scheduler)")
+    sweep.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
+                       help="a parameter to vary (repeat for a grid); speed as speed_rpm")
+    sweep.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE",
+                       help="a parameter held fixed (contact_stiffness=geometry: from Hertz theory)")
+    sweep.add_argument("--out", dest="out", type=Path, default=Path("out/sweep"), help="output folder")
+    sweep.add_argument("--workers", dest="workers", type=int, default=None,
+                       help="processes of the local cluster (default: the machine's cores)")
+    sweep.add_argument("--scheduler", dest="scheduler", default=None, metavar="ADDRESS",
+                       help="run on an existing Dask scheduler, e.g. tcp://host:8786")
+    sweep.add_argument("--via-fmu", dest="via_fmu", action="store_true",
+                       help="run each point through the model's FMU (RotorBearing, TwoBearingRotor) instead of the "
+                            "kernel")
+    sweep.add_argument("--transient", dest="transient", type=float, default=1.0, help="transient left out [s]")
+    sweep.add_argument("--window", dest="window", type=float, default=1.0, help="analysed window [s] (at least)")
+    sweep.add_argument("--revolutions", dest="revolutions", type=int, default=120,
+                       help="least revolutions in the analysed window (default 120)")
+    sweep.add_argument("--lyapunov", dest="lyapunov", action=argparse.BooleanOptionalAction, default=True,
+                       help="compute the largest Lyapunov exponent (default on)")
+    sweep.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    sweep.add_argument("--model", dest="model", choices=MODELS, default="rotor-bearing",
+                       help="the model swept: rotor-bearing (the rotor on one bearing, the default) or two-bearing "
+                            "(the rigid rotor on two bearings: parameters by flat name, bearing_a.radial_clearance, "
+                            "...; each bearing's figures under its prefix)")
+    sweep.set_defaults(run=run)
+    sweep.error = one_line_error("sweep")
+    return sweep
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    if not args.vary:
+        raise UserError("give at least one --vary NAME=START:STOP:COUNT")
+    varies = [parse_vary(v, args.model) for v in args.vary]
+    sets = dict(parse_set(s, args.model) for s in args.set)
+    settings = SweepSettings(transient=args.transient, window=args.window, revolutions=args.revolutions,
+                             lyapunov=args.lyapunov, via_fmu=args.via_fmu)
+    started = time.perf_counter()
+    counts = run_sweep(varies, sets, args.out, workers=args.workers, scheduler=args.scheduler,
+                       settings=settings, progress=not args.quiet, model=args.model)
+    wall = time.perf_counter() - started
+    print(f"{counts['points']} points: {counts['computed']} computed, {counts['skipped']} already in "
+          f"{args.out / 'sweep.csv'}, {counts['failed']} failed ({wall:.1f} s)")
+    return 1 if counts["failed"] else 0

@@ -27,6 +27,7 @@ bearing spacing d: U_c = u sin(phase/2) d, at 90 degrees to the static part.
 """
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -37,6 +38,8 @@ import numpy as np
 
 from harness.errors import UserError
 from harness.files import atomic_write
+from harness.methods.cli_options import integer, number, one_line_error
+
 
 BEARINGS = ("bearing_a", "bearing_b")
 #: the study's defaults
@@ -468,3 +471,65 @@ def _small_motion(a, b) -> str:
 def _lines(bearing, axis) -> str:
     lines = bearing["lines"][f"force_{axis}"]
     return f"{lines['1x_n']:.3f}, {lines['f_vc_n']:.3f}, {lines['2_f_vc_n']:.3f}"
+
+
+# -- the command line: ``python -m harness two-bearing`` ------------------------------------------
+
+COMMAND = "two-bearing"
+
+
+def add_parser(commands) -> argparse.ArgumentParser:
+    """The sub-command's parser, its options the study's keyword arguments."""
+    two = commands.add_parser("two-bearing", help="the rotor on two bearings: bearing loads, spectra and life, "
+                                                  "natural frequencies against speed (Campbell diagram)")
+    two.add_argument("--speed-rpm", dest="speed_rpm", type=number, default=SPEED_RPM,
+                     help=f"running speed [rpm] (default {SPEED_RPM:g})")
+    two.add_argument("--n-balls", dest="n_balls", type=integer, default=N_BALLS,
+                     help=f"balls of each bearing (default {N_BALLS})")
+    two.add_argument("--grade", dest="grade", type=number, default=GRADE,
+                     help=f"balance quality grade G of ISO 21940-11 [mm/s] (default {GRADE:g})")
+    two.add_argument("--plane-phase", dest="plane_phase", type=number, default=PLANE_PHASE,
+                     help=f"angle between the two correction planes' unbalances [deg]: 0 all static, 180 all "
+                          f"couple (default {PLANE_PHASE:g})")
+    two.add_argument("--load-position", dest="load_position", type=number, default=LOAD_POSITION,
+                     help=f"axial position of the radial load from the centre of mass [m] (default "
+                          f"{LOAD_POSITION:g})")
+    two.add_argument("--radial-load", dest="radial_load", type=number, default=None,
+                     help="the radial load [N] (default: TwoBearingRotor's, the paper's 6 N)")
+    two.add_argument("--stop-time", dest="stop_time", type=number, default=STOP_TIME,
+                     help=f"length of the run [s] (default {STOP_TIME:g})")
+    two.add_argument("--transient", dest="transient", type=number, default=TRANSIENT,
+                     help=f"start transient left out [s] (default {TRANSIENT:g})")
+    two.add_argument("--step", dest="step", type=number, default=STEP,
+                     help=f"output interval [s] (default {STEP:g})")
+    two.add_argument("--max-rpm", dest="max_rpm", type=number, default=MAX_RPM,
+                     help=f"top speed of the Campbell diagram [rpm] (default {MAX_RPM:g})")
+    two.add_argument("--out", dest="out", type=Path, default=Path("out/two-bearing"), help="output folder")
+    two.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
+    two.set_defaults(run=run)
+    two.error = one_line_error("two-bearing")
+    return two
+
+
+def run(args) -> int:
+    """The command's work, printed."""
+    doc = run_two_bearing_study(args.out, speed_rpm=args.speed_rpm, n_balls=args.n_balls, grade=args.grade,
+                                plane_phase=args.plane_phase, load_position=args.load_position,
+                                radial_load=args.radial_load, stop_time=args.stop_time, transient=args.transient,
+                                step=args.step, max_rpm=args.max_rpm, progress=not args.quiet)
+    print(f"{'bearing':>9} {'lever [N]':>9} {'mean [N]':>9} {'p2p Fx [N]':>10} {'p2p Fy [N]':>10} {'1x [N]':>7} "
+          f"{'f_vc [N]':>8} {'2 f_vc [N]':>10} {'p2p x [µm]':>10} {'p2p y [µm]':>10} {'L10 [h]':>9}")
+    for name, b in doc["bearings"].items():
+        lines = b["lines"]["force_x"]
+        print(f"{name:>9} {b['lever_rule_load_n'][0]:>9.4f} {b['mean_force_n'][0]:>9.4f} {b['p2p_force_x_n']:>10.3f} "
+              f"{b['p2p_force_y_n']:>10.3f} {lines['1x_n']:>7.3f} {lines['f_vc_n']:>8.3f} {lines['2_f_vc_n']:>10.3f} "
+              f"{b['p2p_x_um']:>10.4f} {b['p2p_y_um']:>10.4f} {b['l10_h']:>9.3g}")
+    modes = doc["linear"]["modes_at_speed"]
+    print(f"natural frequencies at {args.speed_rpm:g} rpm: " + ", ".join(
+        f"{m['label']} {m['frequency_hz']:.1f} Hz" for m in modes))
+    crossings = doc["linear"]["crossings"]
+    print("crossings: " + ("; ".join(f"{c['line']} meets {c['mode']} at {c['speed_rpm']:.0f} rpm ({c['frequency_hz']:.1f} "
+                                     f"Hz)" for c in crossings) if crossings else "none"))
+    print(f"wrote {args.out}/two_bearing_report.json, two_bearing_report.md, two_bearing_campbell.png, "
+          f"two_bearing.png ({doc['study']['wall_time_s']:.1f} s)")
+    return 0
