@@ -34,9 +34,10 @@ from fmu_documentation import extra_files  # noqa: E402
 from kernel_cache import add_kernels  # noqa: E402
 from launcher_build import with_launcher  # noqa: E402
 from model_description import complete_model_description, declared_ranges  # noqa: E402
+import registry  # noqa: E402
 
-#: FMU name -> slave script; the class in the script has the FMU's name
-FMUS = {name: FMU_SRC / f"{name}.py" for name in ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")}
+#: FMU name -> slave script (the registry's models); the class in the script has the FMU's name
+FMUS = {model.name: model.slave_script for model in registry.MODELS}
 
 
 class BuildError(Exception):

@@ -14,9 +14,10 @@ import fmpy
 import pytest
 
 import harness
+from conftest import MODELS
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+FMUS = tuple(MODELS)
 #: the components of the built-in system (dist/EVCompressor.ssp)
 SYSTEM = ("RotorBearing", "MotorLoad", "Unbalance")
 

@@ -9,8 +9,8 @@ from html.parser import HTMLParser
 
 import pytest
 from fmpy import read_model_description
+from conftest import MODELS
 
-MODELS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 FLAVOURS = {"pythonfmu": ("", 2), "native-fmi2": ("native/fmi2/", 2), "native-fmi3": ("native/fmi3/", 3)}
 #: (FMU file in dist/, FMI version) of every FMU the build writes
 FMUS = {f"{model}-{flavour}": (f"{folder}{model}.fmu", version)

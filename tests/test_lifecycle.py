@@ -5,9 +5,10 @@ import sys
 import numpy as np
 import pytest
 
+from conftest import MODELS
 from test_rotor_bearing_fmu import open_slave, start
 
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+FMUS = tuple(MODELS)
 DRIVE = {"RotorBearing": {"F_rot": 0.3, "F_rot_phase": 0.7, "alpha": 50.0},
          "MotorLoad": {}, "Unbalance": {"alpha": 20.0, "rotor_angle": 1.0},
          "TwoBearingRotor": {"F_rot": 0.3, "F_rot_phase": 0.7, "M_rot": 0.004, "M_rot_phase": 0.2, "alpha": 50.0}}

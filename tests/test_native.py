@@ -16,8 +16,9 @@ import rotorbearing as rb
 from rotorbearing.two_bearing import kernel as two_bearing
 from rotorbearing.two_bearing.model import TwoBearingRotorModel
 from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
+from conftest import MODELS
 
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+FMUS = tuple(MODELS)
 TOLERANCE = 1e-12     # of each output's peak-to-peak over the run (the bound)
 
 OUTER_DEFECT = {"defect_location": 1, "defect_width": 5e-4, "defect_depth": 2e-5, "defect_angle": 0.3}

@@ -11,9 +11,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import MODELS
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+FMUS = tuple(MODELS)
 
 
 def battery(fmu):

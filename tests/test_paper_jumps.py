@@ -124,7 +124,8 @@ def test_other_code_misses_the_cache(cache, tmp_path, monkeypatch):
     monkeypatch.setattr(rotorbearing, "__file__", str(copy / "__init__.py"))
     result_cache.code_version.cache_clear()
     before = result_cache.code_version(())
-    with open(copy / "kernel.py", "a") as f:
+    assert (copy / "one_bearing" / "kernel.py").is_file()      # an edit of a module there, not a new file
+    with open(copy / "one_bearing" / "kernel.py", "a") as f:
         f.write("\n# an edit\n")
     result_cache.code_version.cache_clear()
     assert result_cache.code_version(()) != before

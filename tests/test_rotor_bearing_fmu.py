@@ -430,8 +430,8 @@ def test_the_core_is_cached_where_the_variables_say(rotor_bearing_fmu, tmp_path,
                          env={**__import__("os").environ, "ROTORBEARING_CACHE_DIR": str(tmp_path / "mine")})
     assert run.returncode == 0, run.stderr[-2000:]
     core = tmp_path / "mine" / module
-    assert (core / "kernel.py").is_file()
-    assert list((core / "__pycache__").glob("kernel.*.nbi")), sorted(p.name for p in core.rglob("*"))
+    assert (core / "one_bearing" / "kernel.py").is_file()
+    assert list((core / "one_bearing" / "__pycache__").glob("kernel.*.nbi")), sorted(p.name for p in core.rglob("*"))
 
 
 FIRST_START = """

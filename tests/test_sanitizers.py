@@ -18,11 +18,12 @@ from pathlib import Path
 
 import fmpy
 import pytest
+from conftest import MODELS
 
 pytestmark = pytest.mark.slow     # long: left out of the quick run (python -m pytest --all runs it)
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+FMUS = tuple(MODELS)
 FUZZ_MUTATIONS = 20_000
 SANITIZE = ["-fsanitize=address,undefined,float-cast-overflow", "-fno-sanitize-recover=all"]
 CFLAGS = ["-std=c99", "-g", "-O1", "-fno-omit-frame-pointer", "-ffp-contract=off", *SANITIZE]

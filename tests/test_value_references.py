@@ -14,8 +14,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src" / "build_machinery"))
 import value_reference_lock as vrl  # noqa: E402
+from conftest import MODELS  # noqa: E402
 
-MODELS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
 
 
 def test_every_built_fmu_keeps_its_released_value_references(fmu_dir):

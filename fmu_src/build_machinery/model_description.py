@@ -274,8 +274,8 @@ def c_name(name: str) -> str:
 
 def c_variable_table(interface: Interface) -> tuple[str, str]:
     """(model_config.h, model_config.c): value references and the variable table in C."""
-    model_header = {"RotorBearing": "rotor_bearing.h", "MotorLoad": "motor_load.h", "Unbalance": "unbalance.h",
-                    "TwoBearingRotor": "two_bearing.h"}
+    import registry
+    model_header = {m.name: f"{m.native}.h" for m in registry.NATIVE}
     lines = ["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
              "#ifndef ROTORBEARING_MODEL_CONFIG_H", "#define ROTORBEARING_MODEL_CONFIG_H", "",
              '#include "variables.h"', f'#include "{model_header[interface.name]}"', "",

@@ -19,16 +19,15 @@ import zipfile
 from pathlib import Path
 
 import model_description as md
+import registry
 from fmu_documentation import extra_files
 
 NATIVE = Path(__file__).resolve().parents[1] / "native"
-MODEL_SOURCE = {"RotorBearing": "rotor_bearing", "MotorLoad": "motor_load", "Unbalance": "unbalance",
-                "TwoBearingRotor": "two_bearing"}
+#: each native model's C file stem (the registry's)
+MODEL_SOURCE = {m.name: m.native for m in registry.NATIVE}
 COMMON = ["kernel.c", "envelope.c", "instance.c", "kernel.h", "envelope.h", "variables.h", "model.h", "instance.h"]
-#: what a model's file needs beyond the common ones: the bearing's outputs (bearing_outputs.c), a kernel of its own
-MODEL_EXTRAS = {"RotorBearing": ["bearing_outputs.c", "bearing_outputs.h"],
-                "TwoBearingRotor": ["bearing_outputs.c", "bearing_outputs.h", "two_bearing_kernel.c",
-                                    "two_bearing_kernel.h"]}
+#: what a model's file needs beyond the common ones (the registry's: the bearing's outputs, a kernel of its own)
+MODEL_EXTRAS = {m.name: list(m.native_extras) for m in registry.NATIVE if m.native_extras}
 API = {2: "fmi2_functions.c", 3: "fmi3_functions.c"}
 #: IEEE double as the numba kernel computes it: no fused multiply-adds
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra"]

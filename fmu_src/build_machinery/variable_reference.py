@@ -17,8 +17,7 @@ if __name__ == "__main__":
 
 from fmu_documentation import NOTES, range_text, start_text  # noqa: E402
 from native_build import interface_of  # noqa: E402
-
-MODELS = ("RotorBearing", "MotorLoad", "Unbalance", "TwoBearingRotor")
+from registry import NAMES as MODELS  # noqa: E402
 
 
 def _cell(text) -> str:
