@@ -207,3 +207,101 @@ def test_the_checks_would_see_a_circle_and_a_private_name(tmp_path):
     (tmp_path / "m.py").write_text("def f():\n    from harness.studies.sweep import _figure\n")
     found = imports("harness.m", tmp_path / "m.py", {"harness.studies.sweep": None})
     assert found == [("harness.studies.sweep", ["_figure"], 2)]      # inside a function too
+
+
+# -- fmu_src/: the FMUs' sources ----------------------------------------------------------------------
+FMU_SRC = ROOT / "fmu_src"
+
+
+def fmu_src_modules() -> dict[str, Path]:
+    """fmu_src's modules by the names they are imported by: the slaves', the loader's, the build
+    machinery's and the launcher's bare (the build puts their folders on the path), the FMI layer's as
+    rotorbearing_fmi.<name> (in an FMU it is bundled into the core's package)."""
+    found = {p.stem: p for folder in (FMU_SRC, FMU_SRC / "build_machinery", FMU_SRC / "launcher")
+             for p in folder.glob("*.py")}
+    for p in (FMU_SRC / "rotorbearing_fmi").glob("*.py"):
+        found["rotorbearing_fmi" + ("" if p.stem == "__init__" else f".{p.stem}")] = p
+    return found
+
+
+def fmu_src_imports(name: str, path: Path, local: dict) -> list[tuple[str, int]]:
+    """(imported project module, line) of each import in ``path``: of fmu_src, the core or the harness.
+    A relative import of the FMI layer resolves in the package it shares with the core in an FMU."""
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level:
+            targets = [f"{node.module}" if node.module else a.name for a in node.names]
+            targets = [t if f"rotorbearing_fmi.{t}" not in local else f"rotorbearing_fmi.{t}" for t in targets]
+            targets = [t if t.startswith("rotorbearing_fmi.") or t.startswith("__") else f"rotorbearing.{t}"
+                       for t in targets]
+        elif isinstance(node, ast.ImportFrom):
+            targets = [node.module]
+        else:
+            continue
+        for t in targets:
+            if t in local or t.split(".")[0] in ("rotorbearing", "harness"):
+                found.append((t, node.lineno))
+    return found
+
+
+@pytest.fixture(scope="module")
+def fmu_src_graph():
+    local = fmu_src_modules()
+    return {name: fmu_src_imports(name, path, local) for name, path in local.items()}
+
+
+def test_fmu_src_never_uses_the_harness(fmu_src_graph):
+    assert [f"{m}:{line} imports {t}" for m, found in fmu_src_graph.items() for t, line in found
+            if t.split(".")[0] == "harness"] == []
+
+
+def test_a_slave_reaches_the_core_only_through_its_loader(fmu_src_graph):
+    from conftest import MODELS
+    assert set(MODELS) <= set(fmu_src_graph)
+    assert {m: [t for t, _ in fmu_src_graph[m]] for m in MODELS} == {m: ["rotorbearing_fmu_loader"] for m in MODELS}
+
+
+def test_the_fmi_layer_uses_only_the_core_and_itself(fmu_src_graph):
+    layer = [m for m in fmu_src_graph if m.startswith("rotorbearing_fmi")]
+    assert "rotorbearing_fmi.fmi_slave" in layer
+    wrong = [f"{m}:{line} imports {t}" for m in layer for t, line in fmu_src_graph[m]
+             if not (t.startswith("rotorbearing_fmi") or t.split(".")[0] == "rotorbearing")]
+    assert wrong == []
+    # what it takes of the core is below the rotor models: the step split (stepping.py)
+    assert {t for m in layer for t, _ in fmu_src_graph[m] if t.startswith("rotorbearing.")} == {"rotorbearing.stepping"}
+
+
+def test_the_build_machinery_has_no_circle_and_builds_from_tables_not_from_slaves(fmu_src_graph):
+    machinery = {p.stem for p in (FMU_SRC / "build_machinery").glob("*.py")}
+    edges = {m: {t for t, _ in fmu_src_graph[m] if t in machinery and t != m} for m in machinery}
+    circle = find_circle(edges)
+    assert circle is None, "import circle: " + " -> ".join(circle)
+    from conftest import MODELS
+    assert [f"{m} imports {t}" for m in machinery for t, _ in fmu_src_graph[m] if t in MODELS] == []
+
+
+def test_the_core_uses_nothing_of_fmu_src():
+    """Every import of the core, by name (the product graph knows only the core's and the harness's modules)."""
+    local = set(fmu_src_modules())
+    wrong = []
+    for m, path in modules().items():
+        if not m.startswith("rotorbearing"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module] if isinstance(node, ast.ImportFrom) and not node.level and node.module else []
+            wrong += [f"{m}:{node.lineno} imports {n}" for n in names if n in local or n.startswith("rotorbearing_fmi")]
+    assert wrong == []
+
+
+def test_the_fmu_src_checks_would_see_a_slave_importing_the_core(tmp_path):
+    (tmp_path / "Slave.py").write_text("from rotorbearing_fmu_loader import load_core\n"
+                                       "from rotorbearing.one_bearing.model import RotorBearingModel\n")
+    assert fmu_src_imports("Slave", tmp_path / "Slave.py", {"rotorbearing_fmu_loader": None}) == [
+        ("rotorbearing_fmu_loader", 1), ("rotorbearing.one_bearing.model", 2)]
+    (tmp_path / "layer.py").write_text("from .stepping import step_count_problem\nfrom . import fmi_variables\n")
+    assert fmu_src_imports("rotorbearing_fmi.layer", tmp_path / "layer.py",
+                           {"rotorbearing_fmi.fmi_variables": None}) == [
+        ("rotorbearing.stepping", 1), ("rotorbearing_fmi.fmi_variables", 2)]
