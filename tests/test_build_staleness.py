@@ -26,11 +26,13 @@ def _copy_of_the_project(tmp_path: Path, fmu_dir: Path) -> Path:
     return copy
 
 
-def _ensure(copy: Path) -> None:
+def _ensure(copy: Path) -> str:
+    """default_ssp on the copy (rebuilding its dist/ where stale); what it said on stderr."""
     env = {**os.environ, "PYTHONPATH": str(copy), "ROTORBEARING_DIST": str(copy / "dist")}
     run = subprocess.run([sys.executable, "-c", ENSURE], cwd=copy, env=env, capture_output=True, text=True,
-                         timeout=600)
+                         timeout=900)
     assert run.returncode == 0, run.stderr
+    return run.stderr
 
 
 def _native_kernel_source(copy: Path) -> bytes:
@@ -53,19 +55,11 @@ def test_an_edited_c_source_rebuilds_the_native_fmus(tmp_path, fmu_dir):
     assert b"an edit after the build" in _native_kernel_source(copy)
 
 
-def _ensure_saying(copy: Path) -> str:
-    env = {**os.environ, "PYTHONPATH": str(copy), "ROTORBEARING_DIST": str(copy / "dist")}
-    run = subprocess.run([sys.executable, "-c", ENSURE], cwd=copy, env=env, capture_output=True, text=True,
-                         timeout=900)
-    assert run.returncode == 0, run.stderr
-    return run.stderr
-
-
 def test_a_rebuild_says_what_it_builds_while_it_builds_it(tmp_path, fmu_dir):
     copy = _copy_of_the_project(tmp_path, fmu_dir)
-    assert _ensure_saying(copy) == ""                 # current: silent
+    assert _ensure(copy) == ""                 # current: silent
     (copy / "rotorbearing" / "units.py").write_text((copy / "rotorbearing" / "units.py").read_text() + "\n# edited\n")
-    said = _ensure_saying(copy)
+    said = _ensure(copy)
     assert said.startswith(f"building the FMUs and systems into {copy / 'dist'}"), said
     assert f"  built {copy / 'dist' / 'RotorBearing.fmu'}" in said.splitlines(), said
     assert said.splitlines()[-1].startswith("built in "), said

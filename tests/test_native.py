@@ -92,8 +92,6 @@ UNBALANCE_CASES = {
 }
 
 
-
-
 def on(bearing, changes):
     """RotorBearing's parameters or inputs ``changes`` as those of one of TwoBearingRotor's bearings."""
     return {f"{bearing}.{name}": value for name, value in changes.items()}

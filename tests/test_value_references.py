@@ -17,7 +17,6 @@ import value_reference_lock as vrl  # noqa: E402
 from conftest import MODELS  # noqa: E402
 
 
-
 def test_every_built_fmu_keeps_its_released_value_references(fmu_dir):
     fmus = vrl.released_fmus(fmu_dir)
     # the pythonfmu FMUs and, where a C compiler built them, the native FMI 2.0 and 3.0 ones and the system FMU

@@ -11,6 +11,7 @@ import dataclasses
 import math
 from xml.etree import ElementTree as ET
 
+import registry
 from rotorbearing_fmi.fmi_variables import CALCULATED_PARAMETER, OUTPUT, PARAMETER, UNITS
 
 LOG_CATEGORIES = {
@@ -274,7 +275,6 @@ def c_name(name: str) -> str:
 
 def c_variable_table(interface: Interface) -> tuple[str, str]:
     """(model_config.h, model_config.c): value references and the variable table in C."""
-    import registry
     model_header = {m.name: f"{m.native}.h" for m in registry.NATIVE}
     lines = ["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
              "#ifndef ROTORBEARING_MODEL_CONFIG_H", "#define ROTORBEARING_MODEL_CONFIG_H", "",

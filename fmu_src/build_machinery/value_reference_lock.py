@@ -45,11 +45,18 @@ def released_fmus(dist: Path) -> list[tuple[str, Path]]:
 
 
 def problems(locked: dict, name: str, version: int, variables: list[tuple[str, int]]) -> list[str]:
-    """What breaks the lock in one FMU's declared ``variables``: a reference moved, one given twice,
-    a released variable gone, a variable the lock does not hold yet."""
-    entry = locked.get(name)
-    if entry is None:
+    """What breaks the lock in one FMU's declared ``variables`` (``breaks``), and each variable the lock
+    does not hold yet."""
+    if name not in locked:
         return [f"{name}: an FMU the lock does not hold (add it: python {Path(__file__).name} DIST)"]
+    said, new = breaks(locked[name], name, version, variables)
+    return said + [f"{name} (FMI {version}.0): the new variable {variable!r} (value reference {reference}) is not in "
+                   f"{LOCK.name} (add it: python {Path(__file__).name} DIST)" for variable, reference in new]
+
+
+def breaks(entry: dict, name: str, version: int, variables: list[tuple[str, int]]):
+    """(what breaks lock ``entry`` in one FMU's declared ``variables``: a reference moved, one given twice,
+    a released variable gone, a new variable on a released reference; the new variables that keep to it)."""
     expected = dict(entry["variables"])
     if version == 3:
         expected.update(entry.get("fmi3_only", {}))
@@ -68,6 +75,7 @@ def problems(locked: dict, name: str, version: int, variables: list[tuple[str, i
             said.append(f"{name} (FMI {version}.0): {variable!r} has value reference {found[variable]}, released as "
                         f"{reference}")
     taken = {reference: variable for variable, reference in expected.items()}
+    new = []
     for variable, reference in found.items():
         if variable in expected:
             continue
@@ -75,9 +83,8 @@ def problems(locked: dict, name: str, version: int, variables: list[tuple[str, i
             said.append(f"{name} (FMI {version}.0): the new variable {variable!r} takes value reference {reference}, "
                         f"released for {taken[reference]!r}: give it a new one")
         else:
-            said.append(f"{name} (FMI {version}.0): the new variable {variable!r} (value reference {reference}) is "
-                        f"not in {LOCK.name} (add it: python {Path(__file__).name} DIST)")
-    return said
+            new.append((variable, reference))
+    return said, new
 
 
 def extended(locked: dict, dist: Path) -> tuple[dict, list[str]]:
@@ -88,18 +95,14 @@ def extended(locked: dict, dist: Path) -> tuple[dict, list[str]]:
     for name, fmu in released_fmus(dist):
         version, variables = declared(fmu)
         entry = lock.setdefault(name, {"variables": {}})
-        said = [p for p in problems(lock, name, version, variables) if "is not in" not in p]
+        said, new = breaks(entry, name, version, variables)
+        refusals += said
         if said:
-            refusals += said
             continue
-        known = set(entry["variables"]) | set(entry.get("fmi3_only", {}))
-        for variable, reference in variables:
-            if variable in known:
-                continue
-            if version == 3:
-                entry.setdefault("fmi3_only", {})[variable] = reference
-            else:
-                entry["variables"][variable] = reference
+        if version == 3:
+            entry.setdefault("fmi3_only", {}).update(new)
+        else:
+            entry["variables"].update(new)
     return lock, sorted(set(refusals))
 
 

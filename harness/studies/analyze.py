@@ -170,7 +170,7 @@ COMMAND = "analyze"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    analyze = commands.add_parser("analyze", help="spectra, Poincaré maps and motion class of a result file")
+    analyze = commands.add_parser(COMMAND, help="spectra, Poincaré maps and motion class of a result file")
     analyze.add_argument("result", type=Path, metavar="RESULT.csv",
                          help="a CSV (time first) or result.npz with x and y columns (names x or Component.x; "
                               "each bearing station of a TwoBearingRotor, Component.bearing_a.x, ..., on its own)")
@@ -181,7 +181,7 @@ def add_parser(commands) -> argparse.ArgumentParser:
     analyze.add_argument("--transient", dest="transient", type=float, default=TRANSIENT,
                          help=f"start transient left out [s] (default {TRANSIENT:g})")
     analyze.set_defaults(run=run)
-    analyze.error = one_line_error("analyze")
+    analyze.error = one_line_error(COMMAND)
     return analyze
 
 

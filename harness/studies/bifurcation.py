@@ -94,7 +94,7 @@ COMMAND = "bifurcation"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    bif = commands.add_parser("bifurcation", help="bifurcation diagram and response curve, up- and down-sweep")
+    bif = commands.add_parser(COMMAND, help="bifurcation diagram and response curve, up- and down-sweep")
     bif.add_argument("--vary", dest="vary", default="speed_rpm=1000:16000:151", metavar="NAME=START:STOP:COUNT",
                      help="the parameter swept (default speed_rpm=1000:16000:151)")
     bif.add_argument("--n-balls", dest="n_balls", default="9,10,11", help="ball counts, one branch pair each")

@@ -287,7 +287,7 @@ COMMAND = "dataset"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    data = commands.add_parser("dataset", help="labelled vibration data of faulty and healthy bearings, on Dask")
+    data = commands.add_parser(COMMAND, help="labelled vibration data of faulty and healthy bearings, on Dask")
     data.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
                       help="a parameter to vary (repeat for a grid); speed as speed_rpm, defect size as "
                            "defect_depth / defect_width")

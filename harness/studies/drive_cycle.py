@@ -244,7 +244,7 @@ COMMAND = "drive-cycle"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    cycle = commands.add_parser("drive-cycle", help="the coupled system through a compressor speed profile: "
+    cycle = commands.add_parser(COMMAND, help="the coupled system through a compressor speed profile: "
                                 "vibration, contact stress, friction losses and rating life over the cycle")
     cycle.add_argument("--profile", dest="profile", type=Path, default=None, metavar="FILE.csv",
                        help="speed profile, CSV columns time_s, speed_rpm and, optional, oil_temperature_c, "

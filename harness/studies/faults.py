@@ -118,7 +118,7 @@ COMMAND = "faults"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    faults = commands.add_parser("faults", help="one case of each bearing fault, diagnosed by envelope analysis")
+    faults = commands.add_parser(COMMAND, help="one case of each bearing fault, diagnosed by envelope analysis")
     faults.add_argument("--out", dest="out", type=Path, default=Path("out/faults"), help="output folder")
     faults.add_argument("--speed-rpm", dest="speed_rpm", type=float, default=5500.0, help="speed (default 5500 rpm)")
     faults.add_argument("--n-balls", dest="n_balls", type=int, default=9, help="number of balls (default 9)")

@@ -334,7 +334,7 @@ COMMAND = "paper"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    paper = commands.add_parser("paper", help="the paper's study: 9, 10, 11 balls at 5500 rpm, report and figures")
+    paper = commands.add_parser(COMMAND, help="the paper's study: 9, 10, 11 balls at 5500 rpm, report and figures")
     paper.add_argument("--out", dest="out", type=Path, default=Path("out/paper"), help="output folder (default out/paper)")
     paper.add_argument("--unbalance", dest="unbalance", type=float, default=0.0,
                        help="rotor unbalance [kg.m] (default 0: a balanced rotor)")

@@ -724,7 +724,7 @@ COMMAND = "robustness"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    rob = commands.add_parser("robustness", help="sensitivity and uncertainty of the paper's study (Sobol indices, "
+    rob = commands.add_parser(COMMAND, help="sensitivity and uncertainty of the paper's study (Sobol indices, "
                                                  "claim probabilities) on Dask")
     rob.add_argument("--samples", dest="samples", type=integer, default=DEFAULT_SAMPLES,
                      help=f"Saltelli's base sample N, a power of 2 (default {DEFAULT_SAMPLES}); N (D + 2) input sets")
@@ -745,7 +745,7 @@ def add_parser(commands) -> argparse.ArgumentParser:
                      help="run on an existing Dask scheduler, e.g. tcp://host:8786")
     rob.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     rob.set_defaults(run=run)
-    rob.error = one_line_error("robustness")
+    rob.error = one_line_error(COMMAND)
     return rob
 
 

@@ -56,7 +56,7 @@ COMMAND = "runup"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    runup = commands.add_parser("runup", help="a motor run-up through the coupled system, with its spectrogram")
+    runup = commands.add_parser(COMMAND, help="a motor run-up through the coupled system, with its spectrogram")
     runup.add_argument("--start-rpm", dest="start_rpm", type=float, default=0.0, help="start speed (default 0)")
     runup.add_argument("--end-rpm", dest="end_rpm", type=float, default=12000.0, help="end speed (default 12000)")
     runup.add_argument("--duration", dest="duration", type=float, default=4.0, help="ramp time [s] (default 4)")

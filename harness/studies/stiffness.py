@@ -11,7 +11,7 @@ COMMAND = "stiffness"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    stiff = commands.add_parser("stiffness", help="the contact stiffness K from the bearing's geometry (Hertz)")
+    stiff = commands.add_parser(COMMAND, help="the contact stiffness K from the bearing's geometry (Hertz)")
     stiff.add_argument("--ball-diameter", dest="ball_diameter", type=float, default=4.762e-3, help="[m]")
     stiff.add_argument("--pitch-diameter", dest="pitch_diameter", type=float, default=23.8e-3,
                        help="[m] (default R_in + R_out of the paper's 6002)")

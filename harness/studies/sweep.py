@@ -183,7 +183,7 @@ COMMAND = "sweep"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    sweep = commands.add_parser("sweep", help="a parameter sweep on Dask (a local cluster or --scheduler)")
+    sweep = commands.add_parser(COMMAND, help="a parameter sweep on Dask (a local cluster or --scheduler)")
     sweep.add_argument("--vary", dest="vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
                        help="a parameter to vary (repeat for a grid); speed as speed_rpm")
     sweep.add_argument("--set", dest="set", action="append", default=[], metavar="NAME=VALUE",
@@ -208,7 +208,7 @@ def add_parser(commands) -> argparse.ArgumentParser:
                             "(the rigid rotor on two bearings: parameters by flat name, bearing_a.radial_clearance, "
                             "...; each bearing's figures under its prefix)")
     sweep.set_defaults(run=run)
-    sweep.error = one_line_error("sweep")
+    sweep.error = one_line_error(COMMAND)
     return sweep
 
 

@@ -480,7 +480,7 @@ COMMAND = "two-bearing"
 
 def add_parser(commands) -> argparse.ArgumentParser:
     """The sub-command's parser, its options the study's keyword arguments."""
-    two = commands.add_parser("two-bearing", help="the rotor on two bearings: bearing loads, spectra and life, "
+    two = commands.add_parser(COMMAND, help="the rotor on two bearings: bearing loads, spectra and life, "
                                                   "natural frequencies against speed (Campbell diagram)")
     two.add_argument("--speed-rpm", dest="speed_rpm", type=number, default=SPEED_RPM,
                      help=f"running speed [rpm] (default {SPEED_RPM:g})")
@@ -507,7 +507,7 @@ def add_parser(commands) -> argparse.ArgumentParser:
     two.add_argument("--out", dest="out", type=Path, default=Path("out/two-bearing"), help="output folder")
     two.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     two.set_defaults(run=run)
-    two.error = one_line_error("two-bearing")
+    two.error = one_line_error(COMMAND)
     return two
 
 

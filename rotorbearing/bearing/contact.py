@@ -142,7 +142,6 @@ def outer_defect_angle(cpsi, spsi, ca, sa):
     return cpsi * ca + spsi * sa, spsi * ca - cpsi * sa
 
 
-
 #: interval statistics accumulated by ``advance`` (indices into its ``stats``
 #: array): sums weighted by the solver step, of the samples at the start of
 #: every solver step; x and y about the interval's first sample
@@ -199,7 +198,6 @@ def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed):
     stats[ST_FR3_SPEED] += revs * fr2 * fr
     stats[ST_SPEED] += revs
     stats[ST_FR] += w * fr
-
 
 
 #: ``advance``'s stats argument to collect nothing, and its fault argument for no fault

@@ -73,7 +73,6 @@ def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clear
     return ax, ay
 
 
-
 #: at constant speed a fault channel turns by the same rotation every step, so each step
 #: starts from the last one's end (angle addition, no trigonometry); rounding would pile up
 #: over a long call, so every CHANNEL_RESYNC steps of a call (and at its start) the angle is
@@ -285,8 +284,6 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     s[4] = phi0 + turned
     s[5] = psi0 + cage_ratio * turned
     return OK, n_total
-
-
 
 
 @njit

@@ -236,5 +236,4 @@ def validate(p: RotorBearingParameters) -> None:
     check_envelope(p, pitch_radius)
 
 
-
 _FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}
