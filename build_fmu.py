@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import importlib
 import os
 import shutil
 import sys
@@ -22,34 +21,23 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent
-FMU_SRC = ROOT / "fmu_src"
-sys.path.insert(0, str(FMU_SRC))                       # the slaves and their FMI layer
-sys.path.insert(0, str(FMU_SRC / "build_machinery"))   # how an FMU is made of them
-from build_inputs import inputs_digest, recorded_digest, write_record  # noqa: E402  (fmu_src/ is not a package)
-from build_lock import build_lock  # noqa: E402
-import container_build  # noqa: E402
-from fmu_bundle import core_module_name, stage_bundle  # noqa: E402
-from fmu_documentation import extra_files  # noqa: E402
-from kernel_cache import add_kernels  # noqa: E402
-from launcher_build import with_launcher  # noqa: E402
-from model_description import complete_model_description, declared_ranges  # noqa: E402
-import registry  # noqa: E402
+from fmu_src.build_machinery import container_build, native_build
+from fmu_src.build_machinery.build_inputs import inputs_digest, recorded_digest, write_record
+from fmu_src.build_machinery.build_lock import build_lock
+from fmu_src.build_machinery.fmu_bundle import LOADER, core_module_name, stage_bundle
+from fmu_src.build_machinery.fmu_documentation import extra_files
+from fmu_src.build_machinery.kernel_cache import add_kernels
+from fmu_src.build_machinery.launcher_build import with_launcher
+from fmu_src.build_machinery.model_description import complete_model_description
+from rotorbearing.interface import registry
 
+ROOT = Path(__file__).resolve().parent
 #: FMU name -> slave script (the registry's models); the class in the script has the FMU's name
 FMUS = {model.name: model.slave_script for model in registry.MODELS}
 
 
 class BuildError(Exception):
     pass
-
-
-def _load_slave_module(script: Path):
-    sys.path.insert(0, str(script.parent))
-    try:
-        return importlib.import_module(script.stem)
-    finally:
-        sys.path.remove(str(script.parent))
 
 
 def build(name: str, dest: Path) -> Path:
@@ -60,9 +48,8 @@ def build(name: str, dest: Path) -> Path:
         raise BuildError(f"pythonfmu at {Path(pythonfmu.__file__).parent} has no export library for this "
                          f"platform (is it the copy embedded in an FMU, loaded by this process?)")
     script = FMUS[name]
-    module = _load_slave_module(script)
-    variables = getattr(module, name).VARIABLES
-    bounds = {n: (lo, hi) for n, (lo, _, hi, _) in declared_ranges(name, variables).items()}
+    interface = native_build.interface_of(name, 2)
+    bounds = {n: (lo, hi) for n, (lo, _, hi, _) in interface.ranges.items()}
 
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"build-{name}-") as temp:
@@ -75,13 +62,12 @@ def build(name: str, dest: Path) -> Path:
                                    canHandleVariableCommunicationStepSize=True)
         final = dest / f"{name}.fmu"
         partial = dest / f".{name}.fmu.partial"
-        import native_build
-        extras = extra_files(native_build.interface_of(name, getattr(module, name), 2), 2,
+        extras = extra_files(interface, 2,
                              "pythonfmu (the model in Python and numba, started by the FMU's launcher)")
         with zipfile.ZipFile(raw) as source, zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as target:
             for item, data in with_launcher(source, name):   # the launcher in front of pythonfmu's binary
                 if item.filename == "modelDescription.xml":
-                    data = complete_model_description(data, variables, bounds)
+                    data = complete_model_description(data, interface.variables, bounds)
                 if item.filename not in extras:
                     target.writestr(item, data, compress_type=zipfile.ZIP_DEFLATED)
             for path, data in extras.items():
@@ -103,6 +89,7 @@ def _unique_script(script: Path, temp: Path) -> Path:
     folder.mkdir()
     target = folder / f"{script.stem}_{digest}.py"
     shutil.copy2(script, target)
+    shutil.copy2(LOADER, folder / LOADER.name)     # what the script imports first, as in the FMU
     return target
 
 
@@ -121,8 +108,6 @@ def main(argv=None) -> int:
     if unknown:
         print(f"build_fmu: unknown FMU {unknown[0]!r}; known: {', '.join(FMUS)}", file=sys.stderr)
         return 2
-    sys.path.insert(0, str(ROOT))
-
     def waiting():
         print(f"another build of {args.dest} is running; waiting for it", flush=True)
 
@@ -159,7 +144,6 @@ def _build_all(names, args, digest: str) -> int:
 def build_native_fmus(names, dest: Path) -> int:
     """dest/fmi2/*.fmu, dest/fmi3/*.fmu, and on the FMI 2.0 ones the built-in systems (dest/EVCompressor.ssp,
     dest/EVCompressor2B.ssp: each where all its FMUs are native) and the first as one FMU, dest/EVCompressor.fmu."""
-    import native_build
     toolchains = native_build.compilers()
     if not toolchains["linux"] and not toolchains["windows"]:
         print(f"build_fmu: no C compiler ({native_build.LINUX_CC!r} or {native_build.WINDOWS_CC!r}): the native "
@@ -169,11 +153,9 @@ def build_native_fmus(names, dest: Path) -> int:
         print(f"build_fmu: {native_build.WINDOWS_CC} not found (Debian package gcc-mingw-w64-x86-64): the native "
               f"FMUs get no Windows binary", file=sys.stderr)
     for name in [n for n in names if n in native_build.MODEL_SOURCE]:
-        slave_class = getattr(_load_slave_module(FMUS[name]), name)
         for version in (2, 3):
             try:
-                path, platforms = native_build.build_native(name, version, slave_class, dest / f"fmi{version}",
-                                                            toolchains)
+                path, platforms = native_build.build_native(name, version, dest / f"fmi{version}", toolchains)
             except Exception as error:
                 print(f"build_fmu: building the native FMI {version}.0 {name} failed: {error}", file=sys.stderr)
                 return 1

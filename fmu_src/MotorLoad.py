@@ -8,36 +8,12 @@ and hold, 5500 rpm).
 from rotorbearing_fmu_loader import load_core
 
 core = load_core(__file__)
-Variable = core.fmi_variables.Variable
-INPUT, OUTPUT = core.fmi_variables.INPUT, core.fmi_variables.OUTPUT
 motor = core.drive.motor
-
-_PARAMETERS = core.fmi_variables.parameters_of(motor.MotorParameters)
-_PARAMETER_NAMES = [v.name for v in _PARAMETERS]
-_PROFILE = ("speed_rpm", "speed_start_rpm", "ramp_time", "use_speed_command", "speed_command")
-
-VARIABLES = _PARAMETERS + (
-    Variable("speed_command", INPUT, "rad/s",
-             "speed to follow instead of the profile (used when use_speed_command = 1)", 0.0,
-             bounds=core.fmi_variables.SPEED_BOUNDS),
-    Variable("bearing_torque", INPUT, "N.m",
-             "the bearings' friction torque (a magnitude, e.g. RotorBearing.friction_torque), opposing the rotation",
-             0.0, bounds=(0.0, 1e3)),
-    Variable("omega", OUTPUT, "rad/s", "rotor speed", initial_dependencies=_PROFILE),
-    Variable("rotor_angle", OUTPUT, "rad", "rotor angle, the integral of omega (unwrapped)"),
-    Variable("alpha", OUTPUT, "rad/s2", "angular acceleration", initial_dependencies=tuple(_PARAMETER_NAMES) + ("speed_command",)),
-    Variable("torque", OUTPUT, "N.m", "motor torque", initial_dependencies=tuple(_PARAMETER_NAMES) + ("speed_command",)),
-    Variable("load_torque", OUTPUT, "N.m", "compressor load torque",
-             initial_dependencies=_PROFILE + ("load_torque_constant", "load_torque_coefficient")),
-    Variable("speed_rpm_out", OUTPUT, "rpm", "rotor speed in rpm", initial_dependencies=_PROFILE),
-)
+_PARAMETER_NAMES = core.interface.motor_load.PARAMETER_NAMES
 
 
 class MotorLoad(core.fmi_slave.GuardedSlave):
-    VARIABLES = VARIABLES
-    description = ("Mechanical side of an EV e-compressor drive: inertia, PI speed control with a torque "
-                   "limit following a constant or ramped speed profile, compressor load T0 + k*omega^2")
-    default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=1e-3)
+    INTERFACE = core.interface.motor_load
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -12,162 +12,15 @@ import operator
 from rotorbearing_fmu_loader import load_core
 
 core = load_core(__file__)
-fv = core.fmi_variables
-Variable = fv.Variable
-INPUT, OUTPUT, CALCULATED = fv.INPUT, fv.OUTPUT, fv.CALCULATED_PARAMETER
+interface = core.interface.two_bearing_rotor
 tbp = core.two_bearing.parameters
 comm = core.two_bearing.fmu_step
 BEARINGS = tbp.BEARINGS
-_parameters = core.one_bearing.parameters
-_limits = core.bearing.limits
-
-_ROTOR_PARAMETERS = fv.parameters_of(tbp.TwoBearingRotorParameters, exclude=BEARINGS)
-_DEFAULT_BEARING = tbp.default_bearing()
-
-
-def _bearing_parameters(b):
-    label = b.replace("_", " ")
-    return tuple(Variable(f"{b}.{name}", fv.PARAMETER, _parameters.unit_of(name), f"{label}: {_parameters.doc_of(name)}",
-                          getattr(_DEFAULT_BEARING, name), integer=name in _parameters.INTEGER_RANGES)
-                 for name in tbp.BEARING_FIELDS)
-
-
-_ALL_PARAMETERS = tuple(v.name for v in _ROTOR_PARAMETERS) + tuple(f"{b}.{n}" for b in BEARINGS
-                                                                    for n in tbp.BEARING_FIELDS)
-_INPUT_NAMES = ("omega", "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase", "M_rot", "M_rot_phase")
-_CONDITIONS = ("inner_ring_temperature", "outer_ring_temperature", "oil_temperature", "viscosity_factor")
-_STARTS = ("x_start", "y_start", "vx_start", "vy_start", "tilt_x_start", "tilt_y_start", "tilt_rate_x_start",
-           "tilt_rate_y_start")
-#: an output at the start depends on the parameters and inputs (a coarse but true list: every one of them)
-_EVERYTHING = _ALL_PARAMETERS + _INPUT_NAMES + tuple(f"{b}.{c}" for b in BEARINGS for c in _CONDITIONS)
-
-
-def _bearing_inputs(b):
-    label = b.replace("_", " ")
-    return (
-        Variable(f"{b}.inner_ring_temperature", INPUT, "K", f"{label}: temperature of the inner ring (and, averaged "
-                 "with the outer's, of the balls): sets its operating clearance", 293.15,
-                 bounds=_limits.TEMPERATURE_RANGE),
-        Variable(f"{b}.outer_ring_temperature", INPUT, "K", f"{label}: temperature of the outer ring: sets its "
-                 "operating clearance", 293.15, bounds=_limits.TEMPERATURE_RANGE),
-        Variable(f"{b}.oil_temperature", INPUT, "K", f"{label}: temperature of its oil: sets the viscosity when "
-                 "viscosity_40 and viscosity_100 give its curve", 293.15, bounds=_limits.TEMPERATURE_RANGE),
-        Variable(f"{b}.viscosity_factor", INPUT, "", f"{label}: the refrigerant's dilution of its oil (mixture's "
-                 "viscosity over the pure oil's)", 1.0, bounds=_limits.VISCOSITY_FACTOR_RANGE),
-    )
-
-
-#: each bearing output's unit and description (its station's: x_s = x + z tilt_y, y_s = y - z tilt_x)
-_BEARING_OUTPUTS = {
-    "x": ("m", "displacement of the bearing's station along the radial load (x + z*tilt_y)"),
-    "y": ("m", "displacement of the bearing's station across the radial load (y - z*tilt_x)"),
-    "bearing_force_x": ("N", "restoring force of its balls on the rotor (acting as -F), x"),
-    "bearing_force_y": ("N", "restoring force of its balls on the rotor (acting as -F), y"),
-    "n_loaded_balls": ("", "number of its balls in the load zone"),
-    "max_ball_load": ("N", "largest single-ball contact load"),
-    "cage_angle": ("rad", "its cage angle, the integral of its cage speed (unwrapped)"),
-    "ax": ("m/s2", "acceleration of its station along the radial load (an accelerometer at the bearing)"),
-    "ay": ("m/s2", "acceleration of its station across the radial load"),
-    "f_vc": ("Hz", "its varying-compliance (ball-passage) frequency at the current speed"),
-    "x_mean": ("m", "mean of the station's x over the last communication interval"),
-    "y_mean": ("m", "mean of the station's y over the last communication interval"),
-    "x_p2p": ("m", "peak-to-peak of the station's x over the last communication interval"),
-    "y_p2p": ("m", "peak-to-peak of the station's y over the last communication interval"),
-    "displacement_rms": ("m", "vibration level of the station over the last communication interval"),
-    "acceleration_rms": ("m/s2", "the same of the station's acceleration"),
-    "max_ball_load_peak": ("N", "largest ball load in the last communication interval"),
-    "max_contact_pressure": ("Pa", "largest Hertzian contact pressure in the last interval"),
-    "friction_torque": ("N.m", "its friction torque (Palmgren: viscous + load terms), mean over the last interval"),
-    "power_loss": ("W", "its friction power, mean of torque x speed over the last interval"),
-    "energy_loss": ("J", "its friction energy since the start"),
-    "l10_life": ("h", "ISO 281 basic rating life from its load history so far and the mean speed"),
-    "film_thickness": ("m", "smallest Hamrock-Dowson minimum film thickness of the last interval"),
-    "lambda_ratio": ("", "film_thickness over surface_roughness"),
-    "viscosity_ratio": ("", "ISO 281's kappa = nu/nu1 at the last interval's mean speed"),
-    "life_modification_factor": ("", "ISO 281's a_ISO of the last interval"),
-    "l10m_life": ("h", "ISO 281 modified rating life L10m from its history so far"),
-    "minimum_load_ratio": ("", "the last interval's mean radial load over its minimum load F_rm"),
-}
-assert set(_BEARING_OUTPUTS) == set(comm.BEARING_OUTPUTS)
-_ROTOR_OUTPUTS = {
-    "x": ("m", "displacement of the rotor's centre of mass along the radial load"),
-    "y": ("m", "displacement of the rotor's centre of mass across the radial load"),
-    "vx": ("m/s", "velocity of the centre along the radial load"),
-    "vy": ("m/s", "velocity of the centre across the radial load"),
-    "tilt_x": ("rad", "tilt of the rotor about x"),
-    "tilt_y": ("rad", "tilt of the rotor about y"),
-    "tilt_rate_x": ("rad/s", "tilt rate about x"),
-    "tilt_rate_y": ("rad/s", "tilt rate about y"),
-    "rotor_angle": ("rad", "rotor angle, the integral of omega (unwrapped)"),
-    "ax": ("m/s2", "acceleration of the centre along the radial load"),
-    "ay": ("m/s2", "acceleration of the centre across the radial load"),
-    "friction_torque": ("N.m", "the rotor's friction torque: both bearings', mean over the last interval (what "
-                               "MotorLoad takes as bearing_torque)"),
-    "power_loss": ("W", "both bearings' friction power over the last interval"),
-    "energy_loss": ("J", "both bearings' friction energy since the start"),
-}
-assert tuple(_ROTOR_OUTPUTS) == comm.ROTOR_OUTPUTS
-_NO_START_DEPENDENCE = ("rotor_angle", "cage_angle", "x_p2p", "y_p2p", "displacement_rms", "acceleration_rms",
-                        "friction_torque", "power_loss", "energy_loss", "l10_life", "l10m_life")
-
-
-def _output(name, unit, description, short):
-    deps = () if short in _NO_START_DEPENDENCE else _EVERYTHING
-    return Variable(name, OUTPUT, unit, description, integer=short == "n_loaded_balls", initial_dependencies=deps)
-
-
-def _outputs():
-    rotor = tuple(_output(n, *_ROTOR_OUTPUTS[n], n) for n in comm.ROTOR_OUTPUTS)
-    bearings = tuple(_output(f"{b}.{n}", _BEARING_OUTPUTS[n][0], f"{b.replace('_', ' ')}: {_BEARING_OUTPUTS[n][1]}", n)
-                     for b in BEARINGS for n in comm.BEARING_OUTPUTS)
-    return rotor + bearings
-
-
-def _bearing_envelope_outputs(b):
-    label = b.replace("_", " ")
-    geometry = tuple(f"{b}.{n}" for n in ("n_balls", "ball_diameter", "inner_race_radius", "outer_race_radius"))
-    return (
-        Variable(f"{b}.operating_clearance", OUTPUT, "m", f"{label}: radial clearance at its ring temperatures of the "
-                 "last step (negative: a preload)", initial_dependencies=_EVERYTHING),
-        Variable(f"{b}.operating_viscosity", OUTPUT, "m2/s", f"{label}: kinematic viscosity of its oil over the last "
-                 "step", initial_dependencies=_EVERYTHING),
-        Variable(f"{b}.dynamic_load_rating_used", CALCULATED, "N", f"{label}: basic dynamic load rating C its life "
-                 "uses", initial_dependencies=geometry + (f"{b}.dynamic_load_rating",)),
-        Variable(f"{b}.static_load_rating_used", CALCULATED, "N", f"{label}: basic static load rating C0 its "
-                 "friction and fatigue load limit use", initial_dependencies=geometry + (f"{b}.static_load_rating",)),
-        Variable(f"{b}.fatigue_load_limit_used", CALCULATED, "N", f"{label}: fatigue load limit C_u of its a_ISO",
-                 initial_dependencies=geometry + (f"{b}.static_load_rating", f"{b}.fatigue_load_limit")),
-    )
-
-
-VARIABLES = _ROTOR_PARAMETERS + sum((_bearing_parameters(b) for b in BEARINGS), ()) + (
-    Variable("omega", INPUT, "rad/s", "rotor speed at the start of the step (each cage follows at "
-             "omega*R_in/(R_in+R_out) of its bearing)", tbp.default_omega(), bounds=fv.SPEED_BOUNDS),
-    Variable("alpha", INPUT, "rad/s2", "angular acceleration: over a step the speed is omega + alpha*t", 0.0,
-             bounds=fv.ACCELERATION_BOUNDS),
-    Variable("F_ext_x", INPUT, "N", "external force fixed in space at load_position, x component", 0.0,
-             bounds=fv.FORCE_BOUNDS),
-    Variable("F_ext_y", INPUT, "N", "external force fixed in space at load_position, y component", 0.0,
-             bounds=fv.FORCE_BOUNDS),
-    Variable("F_rot", INPUT, "N", "external force fixed in the rotor at unbalance_position, amplitude (the "
-             "Unbalance FMU's static unbalance)", 0.0, bounds=fv.FORCE_BOUNDS),
-    Variable("F_rot_phase", INPUT, "rad", "direction of F_rot relative to the rotor angle", 0.0,
-             bounds=fv.ANGLE_BOUNDS),
-    Variable("M_rot", INPUT, "N.m", "external moment fixed in the rotor, amplitude (the Unbalance FMU's couple "
-             "unbalance): a moment vector My = M cos(rotor_angle + M_rot_phase), Mx = -M sin(...)", 0.0,
-             bounds=fv.FORCE_BOUNDS),
-    Variable("M_rot_phase", INPUT, "rad", "direction of M_rot relative to the rotor angle", 0.0,
-             bounds=fv.ANGLE_BOUNDS),
-) + sum((_bearing_inputs(b) for b in BEARINGS), ()) + _outputs() + sum(
-    (_bearing_envelope_outputs(b) for b in BEARINGS), ())
-
-#: what FMI 3.0 can say and 2.0 cannot (the native FMI 3.0 FMU has it)
-ARRAY_OUTPUTS = tuple(
-    Variable(f"{b}.ball_loads", OUTPUT, "N", f"{b.replace('_', ' ')}: contact load of each ball (ball 1 first, 0 out "
-             "of contact)", initial_dependencies=_EVERYTHING, dimension=f"{b}.n_balls") for b in BEARINGS)
-
+_ALL_PARAMETERS = interface.PARAMETER_NAMES
+_INPUT_NAMES = interface.INPUTS
 _read_inputs = operator.itemgetter(*_INPUT_NAMES)
-_read_conditions = tuple(operator.itemgetter(*(f"{b}.{c}" for c in _CONDITIONS)) for b in BEARINGS)
+_read_conditions = tuple(operator.itemgetter(*(f"{b}.{c}" for c in core.interface.bearing.CONDITIONS))
+                         for b in BEARINGS)
 _RATIO_AT = tuple(comm.W_OUTPUTS + comm.OUTPUTS.index(f"{b}.minimum_load_ratio") for b in BEARINGS)
 #: the outputs at the communication point (the others are the interval's)
 _STATE_OUTPUTS = frozenset(core.two_bearing.kernel.ROTOR_COLUMNS) | {f"{b}.{n}" for b in BEARINGS
@@ -178,12 +31,7 @@ restored_floats = core.fmi_slave.restored_floats
 
 
 class TwoBearingRotor(core.fmi_slave.SolverSteppedSlave):
-    VARIABLES = VARIABLES
-    ARRAY_OUTPUTS = ARRAY_OUTPUTS
-    description = ("Rigid rotor (4 degrees of freedom: tilts and gyroscopic coupling) on two deep-groove ball "
-                   "bearings (NSK 6002): Hertzian contact, clearance and varying compliance at each; static and "
-                   "couple unbalance; fixed-step RK4 inside each doStep")
-    default_experiment = core.fmi_slave.DefaultExperiment(start_time=0.0, stop_time=0.1, step_size=1e-4)
+    INTERFACE = interface
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

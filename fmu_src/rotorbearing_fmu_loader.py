@@ -122,8 +122,11 @@ def load_core(slave_file):
     if not manifest.is_file():
         name = SOURCE_PACKAGE
         if name not in sys.modules:
-            core_folder = importlib.util.find_spec("rotorbearing").submodule_search_locations[0]
-            _import_package(name, Path(core_folder), [resources / "rotorbearing_fmi"])
+            core_folder = Path(importlib.util.find_spec("rotorbearing").submodule_search_locations[0])
+            layer = resources / "rotorbearing_fmi"
+            if not layer.is_dir():      # a copy of the script elsewhere (the build's): the checkout's layer
+                layer = core_folder.parent / "fmu_src" / "rotorbearing_fmi"
+            _import_package(name, core_folder, [layer])
     else:
         name = json.loads(manifest.read_text(encoding="utf-8"))["module"]
         if name not in sys.modules:

@@ -6,8 +6,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(ROOT / "fmu_src" / "build_machinery"))
-from registry import NAMES as MODELS  # noqa: E402  (every FMU contract battery runs over the registry's models)
+from rotorbearing.interface.registry import NAMES as MODELS  # noqa: E402  (every FMU contract battery runs over the registry's models)
 
 
 def pytest_addoption(parser):

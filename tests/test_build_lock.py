@@ -7,20 +7,20 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "fmu_src" / "build_machinery"))
-from build_lock import build_lock  # noqa: E402
+sys.path.insert(0, str(ROOT))
+from fmu_src.build_machinery.build_lock import build_lock  # noqa: E402
 
 SECOND = """
 import sys, time
 sys.path.insert(0, sys.argv[1])
-from build_lock import build_lock
+from fmu_src.build_machinery.build_lock import build_lock
 with build_lock(__import__("pathlib").Path(sys.argv[2]), on_wait=lambda: print("waiting", flush=True)):
     print("got it", flush=True)
 """
 
 
 def _second(dest: Path) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-c", SECOND, str(ROOT / "fmu_src" / "build_machinery"), str(dest)],
+    return subprocess.Popen([sys.executable, "-c", SECOND, str(ROOT), str(dest)],
                             stdout=subprocess.PIPE, text=True)
 
 
@@ -39,7 +39,7 @@ def test_a_free_lock_is_taken_at_once_and_a_dead_holders_lock_is_free(tmp_path):
     dest = tmp_path / "new" / "dist"                  # made when missing
     holder = subprocess.Popen([sys.executable, "-c", SECOND.replace('print("got it", flush=True)',
                                                                     'print("got it", flush=True); time.sleep(60)'),
-                               str(ROOT / "fmu_src" / "build_machinery"), str(dest)], stdout=subprocess.PIPE, text=True)
+                               str(ROOT), str(dest)], stdout=subprocess.PIPE, text=True)
     assert holder.stdout.readline() == "got it\n"    # nobody held it: no waiting
     holder.kill()
     holder.wait()

@@ -55,11 +55,11 @@ def _synopsis_removed(words: list[str]) -> list[str]:
 
 
 def test_the_variable_reference_is_current():
-    run = subprocess.run([sys.executable, str(ROOT / "fmu_src" / "build_machinery" / "variable_reference.py")], capture_output=True,
-                         text=True, timeout=300)
+    run = subprocess.run([sys.executable, "-m", "fmu_src.build_machinery.variable_reference"], cwd=ROOT,
+                         capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert (ROOT / "docs" / "variables.md").read_text(encoding="utf-8") == run.stdout, \
-        "docs/variables.md is stale: python fmu_src/build_machinery/variable_reference.py docs/variables.md"
+        "docs/variables.md is stale: python -m fmu_src.build_machinery.variable_reference docs/variables.md"
 
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
@@ -88,8 +88,11 @@ def test_every_command_parses_as_printed(command):
         wanted = re.findall(r"\[([^]]*)\]", target)
         extras = {e.strip() for group in wanted for e in group.split(",")}
         assert extras <= set(project.get("optional-dependencies", {})), command
-    elif words[:2] == ["python", "build_fmu.py"] or words[:2] == ["python", "fmu_src/build_machinery/variable_reference.py"]:
+    elif words[:2] == ["python", "build_fmu.py"]:
         assert (ROOT / words[1]).exists()
+    elif words[:3] == ["python", "-m", "fmu_src.build_machinery.variable_reference"] or \
+            words[:3] == ["python", "-m", "fmu_src.build_machinery.value_reference_lock"]:
+        assert (ROOT / (words[2].replace(".", "/") + ".py")).exists()
     else:
         pytest.fail(f"a command the test does not know how to check: {command}")
 

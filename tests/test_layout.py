@@ -49,7 +49,7 @@ def imports(name: str, path: Path, known: dict) -> list[tuple[str, list[str], in
 CORE_FLOORS = {"rotorbearing._jit": 0, "rotorbearing.errors": 0, "rotorbearing.units": 0,
                "rotorbearing.stepping": 1, "rotorbearing.loads": 1,
                "rotorbearing.bearing": 2, "rotorbearing.drive": 2,
-               "rotorbearing.analysis": 8, "rotorbearing.reference": 8}
+               "rotorbearing.analysis": 8, "rotorbearing.reference": 8, "rotorbearing.interface": 8}
 ROTOR_MODELS = ("rotorbearing.one_bearing", "rotorbearing.two_bearing")
 ROTOR_MODEL_FLOORS = {"parameters": 3, "kernel": 4, "fmu_step": 5, "model": 6, "": 7}
 #: a rotor model never uses another, but here: each bearing of TwoBearingRotor is still a whole
@@ -213,12 +213,17 @@ def test_the_checks_would_see_a_circle_and_a_private_name(tmp_path):
 FMU_SRC = ROOT / "fmu_src"
 
 
+MACHINERY = "fmu_src.build_machinery"
+
+
 def fmu_src_modules() -> dict[str, Path]:
-    """fmu_src's modules by the names they are imported by: the slaves', the loader's, the build
-    machinery's and the launcher's bare (the build puts their folders on the path), the FMI layer's as
-    rotorbearing_fmi.<name> (in an FMU it is bundled into the core's package)."""
-    found = {p.stem: p for folder in (FMU_SRC, FMU_SRC / "build_machinery", FMU_SRC / "launcher")
-             for p in folder.glob("*.py")}
+    """fmu_src's modules by the names they are imported by: the slaves', the loader's and the launcher's
+    bare (pythonfmu and the launcher run them from their folders), the build machinery's as the package
+    fmu_src.build_machinery, the FMI layer's as rotorbearing_fmi.<name> (in an FMU it is bundled into the
+    core's package)."""
+    found = {p.stem: p for folder in (FMU_SRC, FMU_SRC / "launcher") for p in folder.glob("*.py")}
+    found.update({f"{MACHINERY}.{p.stem}": p for p in (FMU_SRC / "build_machinery").glob("*.py")
+                  if p.stem != "__init__"})
     for p in (FMU_SRC / "rotorbearing_fmi").glob("*.py"):
         found["rotorbearing_fmi" + ("" if p.stem == "__init__" else f".{p.stem}")] = p
     return found
@@ -231,6 +236,8 @@ def fmu_src_imports(name: str, path: Path, local: dict) -> list[tuple[str, int]]
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level and name.startswith(MACHINERY):
+            targets = [f"{MACHINERY}.{node.module or a.name}" for a in node.names]
         elif isinstance(node, ast.ImportFrom) and node.level:
             targets = [f"{node.module}" if node.module else a.name for a in node.names]
             targets = [t if f"rotorbearing_fmi.{t}" not in local else f"rotorbearing_fmi.{t}" for t in targets]
@@ -269,12 +276,13 @@ def test_the_fmi_layer_uses_only_the_core_and_itself(fmu_src_graph):
     wrong = [f"{m}:{line} imports {t}" for m in layer for t, line in fmu_src_graph[m]
              if not (t.startswith("rotorbearing_fmi") or t.split(".")[0] == "rotorbearing")]
     assert wrong == []
-    # what it takes of the core is below the rotor models: the step split (stepping.py)
-    assert {t for m in layer for t, _ in fmu_src_graph[m] if t.startswith("rotorbearing.")} == {"rotorbearing.stepping"}
+    # what it takes of the core: the step split (stepping.py) and the variables' declaration (no model)
+    assert {t for m in layer for t, _ in fmu_src_graph[m] if t.startswith("rotorbearing.")} == {
+        "rotorbearing.stepping", "rotorbearing.interface.variables"}
 
 
 def test_the_build_machinery_has_no_circle_and_builds_from_tables_not_from_slaves(fmu_src_graph):
-    machinery = {p.stem for p in (FMU_SRC / "build_machinery").glob("*.py")}
+    machinery = {m for m in fmu_src_graph if m.startswith(MACHINERY)}
     edges = {m: {t for t, _ in fmu_src_graph[m] if t in machinery and t != m} for m in machinery}
     circle = find_circle(edges)
     assert circle is None, "import circle: " + " -> ".join(circle)
@@ -305,3 +313,17 @@ def test_the_fmu_src_checks_would_see_a_slave_importing_the_core(tmp_path):
     assert fmu_src_imports("rotorbearing_fmi.layer", tmp_path / "layer.py",
                            {"rotorbearing_fmi.fmi_variables": None}) == [
         ("rotorbearing.stepping", 1), ("rotorbearing_fmi.fmi_variables", 2)]
+
+
+def test_no_product_code_edits_the_import_path():
+    """Product code imports by package (the build machinery is fmu_src.build_machinery, the tables are the
+    core's): nothing inserts into, appends to or removes from sys.path."""
+    files = [p for package in ("rotorbearing", "harness", "fmu_src", "benchmarks") for p in (ROOT / package).rglob("*.py")
+             if "__pycache__" not in p.parts] + [ROOT / "build_fmu.py"]
+    edits = []
+    for path in files:
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and \
+                    ast.unparse(node.func.value) == "sys.path" and node.func.attr in ("insert", "append", "remove", "extend"):
+                edits.append(f"{path.relative_to(ROOT)}:{node.lineno}")
+    assert edits == []

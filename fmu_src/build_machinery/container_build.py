@@ -25,9 +25,9 @@ from contextlib import contextmanager
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-import model_description as md
-from fmu_documentation import extra_files
-from rotorbearing_fmi.fmi_variables import Variable
+from . import model_description as md
+from .fmu_documentation import extra_files
+from rotorbearing.interface.variables import Variable
 
 CONTAINER_NAME = "EVCompressor"
 INNER_NAME = "Rotor"

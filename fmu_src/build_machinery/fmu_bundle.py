@@ -20,13 +20,14 @@ FMI_LAYER = FMU_SRC / "rotorbearing_fmi"
 LOADER = FMU_SRC / "rotorbearing_fmu_loader.py"
 
 
-def _python_files(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.rglob("*.py") if "__pycache__" not in p.parts)
+def _python_files(folder: Path, suffixes=(".py",)) -> list[Path]:
+    return sorted(p for p in folder.rglob("*") if p.suffix in suffixes and "__pycache__" not in p.parts)
 
 
 def bundle_sources() -> list[tuple[Path, Path]]:
-    """(source file, path inside the bundled package) of every bundled module."""
-    files = [(p, p.relative_to(CORE)) for p in _python_files(CORE)]
+    """(source file, path inside the bundled package) of every bundled module, and the core's data (the
+    value-reference lock)."""
+    files = [(p, p.relative_to(CORE)) for p in _python_files(CORE, (".py", ".json"))]
     files += [(p, p.relative_to(FMI_LAYER)) for p in _python_files(FMI_LAYER) if p.name != "__init__.py"]
     return files
 

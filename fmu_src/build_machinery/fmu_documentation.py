@@ -19,7 +19,7 @@ import zlib
 
 import numpy as np
 
-from model_description import causality_of
+from .model_description import causality_of
 
 #: the model notes: what it is, its equations in brief, its sources and its limits
 NOTES = {

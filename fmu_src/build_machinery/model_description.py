@@ -11,8 +11,9 @@ import dataclasses
 import math
 from xml.etree import ElementTree as ET
 
-import registry
-from rotorbearing_fmi.fmi_variables import CALCULATED_PARAMETER, OUTPUT, PARAMETER, UNITS
+from rotorbearing.interface import registry
+from rotorbearing.interface.references import INDEPENDENT
+from rotorbearing.interface.variables import CALCULATED_PARAMETER, OUTPUT, PARAMETER, UNITS
 
 LOG_CATEGORIES = {
     "logStatusWarning": "Log messages with status Warning.",
@@ -21,35 +22,23 @@ LOG_CATEGORIES = {
 }
 
 
-#: FMI 3.0's independent variable
-INDEPENDENT = "time"
 
 
 class DescriptionError(Exception):
     pass
 
 
-def declared_ranges(name: str, variables) -> dict[str, tuple[float, bool, float, bool]]:
-    """(lower, lower inclusive, upper, upper inclusive) of each variable that has a range:
-    inputs from their table entry, parameters from the model's validation ranges."""
-    from rotorbearing.one_bearing import parameters
-    from rotorbearing.drive.motor import MOTOR_RANGES
-    from rotorbearing.drive.unbalance import UNBALANCE_RANGES
-    from rotorbearing.two_bearing import parameters as two
-    ranges = {"RotorBearing": parameters.RANGES, "MotorLoad": MOTOR_RANGES, "Unbalance": UNBALANCE_RANGES,
-              "TwoBearingRotor": {**two.RANGES, **{f"{b}.{n}": r for b in two.BEARINGS
-                                                   for n, r in parameters.RANGES.items() if n in two.BEARING_FIELDS}}}[name]
-    integer_ranges = {**parameters.INTEGER_RANGES, "use_speed_command": (0, 1),
-                      **{f"{b}.{n}": r for b in two.BEARINGS for n, r in parameters.INTEGER_RANGES.items()
-                         if n in two.BEARING_FIELDS}}
+def declared_ranges(interface) -> dict[str, tuple[float, bool, float, bool]]:
+    """(lower, lower inclusive, upper, upper inclusive) of each variable of a model's ``interface`` that has
+    a range: inputs from their table entry, parameters from the model's validation ranges."""
     declared = {}
-    for v in variables:
+    for v in interface.VARIABLES:
         if v.bounds is not None:
             declared[v.name] = (v.bounds[0], True, v.bounds[1], True)
-        elif v.causality == PARAMETER and v.name in ranges:
-            declared[v.name] = ranges[v.name]
-        elif v.causality == PARAMETER and v.name in integer_ranges:
-            lo, hi = integer_ranges[v.name]
+        elif v.causality == PARAMETER and v.name in interface.PARAMETER_RANGES:
+            declared[v.name] = interface.PARAMETER_RANGES[v.name]
+        elif v.causality == PARAMETER and v.name in interface.INTEGER_RANGES:
+            lo, hi = interface.INTEGER_RANGES[v.name]
             declared[v.name] = (lo, True, hi, True)
     return declared
 
@@ -121,7 +110,7 @@ def complete_model_description(xml_text: bytes, variables, parameter_bounds) -> 
 # -- the native FMUs ----------------------------------------------------------------
 @dataclasses.dataclass(frozen=True)
 class Interface:
-    """What a native FMU declares: its slave's table, ranges and metadata."""
+    """What an FMU declares: its model's interface (variables, references, ranges) and metadata."""
     name: str
     variables: tuple
     ranges: dict
@@ -132,11 +121,11 @@ class Interface:
     token: str
     arrays: tuple = ()                 # FMI 3.0 array outputs (Variable with a dimension)
     structural: tuple[str, ...] = ()   # FMI 3.0 structural parameters (the arrays' sizes)
+    references: object = None          # the model's value references (rotorbearing.interface.references)
 
     def value_reference(self, name: str) -> int:
-        """Value references: the table's order, then the arrays, then (FMI 3.0) the time."""
-        names = [v.name for v in self.variables] + [a.name for a in self.arrays] + [INDEPENDENT]
-        return names.index(name)
+        """The lock's value reference of a variable, an array or (FMI 3.0) the time."""
+        return self.references.of(name)
 
 
 def causality_of(v, interface: Interface, fmi_version: int) -> str:
@@ -176,9 +165,9 @@ def fmi2_native(interface: Interface, source_files) -> bytes:
         ET.SubElement(categories, "Category", name=name, description=text)
     ET.SubElement(root, "DefaultExperiment", startTime=repr(start), stopTime=repr(stop), stepSize=repr(step))
     model_variables = ET.SubElement(root, "ModelVariables")
-    for vr, v in enumerate(interface.variables):
-        attributes = {"name": v.name, "valueReference": str(vr), "description": v.description,
-                      "causality": v.causality, "variability": _variability(v)}
+    for v in interface.variables:
+        attributes = {"name": v.name, "valueReference": str(interface.value_reference(v.name)),
+                      "description": v.description, "causality": v.causality, "variability": _variability(v)}
         if v.causality == PARAMETER:
             attributes["initial"] = "exact"
         elif v.causality in (OUTPUT, CALCULATED_PARAMETER):
@@ -276,11 +265,11 @@ def c_name(name: str) -> str:
 def c_variable_table(interface: Interface) -> tuple[str, str]:
     """(model_config.h, model_config.c): value references and the variable table in C."""
     model_header = {m.name: f"{m.native}.h" for m in registry.NATIVE}
-    lines = ["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
+    lines = ["/* Written by build_fmu.py from the model's variable table (rotorbearing/interface/): do not edit. */",
              "#ifndef ROTORBEARING_MODEL_CONFIG_H", "#define ROTORBEARING_MODEL_CONFIG_H", "",
              '#include "variables.h"', f'#include "{model_header[interface.name]}"', "",
              f'#define MODEL_NAME "{interface.name}"', f'#define INSTANTIATION_TOKEN "{interface.token}"',
-             f"#define N_VARIABLES {len(interface.variables)}", ""]
+             f"#define N_VARIABLES {interface.references.size}   /* rows of VARIABLES: one per value reference */", ""]
     macros = {}
     for v in tuple(interface.variables) + tuple(interface.arrays):
         macro = c_name(v.name)
@@ -300,14 +289,15 @@ def c_variable_table(interface: Interface) -> tuple[str, str]:
     types = {"Float64": "TYPE_FLOAT64", "Int32": "TYPE_INT32", "UInt64": "TYPE_UINT64"}
     causality = {"parameter": "CAUSALITY_PARAMETER", "calculatedParameter": "CAUSALITY_CALCULATED_PARAMETER",
                  "input": "CAUSALITY_INPUT", "output": "CAUSALITY_OUTPUT"}
-    rows = []
+    rows = ['    {NULL, 0, TYPE_FLOAT64, CAUSALITY_NONE, 0, 0.0, 0, 0.0, 0.0, 1, 1, ""},'] * interface.references.size
     for v in interface.variables:
         lo, lo_inc, hi, hi_inc = interface.ranges.get(v.name, (-math.inf, True, math.inf, True))
         checked = int(v.name in interface.ranges)
-        rows.append(f'    {{"{v.name}", {int(v.integer)}, {types[fmi3_type(interface, v)]}, {causality[v.causality]}, '
-                    f'{int(v.name in interface.structural)}, {number(v.start)}, {checked}, {number(lo)}, '
-                    f'{number(hi)}, {int(lo_inc)}, {int(hi_inc)}, "{v.unit}"}},')
-    source = "\n".join(["/* Written by build_fmu.py from the slave's variable table: do not edit. */",
-                        "#include <math.h>", "", '#include "model_config.h"', "",
+        rows[interface.value_reference(v.name)] = (
+            f'    {{"{v.name}", {int(v.integer)}, {types[fmi3_type(interface, v)]}, {causality[v.causality]}, '
+            f'{int(v.name in interface.structural)}, {number(v.start)}, {checked}, {number(lo)}, '
+            f'{number(hi)}, {int(lo_inc)}, {int(hi_inc)}, "{v.unit}"}},')
+    source = "\n".join(["/* Written by build_fmu.py from the model's variable table (rotorbearing/interface/): do not edit. */",
+                        "#include <math.h>", "#include <stddef.h>", "", '#include "model_config.h"', "",
                         "const VariableInfo VARIABLES[N_VARIABLES] = {", *rows, "};", ""])
     return header, source

@@ -18,9 +18,12 @@ import uuid
 import zipfile
 from pathlib import Path
 
-import model_description as md
-import registry
-from fmu_documentation import extra_files
+from rotorbearing import __version__
+from rotorbearing.interface import registry
+from rotorbearing.interface.variables import AUTHOR
+
+from . import model_description as md
+from .fmu_documentation import extra_files
 
 NATIVE = Path(__file__).resolve().parents[1] / "native"
 #: each native model's C file stem (the registry's)
@@ -67,15 +70,14 @@ def _token(interface: md.Interface, fmi_version: int) -> str:
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "rotorbearing:" + digest.hexdigest())) + "}"
 
 
-def interface_of(name: str, slave_class, fmi_version: int) -> md.Interface:
-    """What the native FMU declares: the slave's tables and metadata, and a token of them and the sources."""
-    variables = tuple(slave_class.VARIABLES)
-    arrays = tuple(getattr(slave_class, "ARRAY_OUTPUTS", ()))
-    experiment = slave_class.default_experiment
-    interface = md.Interface(name, variables, md.declared_ranges(name, variables), slave_class.description,
-                             slave_class.author, slave_class.version,
-                             (experiment.start_time, experiment.stop_time, experiment.step_size), "",
-                             arrays, tuple(sorted({a.dimension for a in arrays})))
+def interface_of(name: str, fmi_version: int) -> md.Interface:
+    """What the FMU of model ``name`` declares: its interface module's tables and metadata, and a token of
+    them and the native sources."""
+    module = registry.interface_of(name)
+    arrays = tuple(module.ARRAY_OUTPUTS)
+    interface = md.Interface(name, tuple(module.VARIABLES), md.declared_ranges(module), module.DESCRIPTION,
+                             AUTHOR, __version__, tuple(module.DEFAULT_EXPERIMENT), "", arrays,
+                             tuple(sorted({a.dimension for a in arrays})), module.REFERENCES)
     return dataclasses.replace(interface, token=_token(interface, fmi_version))
 
 
@@ -98,9 +100,9 @@ def _compile(compiler: str, platform: str, sources: Path, headers: Path, target:
         raise NativeBuildError(f"compiling {target.name} failed:\n{' '.join(command)}\n{run.stderr.strip()}")
 
 
-def build_native(name: str, fmi_version: int, slave_class, dest: Path, toolchains=None) -> tuple[Path, list[str]]:
+def build_native(name: str, fmi_version: int, dest: Path, toolchains=None) -> tuple[Path, list[str]]:
     """Build dest/<name>.fmu; return it and the platforms it has binaries for."""
-    interface = interface_of(name, slave_class, fmi_version)
+    interface = interface_of(name, fmi_version)
     toolchains = compilers() if toolchains is None else toolchains
     if not toolchains.get("linux") and not toolchains.get("windows"):
         raise NativeBuildError(f"no C compiler found (looked for {LINUX_CC!r} and {WINDOWS_CC!r})")

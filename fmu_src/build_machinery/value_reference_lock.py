@@ -2,12 +2,13 @@
 
 A host stores a model's variables by value reference (a Dymola or Simulink model that uses the
 FMU, an SSP's connections, a saved FMU state), so a released reference must never change, nor
-be given to another variable, nor disappear. ``fmu_src/value_references.json`` records, for each
+be given to another variable, nor disappear. ``rotorbearing/interface/value_references.json``
+(read by the build: ``rotorbearing/interface/references.py``) records, for each
 FMU of dist/ (the pythonfmu and the native FMI 2.0 ones share their references; FMI 3.0 adds
 its arrays and ``time``), every variable's reference. ``tests/test_value_references.py`` holds
 each built FMU to it; a new variable is added to it, with the reference the build gave it, by
 
-    python fmu_src/build_machinery/value_reference_lock.py dist/
+    python -m fmu_src.build_machinery.value_reference_lock dist/
 
 which never changes what the lock holds: it refuses (exit status 1, each problem named) when a
 locked reference moved or a new variable took one.
@@ -20,7 +21,8 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-LOCK = Path(__file__).resolve().parents[1] / "value_references.json"
+from rotorbearing.interface.references import LOCK
+COMMAND = "python -m fmu_src.build_machinery.value_reference_lock"
 #: where each released FMU is found in dist/, and its FMI version
 FLAVOURS = (("", 2), ("native/fmi2/", 2), ("native/fmi3/", 3))
 #: the FMUs that are one system, apart from the models (dist/native/EVCompressor.fmu)
@@ -48,10 +50,10 @@ def problems(locked: dict, name: str, version: int, variables: list[tuple[str, i
     """What breaks the lock in one FMU's declared ``variables`` (``breaks``), and each variable the lock
     does not hold yet."""
     if name not in locked:
-        return [f"{name}: an FMU the lock does not hold (add it: python {Path(__file__).name} DIST)"]
+        return [f"{name}: an FMU the lock does not hold (add it: {COMMAND} DIST)"]
     said, new = breaks(locked[name], name, version, variables)
     return said + [f"{name} (FMI {version}.0): the new variable {variable!r} (value reference {reference}) is not in "
-                   f"{LOCK.name} (add it: python {Path(__file__).name} DIST)" for variable, reference in new]
+                   f"{LOCK.name} (add it: {COMMAND} DIST)" for variable, reference in new]
 
 
 def breaks(entry: dict, name: str, version: int, variables: list[tuple[str, int]]):
@@ -122,7 +124,7 @@ def write_lock(lock: dict, path: Path | None = None) -> None:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 1 or not Path(argv[0]).is_dir():
-        print(f"usage: python {Path(__file__).name} DIST   (a folder the build wrote: dist/)", file=sys.stderr)
+        print(f"usage: {COMMAND} DIST   (a folder the build wrote: dist/)", file=sys.stderr)
         return 2
     lock, refusals = extended(read_lock(), Path(argv[0]))
     if refusals:

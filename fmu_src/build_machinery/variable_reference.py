@@ -1,23 +1,18 @@
 """docs/variables.md: every FMU's variables, from the tables the modelDescriptions are written from.
 
-    python fmu_src/build_machinery/variable_reference.py docs/variables.md
+    python -m fmu_src.build_machinery.variable_reference docs/variables.md
 
 tests/test_docs.py checks that the file in the repository is what this writes.
 """
 from __future__ import annotations
 
-import importlib
 import sys
 from pathlib import Path
 
-if __name__ == "__main__":
-    for folder in (Path(__file__).resolve().parents[2], Path(__file__).resolve().parents[1],
-                   Path(__file__).resolve().parent):     # the core, the slaves' scripts, this folder
-        sys.path.insert(0, str(folder))
+from rotorbearing.interface.registry import NAMES as MODELS
 
-from fmu_documentation import NOTES, range_text, start_text  # noqa: E402
-from native_build import interface_of  # noqa: E402
-from registry import NAMES as MODELS  # noqa: E402
+from .fmu_documentation import NOTES, range_text, start_text
+from .native_build import interface_of
 
 
 def _cell(text) -> str:
@@ -25,7 +20,7 @@ def _cell(text) -> str:
 
 
 def model_section(name: str) -> list[str]:
-    interface = interface_of(name, getattr(importlib.import_module(name), name), 3)
+    interface = interface_of(name, 3)
     start, stop, step = interface.default_experiment
     lines = [f"## {name}", "", interface.description + ".", "", NOTES[name]["summary"], "",
              f"Default experiment: {start:g} to {stop:g} s, communication step {step:g} s.", "",
@@ -52,7 +47,7 @@ def variable_reference() -> str:
              "Every variable of every FMU, as its modelDescription declares it. The pythonfmu and the "
              "native FMUs, FMI 2.0 and 3.0, declare the same variables, in the same order, with the same "
              "value references (FMI 3.0 adds the arrays, then `time`, after them). Written by "
-             "`python fmu_src/build_machinery/variable_reference.py docs/variables.md` from the variable tables the "
+             "`python -m fmu_src.build_machinery.variable_reference docs/variables.md` from the variable tables the "
              "modelDescriptions are written from; a test checks that this page is current.", ""]
     for name in MODELS:
         lines += model_section(name)

@@ -132,8 +132,8 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 static fmi2Status no_such_variables(Instance *inst, const fmi2ValueReference vr[], size_t nvr, const char *type) {
     if (nvr == 0) return fmi2OK;
     if (!vr) return (fmi2Status)report(inst, "the value references are NULL");
-    if (vr[0] >= N_VARIABLES) return (fmi2Status)report(inst, "value reference %u is not a variable of %s", vr[0],
-                                                        MODEL_NAME);
+    if (!instance_is_variable(vr[0]))
+        return (fmi2Status)report(inst, "value reference %u is not a variable of %s", vr[0], MODEL_NAME);
     return (fmi2Status)report(inst, "value reference %u (%s, a %s) is not a variable of type %s", vr[0],
                               VARIABLES[vr[0]].name, type_name(inst, vr[0]), type);
 }

@@ -255,7 +255,7 @@ INTEGER_ACCESS(UInt64, fmi3UInt64, TYPE_UINT64, uint64_fits)
 static fmi3Status none_of_type(Instance *inst, const fmi3ValueReference vr[], size_t nvr, const char *type) {
     if (nvr == 0) return fmi3OK;
     if (!vr) return (fmi3Status)report(inst, "the value references are NULL");
-    if (vr[0] >= N_VARIABLES && !is_array(inst, vr[0]) && vr[0] != VR_time)
+    if (!instance_is_variable(vr[0]) && !is_array(inst, vr[0]) && vr[0] != VR_time)
         return (fmi3Status)report(inst, "value reference %u is not a variable of %s", vr[0], MODEL_NAME);
     return (fmi3Status)report(inst, "value reference %u is not a variable of type %s", vr[0], type);
 }

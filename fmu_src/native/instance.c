@@ -86,10 +86,12 @@ static int matches(const Instance *inst, unsigned int vr, int kind) {
     return inst->fmi_version == 2 ? VARIABLES[vr].integer == kind : VARIABLES[vr].fmi3_type == kind;
 }
 
+int instance_is_variable(unsigned int vr) { return vr < N_VARIABLES && VARIABLES[vr].name != NULL; }
+
 int instance_check_references(Instance *inst, const unsigned int *vr, size_t n, int kind, const char *kind_label) {
     if (n > 0 && !vr) return report(inst, "the value references are NULL");
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] >= N_VARIABLES)
+        if (!instance_is_variable(vr[i]))
             return report(inst, "value reference %u is not a variable of %s", vr[i], MODEL_NAME);
         if (!matches(inst, vr[i], kind))
             return report(inst, "value reference %u (%s, a %s) is not a variable of type %s", vr[i],

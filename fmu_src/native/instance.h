@@ -54,6 +54,8 @@ const char *type_name(const Instance *inst, unsigned int vr);
 /* value access: every reference and value checked before any is stored */
 int instance_set(Instance *inst, const unsigned int *vr, size_t n, const double *values);
 int instance_get(Instance *inst, const unsigned int *vr, size_t n, double *values);
+/* whether vr is a scalar variable of the model (the table may have rows that are none) */
+int instance_is_variable(unsigned int vr);
 int instance_check_references(Instance *inst, const unsigned int *vr, size_t n, int kind, const char *kind_name);
 
 int instance_setup_experiment(Instance *inst, double start_time);

@@ -3,12 +3,14 @@
 #ifndef ROTORBEARING_VARIABLES_H
 #define ROTORBEARING_VARIABLES_H
 
-enum { CAUSALITY_PARAMETER, CAUSALITY_INPUT, CAUSALITY_OUTPUT, CAUSALITY_CALCULATED_PARAMETER };
+/* CAUSALITY_NONE: a row of the table that is no scalar variable (its value reference is FMI 3.0's array's or
+ * time's, or was never given): its name is NULL */
+enum { CAUSALITY_PARAMETER, CAUSALITY_INPUT, CAUSALITY_OUTPUT, CAUSALITY_CALCULATED_PARAMETER, CAUSALITY_NONE };
 /* FMI 3.0 type of a variable: Float64, or an integer type */
 enum { TYPE_FLOAT64, TYPE_INT32, TYPE_UINT64 };
 
 typedef struct {
-    const char *name;
+    const char *name;       /* NULL: no scalar variable has this value reference */
     int integer;            /* Integer (FMI 2.0) / Int32 or UInt64 (FMI 3.0), else Real / Float64 */
     int fmi3_type;
     int causality;

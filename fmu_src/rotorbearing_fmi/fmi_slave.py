@@ -23,7 +23,8 @@ phase, fault and time, before it is used; the model then checks its own part
 (``_restore_model_state`` raises ValueError).  A state that fails leaves the
 instance as it was.
 
-Subclasses declare ``VARIABLES`` (see ``fmi_variables``) and implement
+Subclasses name their model's ``INTERFACE`` (a module of the core's ``interface``: its
+variables, value references, description and default experiment) and implement
 ``_initialize``, ``_step``, ``_model_state`` / ``_restore_model_state``, and
 ``_step_problem`` where a step can be too long to take.
 
@@ -49,7 +50,7 @@ from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from . import __version__, fmi_exit_guard
 from .stepping import step_count_problem
-from .fmi_variables import CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
+from .interface.variables import AUTHOR, CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
 
 STATE_FORMAT = "rotorbearing-fmu-state"
 STATE_VERSION = 1
@@ -88,9 +89,19 @@ def _entry_point(method):
 
 
 class GuardedSlave(Fmi2Slave):
-    VARIABLES: tuple[Variable, ...] = ()
-    author = "rotorbearing project"
+    INTERFACE = None                      # the model's module of the core's interface package
+    VARIABLES: tuple[Variable, ...] = ()  # the interface's, in value-reference order
+    author = AUTHOR
     version = __version__
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if cls.INTERFACE is not None:
+            interface = cls.INTERFACE
+            cls.VARIABLES, cls.ARRAY_OUTPUTS = interface.VARIABLES, interface.ARRAY_OUTPUTS
+            cls.description = interface.DESCRIPTION
+            start, stop, step = interface.DEFAULT_EXPERIMENT
+            cls.default_experiment = DefaultExperiment(start_time=start, stop_time=stop, step_size=step)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -128,7 +139,11 @@ class GuardedSlave(Fmi2Slave):
         else:
             kwargs.update(variability=Fmi2Variability.discrete if var.integer else Fmi2Variability.continuous,
                           initial=Fmi2Initial.calculated)
-        self.register_variable(kind(var.name, **kwargs))
+        variable = kind(var.name, **kwargs)
+        # the lock's reference, not pythonfmu's count of those registered so far (a new variable may leave
+        # a gap where FMI 3.0's arrays are)
+        variable.value_reference = self.INTERFACE.REFERENCES.of(var.name)
+        self.vars[variable.value_reference] = variable
 
     def _set(self, var: Variable, value):
         self._values[var.name] = self._accepted(var, value)

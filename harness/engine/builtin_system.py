@@ -18,10 +18,11 @@ for the pythonfmu and the native FMUs alike.
 """
 from __future__ import annotations
 
-import importlib
-import sys
 from dataclasses import dataclass
 from pathlib import Path
+
+from rotorbearing.interface import registry
+from rotorbearing.interface.variables import UNITS
 
 from harness.errors import UserError
 from harness.engine.ssp import Component, Connection, Connector, System
@@ -96,20 +97,12 @@ def system_of(model: str) -> BuiltinSystem:
 
 
 def variable_table(name: str):
-    """The variable table of FMU ``name``, from its slave script in fmu_src/."""
-    sys.path.insert(0, str(FMU_SRC))
-    try:
-        return importlib.import_module(name).VARIABLES
-    finally:
-        sys.path.remove(str(FMU_SRC))
+    """The variable table of FMU ``name`` (the registry's model), in value-reference order."""
+    return registry.interface_of(name).VARIABLES
 
 
 def units_table() -> dict:
-    sys.path.insert(0, str(FMU_SRC))
-    try:
-        return importlib.import_module("rotorbearing_fmi.fmi_variables").UNITS
-    finally:
-        sys.path.remove(str(FMU_SRC))
+    return UNITS
 
 
 def builtin_system(fmu_dir: Path, name: str = "EVCompressor") -> System:

@@ -3,6 +3,7 @@ built on demand and rebuilt when ``dist/`` was built from other sources.
 The systems themselves are described in ``builtin_system``."""
 from __future__ import annotations
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -25,15 +26,13 @@ def dist_dir() -> Path:
 def is_stale(dist: Path) -> bool:
     """Whether ``dist`` was built from other sources than these (any file that goes into an
     FMU: the core, the C sources, the launcher, the build machinery; see fmu_src/build_machinery/build_inputs.py)."""
-    sys.path.insert(0, str(FMU_SRC / "build_machinery"))
-    try:
-        import build_inputs
-        expected = build_inputs.inputs_digest()
-    except Exception:
+    source = FMU_SRC / "build_machinery" / "build_inputs.py"
+    if not source.is_file():
         return False            # no sources beside the package (an installed copy): nothing to compare
-    finally:
-        sys.path.remove(str(FMU_SRC / "build_machinery"))
-    return build_inputs.recorded_digest(dist) != expected
+    spec = importlib.util.spec_from_file_location("rotorbearing_build_inputs", source)
+    build_inputs = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(build_inputs)     # the build's own module, not a copy: one digest
+    return build_inputs.recorded_digest(dist) != build_inputs.inputs_digest()
 
 
 def default_ssp(build_if_missing: bool = True, native: bool = False, name: str = "EVCompressor") -> Path:

@@ -1,12 +1,15 @@
-"""FMU variable declarations: one table per FMU, the single source of truth.
+"""How an FMU variable is declared (``Variable``), and the units the FMUs use.
 
-The slave registers its variables from the table, and ``build_fmu.py``
-completes pythonfmu's modelDescription.xml from it (units, the unit
-definitions, ModelStructure).  No pythonfmu import here.
+Each model's table is a module beside this one; the pythonfmu slave registers its variables from
+it, and the build writes every modelDescription (units, their definitions, ModelStructure) and the
+C variable tables from it.  Nothing here imports pythonfmu.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+#: the author every modelDescription names
+AUTHOR = "rotorbearing project"
 
 PARAMETER = "parameter"
 #: a parameter the FMU computes from the others (FMI's calculatedParameter): read, never set

@@ -1,0 +1,146 @@
+"""One ball bearing's FMU variables, described once for every rotor model that carries bearings.
+
+``bearing_variables(prefix, defaults, depends)`` gives a bearing's parameters, its envelope inputs,
+its own outputs and its calculated parameters, each name with ``prefix`` (``""`` for RotorBearing's
+one bearing, ``"bearing_a."`` for a station of TwoBearingRotor).  What a rotor model says of its
+bearing's displacement (RotorBearing's x and y, a station's x_s and y_s) it declares itself.
+
+Initial dependencies are written in RotorBearing's names (the bearing's parameters and inputs
+unprefixed, plus ``x_start``, ``y_start`` and ``omega``); ``depends`` turns them into the model's.
+"""
+from __future__ import annotations
+
+from ..bearing import limits
+from ..two_bearing.parameters import BEARING_FIELDS
+from ..one_bearing import parameters as one_bearing
+from .variables import CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
+
+#: what the balls' forces depend on (the start displacement and the bearing's contact)
+FORCE = ("x_start", "y_start", "radial_clearance", "contact_stiffness", "n_balls", "defect_location",
+         "defect_width", "defect_depth", "defect_angle", "outer_waviness_order", "outer_waviness_amplitude",
+         "inner_waviness_order", "inner_waviness_amplitude", "ball_diameter", "inner_race_radius",
+         "outer_race_radius")
+GEOMETRY = ("n_balls", "ball_diameter", "inner_race_radius", "outer_race_radius")
+CLEARANCE = ("radial_clearance", "reference_temperature", "thermal_expansion", "inner_race_radius",
+             "ball_diameter", "inner_ring_temperature", "outer_ring_temperature")
+VISCOSITY = ("lubricant_viscosity", "viscosity_40", "viscosity_100", "oil_temperature", "viscosity_factor")
+#: the envelope inputs, in the order the models read them
+CONDITIONS = ("inner_ring_temperature", "outer_ring_temperature", "oil_temperature", "viscosity_factor")
+
+
+def _labelled(prefix: str, text: str) -> str:
+    return f"{prefix[:-1].replace('_', ' ')}: {text}" if prefix else text
+
+
+def bearing_parameters(prefix: str, defaults) -> tuple[Variable, ...]:
+    """The bearing's parameters (``BEARING_FIELDS``), their starts from ``defaults``."""
+    return tuple(Variable(prefix + name, PARAMETER, one_bearing.unit_of(name),
+                          _labelled(prefix, one_bearing.doc_of(name)), getattr(defaults, name),
+                          integer=name in one_bearing.INTEGER_RANGES)
+                 for name in BEARING_FIELDS)
+
+
+def bearing_inputs(prefix: str) -> tuple[Variable, ...]:
+    """The bearing's operating conditions, inputs held over a step."""
+    texts = {
+        "inner_ring_temperature": "temperature of the inner ring (and, averaged with the outer's, of the balls): "
+                                  "sets the operating clearance",
+        "outer_ring_temperature": "temperature of the outer ring: sets the operating clearance",
+        "oil_temperature": "temperature of the oil in the bearing: sets the viscosity when viscosity_40 and "
+                           "viscosity_100 give its curve",
+    }
+    temperatures = tuple(Variable(prefix + name, INPUT, "K", _labelled(prefix, text), 293.15,
+                                  bounds=limits.TEMPERATURE_RANGE) for name, text in texts.items())
+    return temperatures + (
+        Variable(prefix + "viscosity_factor", INPUT, "", _labelled(prefix, "the refrigerant's dilution: the "
+                 "oil-refrigerant mixture's viscosity over the pure oil's (1: no refrigerant dissolved)"), 1.0,
+                 bounds=limits.VISCOSITY_FACTOR_RANGE),)
+
+
+#: the bearing's own outputs: name -> (unit, description, initial dependencies in RotorBearing's names)
+OUTPUTS = {
+    "bearing_force_x": ("N", "restoring force of the balls on the rotor (acting as -F), x", FORCE),
+    "bearing_force_y": ("N", "restoring force of the balls on the rotor (acting as -F), y", FORCE),
+    "n_loaded_balls": ("", "number of balls in the load zone", FORCE),
+    "max_ball_load": ("N", "largest single-ball contact load", FORCE),
+    "cage_angle": ("rad", "cage angle, the integral of the cage speed (unwrapped)", ()),
+    "f_vc": ("Hz", "varying-compliance (ball-passage) frequency at the current speed", ("omega", "n_balls",
+             "inner_race_radius", "outer_race_radius")),
+}
+#: over the last communication interval, from every solver step of it
+INTERVAL_OUTPUTS = {
+    "x_mean": ("m", "mean of x over the last communication interval", ("x_start",)),
+    "y_mean": ("m", "mean of y over the last communication interval", ("y_start",)),
+    "x_p2p": ("m", "peak-to-peak of x over the last communication interval", ()),
+    "y_p2p": ("m", "peak-to-peak of y over the last communication interval", ()),
+    "displacement_rms": ("m", "vibration level: sqrt(mean((x - x_mean)^2 + (y - y_mean)^2)) over the last "
+                              "communication interval", ()),
+    "acceleration_rms": ("m/s2", "the same of the acceleration (what an accelerometer reads) over the last "
+                                 "interval", ()),
+    "max_ball_load_peak": ("N", "largest ball load in the last communication interval", FORCE),
+    "max_contact_pressure": ("Pa", "largest Hertzian contact pressure in the last interval (most loaded ball, more "
+                                   "stressed race)", FORCE + ("groove_conformity",)),
+    "friction_torque": ("N.m", "bearing friction torque (Palmgren: viscous + load terms), mean over the last "
+                               "interval", ()),
+    "power_loss": ("W", "friction power, mean of torque x speed over the last interval", ()),
+    "energy_loss": ("J", "friction energy since the start", ()),
+    "l10_life": ("h", "ISO 281 basic rating life from the load history so far (cube mean per revolution) and the "
+                      "mean speed", ()),
+}
+ENVELOPE_OUTPUTS = {
+    "operating_clearance": ("m", "radial clearance gamma at the ring temperatures of the last step (negative: a "
+                                 "preload, every ball in contact)", CLEARANCE),
+    "operating_viscosity": ("m2/s", "kinematic viscosity of the oil in the bearing over the last step (ASTM D341 "
+                                    "at oil_temperature, or lubricant_viscosity; times viscosity_factor)", VISCOSITY),
+    "film_thickness": ("m", "smallest Hamrock-Dowson minimum film thickness of the last interval, at the most "
+                            "loaded ball's inner-race contact", FORCE + VISCOSITY),
+    "lambda_ratio": ("", "film_thickness over surface_roughness (below 1: boundary lubrication, 1 to 3: mixed, "
+                         "above 3: full film)", FORCE + VISCOSITY),
+    "viscosity_ratio": ("", "ISO 281's kappa = nu/nu1 at the last interval's mean speed", VISCOSITY + ("omega",)),
+    "life_modification_factor": ("", "ISO 281's a_ISO of the last interval (kappa limited to [0.1, 4], a_ISO to "
+                                     "50)", FORCE + VISCOSITY + ("omega",)),
+    "l10m_life": ("h", "ISO 281 modified rating life L10m from the history so far: each interval's a_ISO and load, "
+                       "summed by Palmgren-Miner", ()),
+    "minimum_load_ratio": ("", "the last interval's mean radial bearing load over the minimum load F_rm = 0.025 "
+                               "(nu n/1000)^(2/3) (d_m/100)^2 kN; below 1 the balls risk skidding",
+                           FORCE + VISCOSITY + ("omega",)),
+}
+#: what the bearing computes from its parameters once (FMI's calculated parameters)
+CALCULATED = {
+    "dynamic_load_rating_used": ("N", "basic dynamic load rating C the life uses: dynamic_load_rating, or by ISO 281 "
+                                      "from the geometry when that is 0", GEOMETRY + ("dynamic_load_rating",)),
+    "static_load_rating_used": ("N", "basic static load rating C0 the friction and the fatigue load limit use: "
+                                     "static_load_rating, or by ISO 76 from the geometry when that is 0",
+                                GEOMETRY + ("static_load_rating",)),
+    "fatigue_load_limit_used": ("N", "fatigue load limit C_u of a_ISO: fatigue_load_limit, or C0/22 (ISO 281 "
+                                     "Annex B) when that is 0",
+                                GEOMETRY + ("static_load_rating", "fatigue_load_limit")),
+}
+
+
+def _declared(prefix, table, causality, depends):
+    return tuple(Variable(prefix + name, causality, unit, _labelled(prefix, text), integer=name == "n_loaded_balls",
+                          initial_dependencies=depends(names))
+                 for name, (unit, text, names) in table.items())
+
+
+def bearing_outputs(prefix: str, depends, only=None) -> tuple[Variable, ...]:
+    """The bearing's outputs of ``only`` (OUTPUTS, INTERVAL_OUTPUTS, ENVELOPE_OUTPUTS; all by default)."""
+    tables = only or (OUTPUTS, INTERVAL_OUTPUTS, ENVELOPE_OUTPUTS)
+    return sum((_declared(prefix, table, OUTPUT, depends) for table in tables), ())
+
+
+def bearing_calculated(prefix: str, depends) -> tuple[Variable, ...]:
+    return _declared(prefix, CALCULATED, CALCULATED_PARAMETER, depends)
+
+
+def ball_loads(prefix: str, depends) -> Variable:
+    """FMI 3.0's array of every ball's load, sized by the bearing's n_balls."""
+    return Variable(prefix + "ball_loads", OUTPUT, "N", _labelled(prefix, "contact load of each ball (ball 1 first, "
+                    "0 out of contact)"), initial_dependencies=depends(FORCE), dimension=prefix + "n_balls")
+
+
+def bearing_variables(prefix: str, defaults, depends) -> tuple[Variable, ...]:
+    """Every scalar variable of one bearing: parameters, inputs, outputs, calculated parameters."""
+    return (bearing_parameters(prefix, defaults) + bearing_inputs(prefix) + bearing_outputs(prefix, depends)
+            + bearing_calculated(prefix, depends))
