@@ -54,10 +54,7 @@ def assign(model: str, scalars, arrays=(), lock: dict | None = None) -> Referenc
             raise ValueError(f"{model}: {name!r} was released as an FMI 3.0 array or time, not as a scalar")
     taken = list(locked.values()) + list(locked3.values())
     following = iter(range(max(taken, default=-1) + 1, 1 << 31))
-    given = {n: locked[n] if n in locked else next(following) for n in scalars}
-    if not locked and not locked3:       # a model not released yet: today's order, arrays and time last
-        given = {n: i for i, n in enumerate(scalars)}
-        following = iter(range(len(scalars), 1 << 31))
+    given = {n: locked[n] if n in locked else next(following) for n in scalars}   # unreleased: from 0
     given3 = {n: locked3[n] if n in locked3 else next(following) for n in arrays + [INDEPENDENT]}
     return References(given, given3)
 

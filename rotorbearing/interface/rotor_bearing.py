@@ -22,10 +22,6 @@ INPUTS = ("omega", "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase")
 _ACCELERATION = FORCE + ("vx_start", "vy_start", "rotor_mass", "damping", "radial_load", "unbalance") + INPUTS
 
 
-def _same(names):
-    return tuple(names)
-
-
 ROTOR_PARAMETERS = parameters_of(RotorBearingParameters, only=tuple(n for n in ROTOR_LEVEL if n != "omega"))
 _TABLE = ROTOR_PARAMETERS + (
     Variable("omega", INPUT, "rad/s", "rotor speed at the start of the step (the cage follows at "
@@ -47,8 +43,8 @@ _TABLE = ROTOR_PARAMETERS + (
              "rotor reads), eqs. 11 at the communication point", initial_dependencies=_ACCELERATION),
     Variable("ay", OUTPUT, "m/s2", "rotor acceleration across the radial load, eqs. 11 at the communication point",
              initial_dependencies=_ACCELERATION),
-) + bearing_variables("", RotorBearingParameters(), _same)
-_ARRAYS = (ball_loads("", _same),)
+) + bearing_variables("", RotorBearingParameters(), tuple)   # its own names
+_ARRAYS = (ball_loads("", tuple),)
 
 REFERENCES = references.assign(NAME, [v.name for v in _TABLE], [a.name for a in _ARRAYS])
 VARIABLES = references.in_reference_order(_TABLE, REFERENCES)
