@@ -54,7 +54,7 @@ class MotorLoad(core.fmi_slave.GuardedSlave):
             self._model = None
             return
         self._initialize()   # parameters come from the restored values, checked as at initialization
-        state = core.fmi_slave.restored_floats(data, len(self._model.state), "the drive's state is not valid")
+        state = core.stepping.restored_floats(data, len(self._model.state), "the drive's state is not valid")
         if abs(state[0]) > motor.DIVERGED_SPEED:
             raise ValueError("the drive's state is not valid")
         self._model.state[:] = state

@@ -13,6 +13,7 @@ of the physics.
 __version__ = "0.1.0"
 
 from . import bearing, drive, one_bearing, two_bearing
+from .bearing.parameters import BallBearingParameters
 from .bearing.kinematics import cage_ratio, rotation_frequency, varying_compliance_frequency
 from .errors import ParameterError
 from .loads import Inputs
@@ -24,7 +25,7 @@ from .two_bearing.parameters import TwoBearingRotorParameters
 from .units import RPM
 
 __all__ = [
-    "bearing", "drive", "one_bearing", "two_bearing", "RPM", "DivergenceError", "Inputs", "ParameterError",
+    "bearing", "drive", "one_bearing", "two_bearing", "RPM", "BallBearingParameters", "DivergenceError", "Inputs", "ParameterError",
     "RotorBearingModel", "RotorBearingParameters", "TwoBearingInputs", "TwoBearingRotorModel",
     "TwoBearingRotorParameters", "cage_ratio", "rotation_frequency", "simulate", "split_duration",
     "varying_compliance_frequency",

@@ -38,3 +38,13 @@ def check_int(name: str, value, lo: int, hi: int) -> int:
     if isinstance(value, bool) or not integral or not lo <= value <= hi:
         raise ParameterError(f"{name} = {value!r} is not allowed: must be an integer in [{lo}, {hi}]")
     return int(value)
+
+
+def check_fields(p, ranges: dict, integer_ranges: dict, unit_of) -> None:
+    """Check each field of the frozen dataclass ``p`` named in ``ranges`` (real: (lower, inclusive,
+    upper, inclusive)) and in ``integer_ranges`` ((lowest, highest)), in that order, storing it as a
+    float or an int; ParameterError on the first fault."""
+    for name, (lo, lo_inc, hi, hi_inc) in ranges.items():
+        object.__setattr__(p, name, check_real(name, getattr(p, name), lo, lo_inc, hi, hi_inc, unit_of(name)))
+    for name, (lo, hi) in integer_ranges.items():
+        object.__setattr__(p, name, check_int(name, getattr(p, name), lo, hi))

@@ -4,6 +4,7 @@ took counted, a fault raised as DivergenceError with the model's own message."""
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
@@ -20,6 +21,8 @@ BEYOND_LIMIT = 2
 MAX_SOLVER_STEPS_PER_STEP = 100_000_000
 #: the values max_solver_steps_per_step may take (an FMI 2.0 Integer is 32 bits)
 STEP_LIMIT_RANGE = (1, INT32_MAX)
+#: the largest step count a restored state may hold: counts stay exact as doubles
+MAX_STEP_COUNT = 2**53
 
 
 def split_duration(duration: float, solver_step: float) -> tuple[int, float]:
@@ -121,3 +124,19 @@ def record_counts(stop_time: float, output_interval: float, solver_step: float) 
             f"stop_time = {stop_time!r} is not allowed: must be a positive whole multiple of "
             f"output_interval = {output_interval!r} [s]")
     return steps_per_record, n_records
+
+
+# -- a saved run restored: its parts checked (ValueError names what is not valid) ---------------
+def restored_step_count(value) -> int:
+    """A restored state's count of solver steps, or ValueError."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value <= MAX_STEP_COUNT:
+        raise ValueError("the state's step count is not valid")
+    return value
+
+
+def restored_floats(data, n: int, message: str) -> list[float]:
+    """``data`` if it is a list of ``n`` finite floats (as a saved run writes them), else
+    ValueError(message)."""
+    if not (isinstance(data, list) and len(data) == n and all(isinstance(v, float) and math.isfinite(v) for v in data)):
+        raise ValueError(message)
+    return data

@@ -51,11 +51,7 @@ CORE_FLOORS = {"rotorbearing._jit": 0, "rotorbearing.errors": 0, "rotorbearing.u
                "rotorbearing.bearing": 2, "rotorbearing.drive": 2,
                "rotorbearing.analysis": 8, "rotorbearing.reference": 8, "rotorbearing.interface": 8}
 ROTOR_MODELS = ("rotorbearing.one_bearing", "rotorbearing.two_bearing")
-ROTOR_MODEL_FLOORS = {"parameters": 3, "kernel": 4, "fmu_step": 5, "model": 6, "": 7}
-#: a rotor model never uses another, but here: each bearing of TwoBearingRotor is still a whole
-#: RotorBearingParameters (of which the bearing's fields count) until one bearing has a parameter set of its own
-ROTOR_MODEL_CROSSINGS = {("rotorbearing.two_bearing.parameters", "rotorbearing.one_bearing.parameters"),
-                         ("rotorbearing.two_bearing.model", "rotorbearing.one_bearing.parameters")}
+ROTOR_MODEL_FLOORS = {"parameters": 3, "kernel": 4, "fmu_step": 5, "model": 6, "fmu_run": 7, "": 7}
 
 
 def core_floor(name: str) -> int | None:
@@ -144,7 +140,7 @@ def core_floor_violations(graph) -> list[str]:
         if core_floor(m) is None:
             continue
         for target, _, line in found:
-            if core_floor(target) is None or target == m or (m, target) in ROTOR_MODEL_CROSSINGS:
+            if core_floor(target) is None or target == m:
                 continue
             same_group = core_group(m) == core_group(target)
             if core_floor(target) > core_floor(m) or (core_floor(target) == core_floor(m) and not same_group):
@@ -161,7 +157,7 @@ def test_each_floor_of_the_core_uses_only_the_floors_below_it(graph):
 def test_a_rotor_model_never_uses_another(graph):
     wrong = [f"{m}:{line} imports {target}" for m, found in graph.items() for target, _, line in found
              if core_group(m) in ROTOR_MODELS and core_group(target) in ROTOR_MODELS
-             and core_group(m) != core_group(target) and (m, target) not in ROTOR_MODEL_CROSSINGS]
+             and core_group(m) != core_group(target)]
     assert wrong == []
 
 

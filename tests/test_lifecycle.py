@@ -1,4 +1,5 @@
 """State and lifecycle as the FMI standard promises them, and memory."""
+import os
 import subprocess
 import sys
 
@@ -296,3 +297,23 @@ print(freed, leaked, per_step)
           f"{per_step:.2f} bytes per doStep")
     assert freed < 0.5 * leaked
     assert per_step < 24.0          # less than one Python float per doStep over 10 million RK4 steps
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_one_process_instantiates_an_fmu_again_and_again(fmu_dir, name):
+    """pythonfmu 0.7 releases one reference to the slave module's globals it never took at every
+    instantiation: without the slave's own (fmi_slave._SLAVE_GLOBALS) a thin slave's globals are freed
+    after the first, and the second instantiation fails.  A fresh process, so no earlier instance
+    hides it."""
+    script = f"""
+import fmpy, sys
+for _ in range(6):
+    r = fmpy.simulate_fmu({str(fmu_dir / f'{name}.fmu')!r}, stop_time=2e-4, output_interval=1e-4)
+slave = [m for n, m in sys.modules.items() if n.startswith({name + '_'!r})]
+print(len(slave), len(vars(slave[0])) if slave else 0)
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
+                         env={**os.environ, "ROTORBEARING_FMU_QUIET": "1"})
+    assert run.returncode == 0, run.stderr[-2000:]
+    modules, names = map(int, run.stdout.split()[-2:])
+    assert modules == 1 and names > 5        # the slave's module, its globals intact

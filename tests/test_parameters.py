@@ -63,3 +63,48 @@ def test_numpy_scalars_are_accepted_as_numbers():
     p = RotorBearingParameters(rotor_mass=np.float64(1.5), n_balls=np.int64(9))
     assert p.rotor_mass == 1.5 and type(p.rotor_mass) is float
     assert p.n_balls == 9 and type(p.n_balls) is int
+
+
+def test_the_rotors_bearing_fields_are_the_ball_bearings_own():
+    """RotorBearingParameters holds its bearing's fields flat: each is BallBearingParameters' field (same
+    default, unit and description), none is missing, and ``bearing`` gives them back as one."""
+    import dataclasses
+
+    from rotorbearing import BallBearingParameters
+    from rotorbearing.bearing import parameters as bearing
+    from rotorbearing.one_bearing import parameters as rotor
+    own = {f.name: f for f in dataclasses.fields(BallBearingParameters)}
+    flat = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}
+    assert set(own) <= set(flat)
+    assert set(flat) - set(own) == set(rotor.ROTOR_LEVEL) == {
+        "rotor_mass", "radial_load", "unbalance", "omega", "solver_step", "x_start", "y_start", "vx_start", "vy_start",
+        "displacement_limit", "max_solver_steps_per_step"}
+    for name, f in own.items():
+        assert (flat[name].default, flat[name].metadata) == (f.default, f.metadata), name
+    assert {**bearing.RANGES, **bearing.INTEGER_RANGES}.items() <= {**rotor.RANGES, **rotor.INTEGER_RANGES}.items()
+    p = RotorBearingParameters(n_balls=9, damping=150.0, defect_location=1, defect_width=1e-3, defect_depth=1e-6)
+    assert p.bearing == BallBearingParameters(n_balls=9, damping=150.0, defect_location=1, defect_width=1e-3,
+                                              defect_depth=1e-6)
+
+
+def test_a_bearing_refuses_what_the_rotor_on_it_refuses():
+    """The bearing's relations are checked by the bearing, with the same words, in either parameter set."""
+    from rotorbearing import BallBearingParameters, TwoBearingRotorParameters
+    bad = {"outer_race_radius": 9e-3}
+    with pytest.raises(ParameterError) as alone:
+        BallBearingParameters(**bad)
+    with pytest.raises(ParameterError) as on_rotor:
+        RotorBearingParameters(**bad)
+    with pytest.raises(ParameterError) as at_station:
+        TwoBearingRotorParameters().replace(**{"bearing_b.outer_race_radius": 9e-3})
+    assert str(alone.value) == str(on_rotor.value)
+    assert str(at_station.value) == f"bearing_b.{alone.value}"
+    assert str(alone.value).startswith("outer_race_radius = 0.009 is not allowed: must be greater than")
+
+
+def test_a_station_takes_a_ball_bearing_not_a_rotor():
+    from rotorbearing import TwoBearingRotorParameters
+    with pytest.raises(ParameterError, match=r"bearing_a = .* must be a BallBearingParameters \(a "
+                                             r"RotorBearingParameters' is its \.bearing\)"):
+        TwoBearingRotorParameters(bearing_a=RotorBearingParameters())
+    assert TwoBearingRotorParameters(bearing_a=RotorBearingParameters(n_balls=9).bearing).bearing_a.n_balls == 9

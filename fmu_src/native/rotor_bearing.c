@@ -12,9 +12,11 @@
 
 static const RbBearingRefs BEARING = RB_BEARING_REFS();
 
-/* the relations between parameters (parameters.validate) */
+/* the relations between parameters (parameters.validate): the bearing's, then the rotor's */
 static int check_geometry(Instance *inst, char *msg, size_t size) {
-    if (rb_check_bearing_geometry(inst, &BEARING, msg, size) != 0) return 1;
+    if (rb_check_bearing_geometry(inst, &BEARING, msg, size) != 0
+        || rb_check_bearing_envelope(inst, &BEARING, msg, size) != 0)
+        return 1;
     const char *names[2] = {"x_start", "y_start"};
     double starts[2] = {V(x_start), V(y_start)};
     char a[64], b[64];
@@ -27,7 +29,7 @@ static int check_geometry(Instance *inst, char *msg, size_t size) {
             return 1;
         }
     }
-    return rb_check_bearing_envelope(inst, &BEARING, msg, size);
+    return 0;
 }
 
 static void set_up_bearing(Instance *inst) {

@@ -8,6 +8,13 @@ Failures are reported, never silent:
   fmi2Fatal (it has no way to return fmi2Error), so the host sees the
   failure at once, e.g. fmpy raises and ``fmpy simulate`` exits non-zero.
 
+pythonfmu 0.7 runs a slave's script once more at every instantiation, in the
+module's globals, and then releases one reference to those globals that it
+never took: a script whose functions do not keep the dict alive (a slave that
+only names its interface and its run) would see it freed under it, and the
+next instantiation fail.  Each slave class, as it is made, takes the one
+reference that will be released (``_SLAVE_GLOBALS``).
+
 pythonfmu also releases its references to the instance, its class and its
 log list when it catches an exception, and releases them again in
 fmi2FreeInstance: the instance would be freed under the host's feet.  So
@@ -40,7 +47,6 @@ import ctypes
 import functools
 import json
 import math
-import numbers
 import os
 import sys
 
@@ -49,19 +55,19 @@ from pythonfmu.default_experiment import DefaultExperiment  # noqa: F401  (the s
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from . import __version__, fmi_exit_guard
-from .stepping import step_count_problem
+from .stepping import MAX_STEP_COUNT, restored_floats, step_count_problem
 from .interface.variables import AUTHOR, CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
 
 STATE_FORMAT = "rotorbearing-fmu-state"
 STATE_VERSION = 1
 #: the range of an FMI 2.0 Integer
 INT32_RANGE = (-2**31, 2**31 - 1)
-#: the largest step count a restored state may hold: counts stay exact as doubles
-MAX_STEP_COUNT = 2**53
 
 #: Set to 1 to keep error messages off stderr (e.g. a master that logs them itself).
 QUIET_ENV = "ROTORBEARING_FMU_QUIET"
 
+#: one reference to a slave module's globals per class made in them (see the module's docstring)
+_SLAVE_GLOBALS = []
 _CAUSALITY = {PARAMETER: Fmi2Causality.parameter, CALCULATED_PARAMETER: Fmi2Causality.calculatedParameter,
               INPUT: Fmi2Causality.input, OUTPUT: Fmi2Causality.output}
 
@@ -96,6 +102,9 @@ class GuardedSlave(Fmi2Slave):
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
+        module = sys.modules.get(cls.__module__)
+        if module is not None:
+            _SLAVE_GLOBALS.append(vars(module))     # the reference pythonfmu's findClass releases
         if cls.INTERFACE is not None:
             interface = cls.INTERFACE
             cls.VARIABLES, cls.ARRAY_OUTPUTS = interface.VARIABLES, interface.ARRAY_OUTPUTS
@@ -468,17 +477,58 @@ class GuardedSlave(Fmi2Slave):
 _UNCHECKED = object()
 
 
-class SolverSteppedSlave(GuardedSlave):
-    """A slave whose model (``self._model``: its params' solver_step and max_solver_steps_per_step)
-    takes each doStep in solver steps; ``_initialize`` empties ``self._step_problems``."""
+class RunSlave(GuardedSlave):
+    """A thin adapter over a rotor model's FMU run, ``RUN`` (the core's ``<model>.fmu_run``'s run class):
+    the run is made at initialization from the values by name, takes each doStep in solver steps (a
+    step of more than its max_solver_steps_per_step is refused), writes its outputs into the array
+    bound here, and is what the FMU state saves and restores."""
+    RUN = None
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._run = None
+        self._step_problems = {}
+
+    def _initialize(self):
+        values = self._values
+        self._run = run = self.RUN.from_values(values)
+        self._step_problems = {}
+        values.update(run.calculated())
+        values.update(run.start_outputs())
+        self._bind_outputs(run.OUTPUTS, run.outputs)
 
     def _step_problem(self, step_size):
         problem = self._step_problems.get(step_size, _UNCHECKED)    # a host keeps to one or a few step sizes
         if problem is _UNCHECKED:
-            p = self._model.params
+            p = self._run.params
             problem = self._step_problems[step_size] = step_count_problem(
                 step_size, p.solver_step, p.max_solver_steps_per_step, "communicationStepSize")
         return problem
+
+    def _step(self, step_size):
+        run, values = self._run, self._values
+        if run.set_conditions(run.read_conditions(values)):
+            values.update(run.operating_point())
+        warnings = run.step(step_size, run.read_inputs(values))
+        self._outputs_written()
+        for message in warnings:
+            self.log(message.replace("%", "%%"), Fmi2Status.warning)
+
+    def _model_state(self):
+        return None if self._run is None else self._run.saved()
+
+    def _restore_model_state(self, data):
+        """The run's part of a restored state, each field checked (ValueError) as the native model's
+        model_restored checks it: the held inputs against their ranges here, the rest by the run."""
+        if self._model_data(data, self.RUN.SAVED) is None:
+            self._run = None
+            return
+        inputs = self._restored_inputs(data["inputs"], self.RUN.INPUTS)
+        interval_values = {name: self._values[name] for name in self.RUN.INTERVAL_OUTPUTS}    # the restored ones
+        self._initialize()   # parameters come from the restored values, checked as at initialization
+        self._values.update(interval_values)
+        self._run.restore(data, inputs)
+        self._values.update(self._run.state_outputs())
 
 
 def value_problem(var: Variable, value) -> str | None:
@@ -495,21 +545,6 @@ def value_problem(var: Variable, value) -> str | None:
     if var.bounds is not None and not var.bounds[0] <= value <= var.bounds[1]:
         return f"{var.name} = {value!r} is not allowed: must be in [{var.bounds[0]:g}, {var.bounds[1]:g}] [{var.unit}]"
     return None
-
-
-def restored_step_count(value) -> int:
-    """A restored state's count of solver steps, or ValueError."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value <= MAX_STEP_COUNT:
-        raise ValueError("the state's step count is not valid")
-    return value
-
-
-def restored_floats(data, n: int, message: str) -> list[float]:
-    """``data`` if it is a list of ``n`` finite floats (as ``_model_state`` writes them; numpy's count), else
-    ValueError(message)."""
-    if not (isinstance(data, list) and len(data) == n and all(isinstance(v, float) and math.isfinite(v) for v in data)):
-        raise ValueError(message)
-    return data
 
 
 def _state_problem(state, spec, values) -> str | None:

@@ -56,7 +56,7 @@ class BearingConstants:
 
     @classmethod
     def of(cls, p) -> "BearingConstants":
-        """Of one bearing's parameters ``p`` (a RotorBearingParameters, or a bearing of TwoBearingRotor's)."""
+        """Of one bearing's parameters ``p`` (a BallBearingParameters, or any with its fields)."""
         dm = p.inner_race_radius + p.outer_race_radius
         c, c0, cu = ratings.ratings_used(p)
         return cls(dm, pressure_coefficient(p.ball_diameter, dm, p.groove_conformity),

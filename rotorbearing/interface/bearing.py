@@ -10,9 +10,7 @@ unprefixed, plus ``x_start``, ``y_start`` and ``omega``); ``depends`` turns them
 """
 from __future__ import annotations
 
-from ..bearing import limits
-from ..two_bearing.parameters import BEARING_FIELDS
-from ..one_bearing import parameters as one_bearing
+from ..bearing import limits, parameters as bearing, run
 from .variables import CALCULATED_PARAMETER, INPUT, OUTPUT, PARAMETER, Variable
 
 #: what the balls' forces depend on (the start displacement and the bearing's contact)
@@ -25,7 +23,7 @@ CLEARANCE = ("radial_clearance", "reference_temperature", "thermal_expansion", "
              "ball_diameter", "inner_ring_temperature", "outer_ring_temperature")
 VISCOSITY = ("lubricant_viscosity", "viscosity_40", "viscosity_100", "oil_temperature", "viscosity_factor")
 #: the envelope inputs, in the order the models read them
-CONDITIONS = ("inner_ring_temperature", "outer_ring_temperature", "oil_temperature", "viscosity_factor")
+CONDITIONS = run.CONDITIONS
 
 
 def _labelled(prefix: str, text: str) -> str:
@@ -33,11 +31,11 @@ def _labelled(prefix: str, text: str) -> str:
 
 
 def bearing_parameters(prefix: str, defaults) -> tuple[Variable, ...]:
-    """The bearing's parameters (``BEARING_FIELDS``), their starts from ``defaults``."""
-    return tuple(Variable(prefix + name, PARAMETER, one_bearing.unit_of(name),
-                          _labelled(prefix, one_bearing.doc_of(name)), getattr(defaults, name),
-                          integer=name in one_bearing.INTEGER_RANGES)
-                 for name in BEARING_FIELDS)
+    """The bearing's parameters (BallBearingParameters' fields), their starts from ``defaults``."""
+    return tuple(Variable(prefix + name, PARAMETER, bearing.unit_of(name),
+                          _labelled(prefix, bearing.doc_of(name)), getattr(defaults, name),
+                          integer=name in bearing.INTEGER_RANGES)
+                 for name in bearing.FIELDS)
 
 
 def bearing_inputs(prefix: str) -> tuple[Variable, ...]:

@@ -5,9 +5,8 @@ model's one bearing).  Value references come from the lock (``references``), not
 """
 from __future__ import annotations
 
-from ..one_bearing import parameters as _parameters
-from ..one_bearing.parameters import RotorBearingParameters
-from ..two_bearing.parameters import ROTOR_LEVEL
+from ..one_bearing import fmu_run, parameters as _parameters
+from ..one_bearing.parameters import ROTOR_LEVEL, RotorBearingParameters
 from . import references
 from .bearing import FORCE, ball_loads, bearing_variables
 from .variables import ACCELERATION_BOUNDS, ANGLE_BOUNDS, FORCE_BOUNDS, INPUT, OUTPUT, SPEED_BOUNDS, Variable, \
@@ -18,7 +17,7 @@ DESCRIPTION = ("Rigid rotor on a deep-groove ball bearing (NSK 6002): Hertzian c
                "compliance, unbalance; fixed-step RK4 inside each doStep")
 DEFAULT_EXPERIMENT = (0.0, 0.1, 1e-4)        # start, stop, communication step [s]
 #: the inputs, in the order of the core's Inputs
-INPUTS = ("omega", "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase")
+INPUTS = fmu_run.INPUTS
 _ACCELERATION = FORCE + ("vx_start", "vy_start", "rotor_mass", "damping", "radial_load", "unbalance") + INPUTS
 
 

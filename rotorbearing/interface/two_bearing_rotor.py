@@ -6,12 +6,12 @@ come from the lock (``references``), not from the order here.
 """
 from __future__ import annotations
 
-from ..one_bearing import parameters as _one_bearing
-from ..two_bearing import parameters as _parameters
+from ..bearing import parameters as _bearing
+from ..two_bearing import fmu_run, parameters as _parameters
 from ..two_bearing.parameters import BEARING_FIELDS, BEARINGS, TwoBearingRotorParameters, default_bearing, \
     default_omega
 from . import references
-from .bearing import CONDITIONS, FORCE, ball_loads, bearing_variables
+from .bearing import CONDITIONS, ball_loads, bearing_variables
 from .variables import ACCELERATION_BOUNDS, ANGLE_BOUNDS, FORCE_BOUNDS, INPUT, OUTPUT, SPEED_BOUNDS, Variable, \
     parameters_of
 
@@ -21,7 +21,7 @@ DESCRIPTION = ("Rigid rotor (4 degrees of freedom: tilts and gyroscopic coupling
                "unbalance; fixed-step RK4 inside each doStep")
 DEFAULT_EXPERIMENT = (0.0, 0.1, 1e-4)        # start, stop, communication step [s]
 #: the inputs, in the order the model reads them
-INPUTS = ("omega", "alpha", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase", "M_rot", "M_rot_phase")
+INPUTS = fmu_run.INPUTS
 
 ROTOR_PARAMETERS = parameters_of(TwoBearingRotorParameters, exclude=BEARINGS)
 PARAMETER_NAMES = tuple(v.name for v in ROTOR_PARAMETERS) + tuple(f"{b}.{n}" for b in BEARINGS
@@ -105,7 +105,6 @@ VARIABLES = references.in_reference_order(_TABLE, REFERENCES)
 ARRAY_OUTPUTS = _ARRAYS
 #: the parameters' ranges, as the model validates them (each bearing's by its own fields'): (lower, inclusive,
 #: upper, inclusive); (lowest, highest)
-PARAMETER_RANGES = {**_parameters.RANGES, **{f"{b}.{n}": r for b in BEARINGS for n, r in _one_bearing.RANGES.items()
-                                              if n in BEARING_FIELDS}}
+PARAMETER_RANGES = {**_parameters.RANGES, **{f"{b}.{n}": r for b in BEARINGS for n, r in _bearing.RANGES.items()}}
 INTEGER_RANGES = {**_parameters.INTEGER_RANGES, **{f"{b}.{n}": r for b in BEARINGS
-                                                  for n, r in _one_bearing.INTEGER_RANGES.items() if n in BEARING_FIELDS}}
+                                                  for n, r in _bearing.INTEGER_RANGES.items()}}

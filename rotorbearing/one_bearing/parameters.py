@@ -1,21 +1,22 @@
-"""The rotor–bearing parameters: one frozen dataclass, SI units, validated here.
+"""The rotor–bearing parameters (RotorBearing): one frozen dataclass, SI units, validated here.
 
-Defaults are the paper's Table 1 (NSK 6002 deep-groove ball bearing, 11 balls,
-5500 rpm).  The contact stiffness is the Hertzian coefficient in N/m^1.5 (the
-paper's table prints N/mm^1.5, but its nomenclature and Hertz theory for a
-6002 give N/m^1.5: with N/m^1.5 the static deflection is about 2.8 µm under
-6 N, as the paper's time responses show).
+The rotor's fields and its bearing's, flat (the FMU's names): the bearing's fields are those of
+``BallBearingParameters`` (their defaults and descriptions come from there, and ``bearing`` gives
+them as one), which checks them; this module checks the rotor's.  Defaults are the paper's Table 1
+(NSK 6002 deep-groove ball bearing, 11 balls, 5500 rpm).
 """
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
-from ..bearing.limits import MAX_BALLS, MAX_WAVINESS_ORDER, TEMPERATURE_RANGE, check_envelope
-from ..errors import ParameterError, check_int, check_real
+from ..bearing import parameters as bearing_parameters
+from ..bearing.parameters import BallBearingParameters, bearing_field
+from ..errors import ParameterError, check_fields
 from ..stepping import MAX_SOLVER_STEPS_PER_STEP, STEP_LIMIT_RANGE
 from ..units import RPM
+
 
 def _meta(unit: str, doc: str) -> dict:
     return {"unit": unit, "doc": doc}
@@ -26,15 +27,14 @@ class RotorBearingParameters:
     """Rigid rotor on a deep-groove ball bearing, two degrees of freedom."""
 
     rotor_mass: float = field(default=1.2, metadata=_meta("kg", "rotor mass m"))
-    damping: float = field(default=200.0, metadata=_meta("N.s/m", "equivalent viscous damping c"))
+    damping: float = bearing_field("damping")
     radial_load: float = field(default=6.0, metadata=_meta("N", "constant radial load W along +x"))
-    contact_stiffness: float = field(
-        default=7.055e9, metadata=_meta("N/m1.5", "Hertzian contact stiffness K (F = K*delta^1.5)"))
-    n_balls: int = field(default=11, metadata=_meta("", "number of balls N"))
-    inner_race_radius: float = field(default=9.37e-3, metadata=_meta("m", "inner race radius R_in"))
-    outer_race_radius: float = field(default=14.43e-3, metadata=_meta("m", "outer race radius R_out"))
-    ball_diameter: float = field(default=4.762e-3, metadata=_meta("m", "ball diameter D"))
-    radial_clearance: float = field(default=2e-6, metadata=_meta("m", "radial internal clearance gamma"))
+    contact_stiffness: float = bearing_field("contact_stiffness")
+    n_balls: int = bearing_field("n_balls")
+    inner_race_radius: float = bearing_field("inner_race_radius")
+    outer_race_radius: float = bearing_field("outer_race_radius")
+    ball_diameter: float = bearing_field("ball_diameter")
+    radial_clearance: float = bearing_field("radial_clearance")
     unbalance: float = field(
         default=0.0, metadata=_meta("kg.m", "rotor unbalance (mass x eccentricity); force = unbalance*omega^2"))
     omega: float = field(default=5500 * RPM, metadata=_meta("rad/s", "rotor speed"))
@@ -46,68 +46,30 @@ class RotorBearingParameters:
     displacement_limit: float = field(
         default=1e-4, metadata=_meta("m", "a displacement beyond this stops the run as diverged"))
     # -- friction, contact stress and life (outputs only: they do not act on the radial motion)
-    lubricant_viscosity: float = field(
-        default=2e-5, metadata=_meta("m2/s", "kinematic viscosity of the grease's base oil at operating "
-                                             "temperature (Palmgren's viscous friction term)"))
-    viscous_friction_factor: float = field(
-        default=1.0, metadata=_meta("", "Palmgren's f0 of the viscous friction term (deep-groove ball bearing, "
-                                        "grease: 0.7 to 2)"))
-    dynamic_load_rating: float = field(
-        default=0.0, metadata=_meta("N", "basic dynamic radial load rating C; 0: from the geometry by ISO 281 "
-                                         "(the NSK 6002's catalogue gives 5600 N)"))
-    static_load_rating: float = field(
-        default=0.0, metadata=_meta("N", "basic static radial load rating C0; 0: from the geometry by ISO 76 "
-                                         "(the NSK 6002's catalogue gives 2830 N)"))
-    groove_conformity: float = field(
-        default=0.52, metadata=_meta("", "groove radius over ball diameter of both races (Hertz contact stress)"))
+    lubricant_viscosity: float = bearing_field("lubricant_viscosity")
+    viscous_friction_factor: float = bearing_field("viscous_friction_factor")
+    dynamic_load_rating: float = bearing_field("dynamic_load_rating")
+    static_load_rating: float = bearing_field("static_load_rating")
+    groove_conformity: float = bearing_field("groove_conformity")
     # -- surface faults (rotorbearing/bearing/faults.py): none by default
-    defect_location: int = field(
-        default=0, metadata=_meta("", "localized defect: 0 none, 1 outer race, 2 inner race, 3 ball (ball 1)"))
-    defect_width: float = field(
-        default=0.0, metadata=_meta("m", "width of the defect along the race (or round the ball)"))
-    defect_depth: float = field(
-        default=0.0, metadata=_meta("m", "depth of the defect (the ball drops at most as far as ball and race "
-                                         "close bridging its edges: about (w/2)^2/2 (2/D - 1/R_out) at the outer "
-                                         "race, (w/2)^2/2 (2/D + 1/R_in) at the inner; rotorbearing/bearing/faults.py)"))
-    defect_angle: float = field(
-        default=0.0, metadata=_meta("rad", "position of the defect: on the outer race from +x (the load); on the "
-                                           "inner race and the ball, at t = 0"))
-    outer_waviness_order: int = field(
-        default=0, metadata=_meta("", "number of waves round the outer race (sinusoidal waviness)"))
-    outer_waviness_amplitude: float = field(
-        default=0.0, metadata=_meta("m", "amplitude of the outer race's waviness (radius change A cos(N theta))"))
-    inner_waviness_order: int = field(
-        default=0, metadata=_meta("", "number of waves round the inner race (sinusoidal waviness)"))
-    inner_waviness_amplitude: float = field(
-        default=0.0, metadata=_meta("m", "amplitude of the inner race's waviness (radius change A cos(N theta))"))
+    defect_location: int = bearing_field("defect_location")
+    defect_width: float = bearing_field("defect_width")
+    defect_depth: float = bearing_field("defect_depth")
+    defect_angle: float = bearing_field("defect_angle")
+    outer_waviness_order: int = bearing_field("outer_waviness_order")
+    outer_waviness_amplitude: float = bearing_field("outer_waviness_amplitude")
+    inner_waviness_order: int = bearing_field("inner_waviness_order")
+    inner_waviness_amplitude: float = bearing_field("inner_waviness_amplitude")
     # -- the operating envelope (rotorbearing/bearing/clearance.py, lubrication.py, life.py)
-    reference_temperature: float = field(
-        default=293.15, metadata=_meta("K", "temperature at which radial_clearance is given (the ring "
-                                            "temperature inputs start here)"))
-    thermal_expansion: float = field(
-        default=11.5e-6, metadata=_meta("1/K", "linear thermal expansion coefficient of rings and balls "
-                                               "(bearing steel 100Cr6: 11.5e-6 1/K)"))
-    viscosity_40: float = field(
-        default=0.0, metadata=_meta("m2/s", "the oil's kinematic viscosity at 40 degC; with viscosity_100 the "
-                                            "viscosity follows ASTM D341 (Walther) at oil_temperature; 0: "
-                                            "lubricant_viscosity holds"))
-    viscosity_100: float = field(
-        default=0.0, metadata=_meta("m2/s", "the oil's kinematic viscosity at 100 degC (see viscosity_40)"))
-    surface_roughness: float = field(
-        default=1e-7, metadata=_meta("m", "composite rms roughness of raceway and ball, sqrt(Rq1^2 + Rq2^2) "
-                                          "(ground and honed bearing surfaces: about 0.1 um)"))
-    pressure_viscosity_coefficient: float = field(
-        default=2e-8, metadata=_meta("1/Pa", "Barus pressure-viscosity coefficient of the oil (mineral and "
-                                             "ester oils: 1e-8 to 3e-8 1/Pa)"))
-    lubricant_density: float = field(
-        default=860.0, metadata=_meta("kg/m3", "density of the oil (eta0 = density x kinematic viscosity)"))
-    contamination_factor: float = field(
-        default=0.5, metadata=_meta("", "ISO 281's contamination factor e_C (d_m < 100 mm: 1 extreme cleanliness, "
-                                        "0.8-0.6 high, 0.6-0.5 normal, 0.5-0.3 slight contamination, 0.3-0.1 "
-                                        "typical, 0.1-0 severe)"))
-    fatigue_load_limit: float = field(
-        default=0.0, metadata=_meta("N", "fatigue load limit C_u; 0: from C0 by ISO 281 Annex B (C0/22 for ball "
-                                         "bearings)"))
+    reference_temperature: float = bearing_field("reference_temperature")
+    thermal_expansion: float = bearing_field("thermal_expansion")
+    viscosity_40: float = bearing_field("viscosity_40")
+    viscosity_100: float = bearing_field("viscosity_100")
+    surface_roughness: float = bearing_field("surface_roughness")
+    pressure_viscosity_coefficient: float = bearing_field("pressure_viscosity_coefficient")
+    lubricant_density: float = bearing_field("lubricant_density")
+    contamination_factor: float = bearing_field("contamination_factor")
+    fatigue_load_limit: float = bearing_field("fatigue_load_limit")
     max_solver_steps_per_step: int = field(
         default=MAX_SOLVER_STEPS_PER_STEP,
         metadata=_meta("", "a communication step of more solver steps than this is refused (about 10 s of work "
@@ -120,6 +82,11 @@ class RotorBearingParameters:
     @property
     def speed_rpm(self) -> float:
         return self.omega / RPM
+
+    @cached_property
+    def bearing(self) -> BallBearingParameters:
+        """The bearing's fields as one BallBearingParameters (what the bearing physics takes)."""
+        return BallBearingParameters(**{name: getattr(self, name) for name in bearing_parameters.FIELDS})
 
     def replace(self, **changes) -> "RotorBearingParameters":
         """A copy with some fields changed (validated again)."""
@@ -143,20 +110,16 @@ def doc_of(name: str) -> str:
 
 
 # -- validation ---------------------------------------------------------------
-# name -> (lower, lower inclusive, upper, upper inclusive).  The lower bounds of rotor_mass,
-# ball_diameter and solver_step keep every result finite: 1/rotor_mass, the Hertz contact's
-# ball_diameter squared and the step count of a communication step overflow or underflow near 0.
-# Those of the race radii (no smaller than the smallest ball) and of displacement_limit refuse a
-# value near 0 by its own range, with a message naming it, rather than by a relation to another.
-RANGES = {
+#: the rotor's fields (the others are its bearing's)
+ROTOR_LEVEL = tuple(name for name in field_names() if name not in bearing_parameters.FIELDS)
+
+# name -> (lower, lower inclusive, upper, upper inclusive).  The lower bounds of rotor_mass and
+# solver_step keep every result finite: 1/rotor_mass and the step count of a communication step
+# overflow near 0.  That of displacement_limit refuses a value near 0 by its own range, with a
+# message naming it, rather than by a relation to another.
+_ROTOR_RANGES = {
     "rotor_mass": (1e-6, True, 1e4, True),
-    "damping": (0.0, True, 1e7, True),
     "radial_load": (-1e6, True, 1e6, True),
-    "contact_stiffness": (0.0, False, 1e14, True),
-    "inner_race_radius": (1e-4, True, 1.0, True),
-    "outer_race_radius": (1e-4, True, 1.0, True),
-    "ball_diameter": (1e-4, True, 0.5, True),
-    "radial_clearance": (0.0, True, 1e-3, True),
     "unbalance": (0.0, True, 1.0, True),
     "omega": (-1e5, True, 1e5, True),
     "solver_step": (1e-9, True, 1e-3, True),
@@ -165,75 +128,30 @@ RANGES = {
     "vx_start": (-10.0, True, 10.0, True),
     "vy_start": (-10.0, True, 10.0, True),
     "displacement_limit": (1e-9, True, 1e-2, True),
-    "lubricant_viscosity": (0.0, False, 1e-2, True),
-    "viscous_friction_factor": (0.0, True, 100.0, True),
-    "dynamic_load_rating": (0.0, True, 1e9, True),
-    "static_load_rating": (0.0, True, 1e9, True),
-    "groove_conformity": (0.5, False, 1.0, False),
-    "defect_width": (0.0, True, 1e-2, True),
-    "defect_depth": (0.0, True, 1e-3, True),
-    "defect_angle": (-1e3, True, 1e3, True),
-    "outer_waviness_amplitude": (0.0, True, 1e-4, True),
-    "inner_waviness_amplitude": (0.0, True, 1e-4, True),
-    "reference_temperature": (TEMPERATURE_RANGE[0], True, TEMPERATURE_RANGE[1], True),
-    "thermal_expansion": (0.0, True, 1e-4, True),
-    "viscosity_40": (0.0, True, 1e-2, True),
-    "viscosity_100": (0.0, True, 1e-2, True),
-    "surface_roughness": (1e-9, True, 1e-5, True),     # 1 nm: below, the lambda ratio overflows
-    "pressure_viscosity_coefficient": (0.0, False, 1e-7, True),
-    "lubricant_density": (0.0, False, 2e4, True),
-    "contamination_factor": (0.0, True, 1.0, True),
-    "fatigue_load_limit": (0.0, True, 1e9, True),
 }
-
-#: the Integer parameters: name -> (lowest, highest), both allowed
-INTEGER_RANGES = {
-    "n_balls": (1, MAX_BALLS),
-    "defect_location": (0, 3),
-    "outer_waviness_order": (0, MAX_WAVINESS_ORDER),
-    "inner_waviness_order": (0, MAX_WAVINESS_ORDER),
+_ROTOR_INTEGER_RANGES = {
     "max_solver_steps_per_step": STEP_LIMIT_RANGE,
 }
 
-
-def check_field(name: str, value):
-    """Check one field against its own range (not the relations between fields)."""
-    if name in INTEGER_RANGES:
-        return check_int(name, value, *INTEGER_RANGES[name])
-    lo, lo_inc, hi, hi_inc = RANGES[name]
-    return check_real(name, value, lo, lo_inc, hi, hi_inc, unit_of(name))
+#: every field's range, the bearing's from BallBearingParameters, in the fields' order
+RANGES = {name: {**_ROTOR_RANGES, **bearing_parameters.RANGES}[name] for name in field_names()
+          if name in _ROTOR_RANGES or name in bearing_parameters.RANGES}
+#: the Integer parameters: name -> (lowest, highest), both allowed
+INTEGER_RANGES = {name: {**_ROTOR_INTEGER_RANGES, **bearing_parameters.INTEGER_RANGES}[name]
+                  for name in field_names()
+                  if name in _ROTOR_INTEGER_RANGES or name in bearing_parameters.INTEGER_RANGES}
 
 
 def validate(p: RotorBearingParameters) -> None:
-    """Check every field and the geometry; raise ParameterError on the first fault."""
-    for name in RANGES:
-        object.__setattr__(p, name, check_field(name, getattr(p, name)))
-    for name in INTEGER_RANGES:
-        object.__setattr__(p, name, check_field(name, getattr(p, name)))
-
-    if p.outer_race_radius <= p.inner_race_radius:
-        raise ParameterError(
-            f"outer_race_radius = {p.outer_race_radius!r} is not allowed: must be greater than "
-            f"inner_race_radius = {p.inner_race_radius!r} [m]")
-    # Balls sit on the pitch circle; neighbours must not overlap.
-    pitch_radius = 0.5 * (p.inner_race_radius + p.outer_race_radius)
-    spacing = 2.0 * pitch_radius * math.sin(math.pi / p.n_balls) if p.n_balls > 1 else math.inf
-    if p.ball_diameter > spacing:
-        max_n = max(n for n in range(1, MAX_BALLS + 1)
-                    if n == 1 or 2.0 * pitch_radius * math.sin(math.pi / n) >= p.ball_diameter)
-        raise ParameterError(
-            f"n_balls = {p.n_balls} is not allowed with ball_diameter = {p.ball_diameter!r} m on a "
-            f"pitch radius of {pitch_radius!r} m: the balls would overlap (at most {max_n} fit)")
+    """Check every field, then the bearing's relations, then the rotor's; raise ParameterError on the
+    first fault (the native RotorBearing checks in this order)."""
+    check_fields(p, RANGES, INTEGER_RANGES, unit_of)
+    p.bearing    # its own checks: geometry, defect, envelope
     for name in ("x_start", "y_start"):
         if abs(getattr(p, name)) >= p.displacement_limit:
             raise ParameterError(
                 f"{name} = {getattr(p, name)!r} is not allowed: must be smaller in magnitude than "
                 f"displacement_limit = {p.displacement_limit!r} [m]")
-    if p.defect_location != 0 and p.defect_width >= p.ball_diameter:
-        raise ParameterError(
-            f"defect_width = {p.defect_width!r} is not allowed: must be smaller than "
-            f"ball_diameter = {p.ball_diameter!r} [m] (a wider defect is no longer a localized one)")
-    check_envelope(p, pitch_radius)
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}

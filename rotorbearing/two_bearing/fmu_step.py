@@ -17,6 +17,8 @@ from . import kernel
 ROTOR_OUTPUTS = kernel.ROTOR_COLUMNS + ("friction_torque", "power_loss", "energy_loss")
 BEARING_OUTPUTS = kernel.BEARING_COLUMNS + ("f_vc",) + interval.OUTPUTS + interval.ENVELOPE_OUTPUTS
 OUTPUTS = ROTOR_OUTPUTS + tuple(f"{b}.{n}" for b in kernel.BEARINGS for n in BEARING_OUTPUTS)
+#: the outputs at the communication point (``write_state_outputs``'s; the others are the interval's)
+STATE_OUTPUTS = kernel.ROTOR_COLUMNS + tuple(f"{b}.{n}" for b in kernel.BEARINGS for n in kernel.BEARING_COLUMNS + ("f_vc",))
 #: where each bearing's outputs start in OUTPUTS, and where its interval's start within them
 BEARING_AT = (len(ROTOR_OUTPUTS), len(ROTOR_OUTPUTS) + len(BEARING_OUTPUTS))
 _INTERVAL_AT = len(kernel.BEARING_COLUMNS) + 1

@@ -16,9 +16,9 @@ from ..bearing.faults import fault_array
 from ..bearing.kinematics import cage_ratio, varying_compliance_frequency
 from ..errors import ParameterError
 from ..loads import Inputs
-from ..one_bearing.parameters import RotorBearingParameters
+from ..bearing.parameters import BallBearingParameters
 from ..stepping import DivergenceError, SteppedModel, record_counts
-from . import kernel
+from . import fmu_step, kernel
 from .parameters import BEARINGS, TwoBearingRotorParameters, default_omega
 
 
@@ -40,7 +40,7 @@ def rotor_array(p: TwoBearingRotorParameters) -> np.ndarray:
     return np.array(values, dtype=np.float64)
 
 
-def bearing_array(b: RotorBearingParameters, position: float) -> np.ndarray:
+def bearing_array(b: BallBearingParameters, position: float) -> np.ndarray:
     """A bearing's constants at axial ``position`` [m] as the kernel takes them (kernel.B_*)."""
     ball_cos, ball_sin = contact.ball_tables(b.n_balls)
     values = (position, b.damping, b.radial_clearance, b.contact_stiffness,
@@ -79,7 +79,7 @@ class TwoBearingRotorModel(SteppedModel):
         self.state = start_state(p)
         self.stats = (contact.new_stats(), contact.new_stats())
 
-    def bearing_params(self, i: int) -> RotorBearingParameters:
+    def bearing_params(self, i: int) -> BallBearingParameters:
         return getattr(self.params, BEARINGS[i])
 
     def clearance(self, i: int) -> float:
@@ -103,6 +103,27 @@ class TwoBearingRotorModel(SteppedModel):
                                            inputs.alpha, self.rotor, *self.bearings, *self.faults,
                                            *external_loads(self.params, inputs), *stats)
         self.count(status, done, n_steps, h_last)
+
+    def advance_with_outputs(self, duration: float, inputs: tuple, constants: tuple, viscosities: tuple,
+                             work) -> tuple[bool, bool]:
+        """``advance`` with the inputs as numbers (TwoBearingInputs' in its order), and the FMU's outputs
+        at its end and of the interval into ``work`` (see ``fmu_step``: ``constants`` are each bearing's
+        interval.BearingConstants array, ``viscosities`` [m^2/s] its oil's), in one compiled call.
+        Returns whether bearing a's and b's minimum-load warnings are due now."""
+        n_steps, h_last = self.split(duration)
+        p = self.params
+        status, done, warn_a, warn_b = fmu_step.step(
+            self.state, self.rotor, *self.bearings, *self.faults, *constants, work, n_steps, p.solver_step, h_last,
+            duration, inputs[0], inputs[1], *loads_of(p.radial_load, *inputs[2:]), *viscosities)
+        self.count(status, done, n_steps, h_last)
+        return warn_a, warn_b
+
+    def outputs_at_state(self, inputs: tuple, speed: float, work) -> None:
+        """What ``advance_with_outputs`` writes of the state (fmu_step.STATE_OUTPUTS), at the current state
+        and ``speed`` [rad/s], into ``work``."""
+        omega, alpha, *forces = inputs
+        fmu_step.write_state_outputs(self.state, self.rotor, *self.bearings, *self.faults, fmu_step.outputs_of(work),
+                                     speed, alpha, *loads_of(self.params.radial_load, *forces))
 
     def divergence_message(self, status: int, t_fail: float) -> str:
         p = self.params

@@ -1,9 +1,8 @@
 """The parameters of the rigid rotor on two ball bearings (TwoBearingRotor), SI units, validated here.
 
 The rotor's own parameters are fields of ``TwoBearingRotorParameters``; each bearing is a
-``RotorBearingParameters`` of which only the bearing's fields count (``BEARING_FIELDS``: the
-contact, geometry, damping, friction, ratings, faults and operating envelope), named outside
-with the prefix ``bearing_a.`` or ``bearing_b.``.
+``BallBearingParameters`` (``BEARING_FIELDS``: the contact, geometry, damping, friction, ratings,
+faults and operating envelope), named outside with the prefix ``bearing_a.`` or ``bearing_b.``.
 
 Defaults: the paper's rotor mass (1.2 kg) and bearing (NSK 6002, Table 1) at both stations,
 40 mm either side of the centre of mass; the inertias are those of a solid steel cylinder of
@@ -17,16 +16,12 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from ..errors import ParameterError, check_int, check_real
-from ..one_bearing.parameters import RotorBearingParameters
+from ..bearing.parameters import FIELDS as BEARING_FIELDS, BallBearingParameters
+from ..errors import ParameterError, check_fields
 from ..stepping import MAX_SOLVER_STEPS_PER_STEP, STEP_LIMIT_RANGE
 from ..units import RPM
 
 BEARINGS = ("bearing_a", "bearing_b")
-#: RotorBearingParameters' fields that belong to the rotor, not to a bearing: the rotor has its own
-ROTOR_LEVEL = ("rotor_mass", "radial_load", "unbalance", "omega", "solver_step", "x_start", "y_start", "vx_start",
-               "vy_start", "displacement_limit", "max_solver_steps_per_step")
-BEARING_FIELDS = tuple(f.name for f in dataclasses.fields(RotorBearingParameters) if f.name not in ROTOR_LEVEL)
 #: each bearing's damping by default: the rotor's total is the paper's 200 N.s/m
 BEARING_DAMPING = 100.0
 #: the smallest bearing spacing accepted [m]: closer, the rotor's tilt has next to no support
@@ -37,8 +32,8 @@ def _meta(unit: str, doc: str) -> dict:
     return {"unit": unit, "doc": doc}
 
 
-def default_bearing() -> RotorBearingParameters:
-    return RotorBearingParameters(damping=BEARING_DAMPING)
+def default_bearing() -> BallBearingParameters:
+    return BallBearingParameters(damping=BEARING_DAMPING)
 
 
 _CYLINDER_RADIUS = math.sqrt(1.2 / (7850.0 * math.pi * 0.08))   # m: 1.2 kg of steel, 80 mm long
@@ -88,8 +83,8 @@ class TwoBearingRotorParameters:
     max_solver_steps_per_step: int = field(
         default=MAX_SOLVER_STEPS_PER_STEP,
         metadata=_meta("", "a communication step of more solver steps than this is refused"))
-    bearing_a: RotorBearingParameters = field(default_factory=default_bearing)
-    bearing_b: RotorBearingParameters = field(default_factory=default_bearing)
+    bearing_a: BallBearingParameters = field(default_factory=default_bearing)
+    bearing_b: BallBearingParameters = field(default_factory=default_bearing)
 
     def __post_init__(self):
         validate(self)
@@ -130,7 +125,7 @@ class TwoBearingRotorParameters:
         return dataclasses.replace(self, **rotor)
 
 
-def _bearing_with(bearing: RotorBearingParameters, prefix: str, changes: dict) -> RotorBearingParameters:
+def _bearing_with(bearing: BallBearingParameters, prefix: str, changes: dict) -> BallBearingParameters:
     """The bearing with ``changes``; a refusal names the parameter with its prefix."""
     try:
         return bearing.replace(**changes)
@@ -187,14 +182,11 @@ def station_starts(p: TwoBearingRotorParameters):
 
 def validate(p: TwoBearingRotorParameters) -> None:
     """Check every rotor field and the relations; the bearings check their own fields."""
-    for name, (lo, lo_inc, hi, hi_inc) in RANGES.items():
-        object.__setattr__(p, name, check_real(name, getattr(p, name), lo, lo_inc, hi, hi_inc, unit_of(name)))
-    for name, (lo, hi) in INTEGER_RANGES.items():
-        object.__setattr__(p, name, check_int(name, getattr(p, name), lo, hi))
+    check_fields(p, RANGES, INTEGER_RANGES, unit_of)
     for bearing in BEARINGS:
-        if not isinstance(getattr(p, bearing), RotorBearingParameters):
+        if not isinstance(getattr(p, bearing), BallBearingParameters):
             raise ParameterError(f"{bearing} = {getattr(p, bearing)!r} is not allowed: must be a "
-                                 f"RotorBearingParameters")
+                                 f"BallBearingParameters (a RotorBearingParameters' is its .bearing)")
     if p.polar_inertia > 2.0 * p.transverse_inertia:
         raise ParameterError(
             f"polar_inertia = {p.polar_inertia!r} is not allowed: a rigid body's polar moment of inertia is at most "
