@@ -11,6 +11,7 @@ import dataclasses
 import math
 from xml.etree import ElementTree as ET
 
+from rotorbearing.bearing import interval_outputs, parameters as bearing_parameters, run as bearing_run
 from rotorbearing.interface import registry
 from rotorbearing.interface.references import INDEPENDENT
 from rotorbearing.interface.variables import CALCULATED_PARAMETER, OUTPUT, PARAMETER, UNITS
@@ -122,6 +123,7 @@ class Interface:
     arrays: tuple = ()                 # FMI 3.0 array outputs (Variable with a dimension)
     structural: tuple[str, ...] = ()   # FMI 3.0 structural parameters (the arrays' sizes)
     references: object = None          # the model's value references (rotorbearing.interface.references)
+    bearings: tuple[str, ...] = ()     # its bearings' name prefixes ("" for one unprefixed)
 
     def value_reference(self, name: str) -> int:
         """The lock's value reference of a variable, an array or (FMI 3.0) the time."""
@@ -278,6 +280,12 @@ def c_variable_table(interface: Interface) -> tuple[str, str]:
         macros[macro] = v.name
         lines.append(f"#define {macro} {interface.value_reference(v.name)}")
     lines.append(f"#define {c_name(INDEPENDENT)} {interface.value_reference(INDEPENDENT)}   /* FMI 3.0 only */")
+    if interface.bearings:
+        names = ", ".join(f'"{prefix[:-1]}"' for prefix in interface.bearings)
+        refs = ", ".join(f"RB_BEARING_REFS({prefix.replace('.', '_')})" for prefix in interface.bearings)
+        lines += ["", "/* the model's bearings (bearing_config.h): how messages name them, their value references */",
+                  f"#define MODEL_BEARINGS {len(interface.bearings)}", f"#define MODEL_BEARING_NAMES {{{names}}}",
+                  f"#define MODEL_BEARING_REFS {{{refs}}}"]
     lines += ["", "extern const VariableInfo VARIABLES[N_VARIABLES];", "", "#endif", ""]
     header = "\n".join(lines)
 
@@ -301,3 +309,45 @@ def c_variable_table(interface: Interface) -> tuple[str, str]:
                         "#include <math.h>", "#include <stddef.h>", "", '#include "model_config.h"', "",
                         "const VariableInfo VARIABLES[N_VARIABLES] = {", *rows, "};", ""])
     return header, source
+
+
+def _wrapped(items, indent: str, end: str = "", width: int = 112) -> list[str]:
+    """``items`` joined by ", " into lines of at most ``width`` characters, each after ``indent``;
+    ``end`` after the last."""
+    lines, line = [], ""
+    for item in items:
+        if line and len(indent) + len(line) + len(item) + 1 > width:
+            lines.append(indent + line + ",")
+            line = ""
+        line += (", " if line else "") + item
+    return lines + [indent + line + end]
+
+
+def c_bearing_config() -> str:
+    """bearing_config.h: one bearing's variables as the native models name them (bearing_outputs.c),
+    from the core's tables: the interval outputs' order ``RB_OUT_*`` (bearing/interval_outputs.py),
+    the struct of a bearing's value references ``RbBearingRefs`` (its parameters, envelope inputs,
+    interval outputs, operating point and ratings used) and its initializer ``RB_BEARING_REFS(P)``
+    of the variables named P<name> (VR_P<name> in model_config.h)."""
+    fields, conditions = bearing_parameters.FIELDS, bearing_run.CONDITIONS
+    interval = interval_outputs.OUTPUTS + interval_outputs.ENVELOPE_OUTPUTS
+    tail = bearing_run.CONDITION_OUTPUTS + bearing_run.CALCULATED
+
+    def refs(names, indent, end=""):
+        return _wrapped([f"VR_##P##{n}" for n in names], indent, end)
+
+    initializer = (["{"] + refs(fields + conditions, " ", ",") + [" {"] + refs(interval, "  ") + [" },"]
+                   + refs(tail, " ") + ["}"])
+    return "\n".join([
+        "/* Written by build_fmu.py from one bearing's variables (rotorbearing/bearing/): do not edit. */",
+        "#ifndef ROTORBEARING_BEARING_CONFIG_H", "#define ROTORBEARING_BEARING_CONFIG_H", "",
+        "/* interval.OUTPUTS, then interval.ENVELOPE_OUTPUTS */",
+        "enum {", *_wrapped([f"RB_OUT_{n.upper()}" for n in interval] + ["RB_INTERVAL_OUTPUTS"], "    "), "};", "",
+        "/* the value references of one bearing's variables in the model's table */", "typedef struct {",
+        "    /* parameters */", "    unsigned int", *_wrapped(fields, "        ", ";"),
+        "    /* the envelope's inputs */", "    unsigned int", *_wrapped(conditions, "        ", ";"),
+        "    /* outputs and calculated parameters */", "    unsigned int interval[RB_INTERVAL_OUTPUTS];",
+        "    unsigned int", *_wrapped(tail, "        ", ";"), "} RbBearingRefs;", "",
+        "/* the RbBearingRefs of the variables named P<name> (VR_P<name> in model_config.h); P may be empty */",
+        "#define RB_BEARING_REFS(P) \\", *[f"    {line} \\" for line in initializer[:-1]], f"    {initializer[-1]}",
+        "", "#endif", ""])

@@ -54,10 +54,19 @@ def fmi_headers() -> Path:
     return folder
 
 
+#: what the build writes from the model's interface, beside the sources it copies
+GENERATED = ("model_config.h", "model_config.c", "bearing_config.h")
+
+
 def source_files(name: str, fmi_version: int) -> list[str]:
     model = MODEL_SOURCE[name]
-    return COMMON + MODEL_EXTRAS.get(name, []) + [f"{model}.c", f"{model}.h", API[fmi_version], "model_config.h",
-                                                  "model_config.c"]
+    generated = ["model_config.h", "model_config.c"] + (["bearing_config.h"] if _bearings(name) else [])
+    return COMMON + MODEL_EXTRAS.get(name, []) + [f"{model}.c", f"{model}.h", API[fmi_version]] + generated
+
+
+def _bearings(name: str) -> tuple[str, ...]:
+    """The name prefixes of model ``name``'s bearings (its interface's BEARING_PREFIXES)."""
+    return tuple(getattr(registry.interface_of(name), "BEARING_PREFIXES", ()))
 
 
 def _token(interface: md.Interface, fmi_version: int) -> str:
@@ -67,6 +76,8 @@ def _token(interface: md.Interface, fmi_version: int) -> str:
                                                                    for e in "ch"])):
         digest.update((NATIVE / name).read_bytes())
     digest.update(repr((interface.name, fmi_version, interface.variables, interface.arrays)).encode())
+    if interface.bearings:
+        digest.update(md.c_bearing_config().encode())
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "rotorbearing:" + digest.hexdigest())) + "}"
 
 
@@ -77,7 +88,7 @@ def interface_of(name: str, fmi_version: int) -> md.Interface:
     arrays = tuple(module.ARRAY_OUTPUTS)
     interface = md.Interface(name, tuple(module.VARIABLES), md.declared_ranges(module), module.DESCRIPTION,
                              AUTHOR, __version__, tuple(module.DEFAULT_EXPERIMENT), "", arrays,
-                             tuple(sorted({a.dimension for a in arrays})), module.REFERENCES)
+                             tuple(sorted({a.dimension for a in arrays})), module.REFERENCES, _bearings(name))
     return dataclasses.replace(interface, token=_token(interface, fmi_version))
 
 
@@ -115,11 +126,13 @@ def build_native(name: str, fmi_version: int, dest: Path, toolchains=None) -> tu
         sources = root / "sources"
         sources.mkdir(parents=True)
         for f in files:
-            if not f.startswith("model_config."):
+            if f not in GENERATED:
                 shutil.copy2(NATIVE / f, sources / f)
         header, table = md.c_variable_table(interface)
         (sources / "model_config.h").write_text(header, encoding="utf-8")
         (sources / "model_config.c").write_text(table, encoding="utf-8")
+        if interface.bearings:
+            (sources / "bearing_config.h").write_text(md.c_bearing_config(), encoding="utf-8")
         if fmi_version == 2:
             (root / "modelDescription.xml").write_bytes(md.fmi2_native(interface, [f for f in files if f.endswith(".c")]))
         else:

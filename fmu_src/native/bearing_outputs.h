@@ -2,59 +2,18 @@
  * clearance and viscosity from its envelope inputs, and its outputs of each communication interval, the
  * same arithmetic, operation for operation, as rotorbearing/bearing/interval_outputs.py.  Shared by the models with a
  * bearing (rotor_bearing.c: one; two_bearing.c: two, their variables prefixed), which name the bearing's
- * variables by an RbBearingRefs. */
+ * variables by an RbBearingRefs (bearing_config.h, written by the build from the core's tables). */
 #ifndef ROTORBEARING_BEARING_OUTPUTS_H
 #define ROTORBEARING_BEARING_OUTPUTS_H
 
 #include <stddef.h>
 #include <stdint.h>
 
+#include "bearing_config.h"    /* RB_OUT_*, RbBearingRefs, RB_BEARING_REFS: written by the build */
 #include "envelope.h"
 #include "kernel.h"
 
 struct Instance;
-
-/* interval.OUTPUTS, then interval.ENVELOPE_OUTPUTS */
-enum { RB_OUT_X_MEAN, RB_OUT_Y_MEAN, RB_OUT_X_P2P, RB_OUT_Y_P2P, RB_OUT_DISPLACEMENT_RMS, RB_OUT_ACCELERATION_RMS,
-       RB_OUT_MAX_BALL_LOAD_PEAK, RB_OUT_MAX_CONTACT_PRESSURE, RB_OUT_FRICTION_TORQUE, RB_OUT_POWER_LOSS,
-       RB_OUT_ENERGY_LOSS, RB_OUT_L10_LIFE, RB_OUT_FILM_THICKNESS, RB_OUT_LAMBDA_RATIO, RB_OUT_VISCOSITY_RATIO,
-       RB_OUT_LIFE_MODIFICATION_FACTOR, RB_OUT_L10M_LIFE, RB_OUT_MINIMUM_LOAD_RATIO, RB_INTERVAL_OUTPUTS };
-
-/* the value references of one bearing's variables in the model's table */
-typedef struct {
-    /* parameters */
-    unsigned int damping, contact_stiffness, n_balls, inner_race_radius, outer_race_radius, ball_diameter,
-        radial_clearance, lubricant_viscosity, viscous_friction_factor, dynamic_load_rating, static_load_rating,
-        groove_conformity, defect_location, defect_width, defect_depth, defect_angle, outer_waviness_order,
-        outer_waviness_amplitude, inner_waviness_order, inner_waviness_amplitude, reference_temperature,
-        thermal_expansion, viscosity_40, viscosity_100, surface_roughness, pressure_viscosity_coefficient,
-        lubricant_density, contamination_factor, fatigue_load_limit;
-    /* the envelope's inputs */
-    unsigned int inner_ring_temperature, outer_ring_temperature, oil_temperature, viscosity_factor;
-    /* outputs and calculated parameters */
-    unsigned int interval[RB_INTERVAL_OUTPUTS];
-    unsigned int operating_clearance, operating_viscosity, dynamic_load_rating_used, static_load_rating_used,
-        fatigue_load_limit_used;
-} RbBearingRefs;
-
-/* the RbBearingRefs of the variables named PREFIX<name> (VR_PREFIX<name> in model_config.h); PREFIX may be empty */
-#define RB_BEARING_REFS(P)                                                                                           \
-    {VR_##P##damping, VR_##P##contact_stiffness, VR_##P##n_balls, VR_##P##inner_race_radius,                          \
-     VR_##P##outer_race_radius, VR_##P##ball_diameter, VR_##P##radial_clearance, VR_##P##lubricant_viscosity,         \
-     VR_##P##viscous_friction_factor, VR_##P##dynamic_load_rating, VR_##P##static_load_rating,                        \
-     VR_##P##groove_conformity, VR_##P##defect_location, VR_##P##defect_width, VR_##P##defect_depth,                  \
-     VR_##P##defect_angle, VR_##P##outer_waviness_order, VR_##P##outer_waviness_amplitude,                            \
-     VR_##P##inner_waviness_order, VR_##P##inner_waviness_amplitude, VR_##P##reference_temperature,                   \
-     VR_##P##thermal_expansion, VR_##P##viscosity_40, VR_##P##viscosity_100, VR_##P##surface_roughness,               \
-     VR_##P##pressure_viscosity_coefficient, VR_##P##lubricant_density, VR_##P##contamination_factor,                 \
-     VR_##P##fatigue_load_limit, VR_##P##inner_ring_temperature, VR_##P##outer_ring_temperature,                      \
-     VR_##P##oil_temperature, VR_##P##viscosity_factor,                                                              \
-     {VR_##P##x_mean, VR_##P##y_mean, VR_##P##x_p2p, VR_##P##y_p2p, VR_##P##displacement_rms,                         \
-      VR_##P##acceleration_rms, VR_##P##max_ball_load_peak, VR_##P##max_contact_pressure, VR_##P##friction_torque,    \
-      VR_##P##power_loss, VR_##P##energy_loss, VR_##P##l10_life, VR_##P##film_thickness, VR_##P##lambda_ratio,        \
-      VR_##P##viscosity_ratio, VR_##P##life_modification_factor, VR_##P##l10m_life, VR_##P##minimum_load_ratio},      \
-     VR_##P##operating_clearance, VR_##P##operating_viscosity, VR_##P##dynamic_load_rating_used,                      \
-     VR_##P##static_load_rating_used, VR_##P##fatigue_load_limit_used}
 
 #define RB_KEPT_SIZE 4
 

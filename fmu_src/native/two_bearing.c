@@ -11,8 +11,8 @@
 
 #define V(name) VALUE(inst, VR_##name)
 
-static const RbBearingRefs BEARINGS[2] = {RB_BEARING_REFS(bearing_a_), RB_BEARING_REFS(bearing_b_)};
-static const char *const NAMES[2] = {"bearing_a", "bearing_b"};
+static const RbBearingRefs BEARINGS[MODEL_BEARINGS] = MODEL_BEARING_REFS;
+static const char *const NAMES[MODEL_BEARINGS] = MODEL_BEARING_NAMES;
 
 /* the outputs of a record row (two_bearing.RECORD_COLUMNS): the rotor's, then each bearing's, and its f_vc */
 static const unsigned int ROTOR_OUTPUTS[TB_ROTOR_COLUMNS] = {

@@ -45,6 +45,8 @@ _TABLE = ROTOR_PARAMETERS + (
 ) + bearing_variables("", RotorBearingParameters(), tuple)   # its own names
 _ARRAYS = (ball_loads("", tuple),)
 
+#: its bearings' name prefixes: one, unprefixed
+BEARING_PREFIXES = ("",)
 REFERENCES = references.assign(NAME, [v.name for v in _TABLE], [a.name for a in _ARRAYS])
 VARIABLES = references.in_reference_order(_TABLE, REFERENCES)
 #: what FMI 3.0 can say and 2.0 cannot (the native FMI 3.0 FMU has it)

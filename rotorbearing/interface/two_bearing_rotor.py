@@ -99,6 +99,8 @@ _TABLE = ROTOR_PARAMETERS + (
     (bearing_variables(f"{b}.", default_bearing(), _depends(b)) + _station(b) for b in BEARINGS), ())
 _ARRAYS = tuple(ball_loads(f"{b}.", _everything) for b in BEARINGS)
 
+#: its bearings' name prefixes, one per station
+BEARING_PREFIXES = tuple(f"{b}." for b in BEARINGS)
 REFERENCES = references.assign(NAME, [v.name for v in _TABLE], [a.name for a in _ARRAYS])
 VARIABLES = references.in_reference_order(_TABLE, REFERENCES)
 #: what FMI 3.0 can say and 2.0 cannot (the native FMI 3.0 FMU has it)
