@@ -76,3 +76,14 @@ def test_documentation_and_icon_inside(fmu_dir, fmu):
     for name, (causality, unit) in declared.items():
         assert documented[name] == (causality, unit or "1"), name
     assert "Equations in brief" in page and "Limits" in page and "Sources" in page
+
+
+def test_each_model_has_its_own_icon_and_a_new_one_the_generic():
+    """The registry's models and the system FMU each draw their own icon; a model without one (a new
+    model, before it is given its own) gets the generic ring and hub, not a refusal to build."""
+    from fmu_src.build_machinery.fmu_documentation import icon_rgba
+    from rotorbearing.interface import registry
+    icons = {name: icon_rgba(name).tobytes() for name in registry.NAMES + ("EVCompressor", "NoSuchModel")}
+    assert len(set(icons.values())) == len(icons)
+    generic = icon_rgba("NoSuchModel")
+    assert generic[..., 3].mean() > 50       # drawn: a quarter of the square or more is opaque

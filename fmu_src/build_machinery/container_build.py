@@ -44,6 +44,30 @@ DESCRIPTION = ("The EV e-compressor's drivetrain as one FMU: MotorLoad (drive, s
                "Unbalance and RotorBearing (rotor on its ball bearing) with the friction fed back, "
                "coupled as the harness couples them at an inner step of 1e-4 s")
 
+#: the FMU's documentation page: what it is, its equations in brief, its sources and its limits
+NOTES = {
+    "summary": "The built-in system as one FMU: MotorLoad (the drive: inertia, PI speed control, the "
+               "compressor's load torque), Unbalance and RotorBearing, with RotorBearing's friction "
+               "torque fed back to MotorLoad, each the native FMU of the same name, stepped by "
+               "fmu-manipulation-toolbox's FMU container at an inner step of 1e-4 s.",
+    "equations": [
+        "the equations of MotorLoad, Unbalance and RotorBearing (see their documentation)",
+        "coupling: Jacobi, as the harness's master: MotorLoad steps in parallel with an inner "
+        "container that steps Unbalance, then RotorBearing, so that the unbalance force of the "
+        "step's start reaches the bearing within the step; the friction torque reaches the drive "
+        "one inner step later",
+        "bit for bit `python -m harness simulate --native` at 1e-4 s",
+    ],
+    "sources": ["fmu-manipulation-toolbox (Renault, BSD-2-Clause): the FMU container"],
+    "limits": [
+        "A communication step must be a whole number of inner steps (1e-4 s).",
+        "RotorBearing's interval outputs (x_p2p, displacement_rms, the friction and power means) "
+        "cover its last inner step, not the communication interval; the totals (energy_loss, the "
+        "lives) cover the whole run.",
+        "No FMU state get/set or serialization.",
+    ],
+}
+
 
 class ContainerBuildError(Exception):
     pass
@@ -105,7 +129,7 @@ def _interface(root: ET.Element) -> md.Interface:
     experiment = root.find("DefaultExperiment")
     return md.Interface(CONTAINER_NAME, tuple(variables), {}, DESCRIPTION, ATTRIBUTES["author"], "1.0",
                         (float(experiment.get("startTime")), float(experiment.get("stopTime")),
-                         float(experiment.get("stepSize"))), "")
+                         float(experiment.get("stepSize"))), "", notes=NOTES)
 
 
 def _write_with_attributes(packed: Path, target: Path, units: dict[str, str]):

@@ -124,6 +124,7 @@ class Interface:
     structural: tuple[str, ...] = ()   # FMI 3.0 structural parameters (the arrays' sizes)
     references: object = None          # the model's value references (rotorbearing.interface.references)
     bearings: tuple[str, ...] = ()     # its bearings' name prefixes ("" for one unprefixed)
+    notes: dict = dataclasses.field(default_factory=dict)   # its documentation page's (fmu_documentation)
 
     def value_reference(self, name: str) -> int:
         """The lock's value reference of a variable, an array or (FMI 3.0) the time."""

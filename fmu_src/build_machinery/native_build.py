@@ -88,7 +88,7 @@ def interface_of(name: str, fmi_version: int) -> md.Interface:
     arrays = tuple(module.ARRAY_OUTPUTS)
     interface = md.Interface(name, tuple(module.VARIABLES), md.declared_ranges(module), module.DESCRIPTION,
                              AUTHOR, __version__, tuple(module.DEFAULT_EXPERIMENT), "", arrays,
-                             tuple(sorted({a.dimension for a in arrays})), module.REFERENCES, _bearings(name))
+                             tuple(sorted({a.dimension for a in arrays})), module.REFERENCES, _bearings(name), module.NOTES)
     return dataclasses.replace(interface, token=_token(interface, fmi_version))
 
 

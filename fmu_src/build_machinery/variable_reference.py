@@ -11,7 +11,7 @@ from pathlib import Path
 
 from rotorbearing.interface.registry import NAMES as MODELS
 
-from .fmu_documentation import NOTES, range_text, start_text
+from .fmu_documentation import range_text, start_text
 from .native_build import interface_of
 
 
@@ -22,7 +22,7 @@ def _cell(text) -> str:
 def model_section(name: str) -> list[str]:
     interface = interface_of(name, 3)
     start, stop, step = interface.default_experiment
-    lines = [f"## {name}", "", interface.description + ".", "", NOTES[name]["summary"], "",
+    lines = [f"## {name}", "", interface.description + ".", "", interface.notes["summary"], "",
              f"Default experiment: {start:g} to {stop:g} s, communication step {step:g} s.", "",
              "| name | causality | type | unit | start | min | max | description |",
              "|---|---|---|---|---|---|---|---|"]

@@ -41,3 +41,24 @@ PARAMETER_NAMES = tuple(_PARAMETER_NAMES)
 #: the parameters' ranges, as the model validates them: (lower, inclusive, upper, inclusive); (lowest, highest)
 PARAMETER_RANGES = motor.MOTOR_RANGES
 INTEGER_RANGES = {"use_speed_command": (0, 1), "max_solver_steps_per_step": STEP_LIMIT_RANGE}
+
+#: the FMU's documentation page: what it is, its equations in brief, its sources and its limits
+NOTES = {
+    "summary": "The mechanical side of an EV e-compressor drive: the rotor's inertia, a PI speed "
+               "controller with a torque limit and anti-windup, a scroll compressor's load torque, "
+               "and the bearings' friction torque fed back from RotorBearing.",
+    "equations": [
+        "J ω' = T_motor − T_load(ω) − T_bearing tanh(ω / 1 rad/s)",
+        "T_motor = clamp(K_p e + K_i ∫e dt, −T_max, T_max),   e = ω_ref − ω",
+        "T_load = T_0 tanh(ω / 1 rad/s) + k ω |ω|",
+        "integrated by fixed-step RK4 inside each doStep",
+    ],
+    "sources": [
+        "A small EV air-conditioning compressor (about 1.2 kW at 5500 rpm): inertia, load and "
+        "speed-loop tuning are estimates for that class, stated in the parameters' defaults",
+    ],
+    "limits": [
+        "No electrical dynamics: the torque follows the controller instantly.",
+        "The load torque is a smooth average over the compression cycle, not its pulsation.",
+    ],
+}

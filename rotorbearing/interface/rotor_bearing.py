@@ -56,3 +56,40 @@ PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
 #: the parameters' ranges, as the model validates them: (lower, inclusive, upper, inclusive); (lowest, highest)
 PARAMETER_RANGES = _parameters.RANGES
 INTEGER_RANGES = _parameters.INTEGER_RANGES
+
+#: the FMU's documentation page: what it is, its equations in brief, its sources and its limits
+NOTES = {
+    "summary": "A rigid rotor on one deep-groove ball bearing (NSK 6002 by default), two degrees of "
+               "freedom (x along the radial load, y across it), integrated by fixed-step RK4 inside each doStep. "
+               "The balls orbit with the cage, so the bearing's stiffness varies at the ball-pass "
+               "(varying-compliance) frequency; with the radial internal clearance and the Hertzian "
+               "contact this makes the response nonlinear.",
+    "equations": [
+        "m x'' + c x' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 cos θ_j = W + F_x(t)",
+        "m y'' + c y' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 sin θ_j = F_y(t)",
+        "θ_j = ω_cage t + 2π (j − 1) / N,   ω_cage = ω r_inner / (r_inner + r_outer)",
+        "F_x, F_y: the inputs F_ext_x, F_ext_y (fixed in space) plus F_rot (fixed in the rotor), "
+        "and the unbalance force unbalance·ω² along the rotor angle; W: the constant radial load, along +x",
+        "K: Hertzian contact stiffness of a ball on both races; γ: the radial clearance "
+        "(radial_clearance at reference_temperature, changed by the rings' thermal expansion at "
+        "their operating temperatures; a negative γ is a preload)",
+        "interval outputs (over each communication step): vibration levels, contact pressure, "
+        "friction torque (Palmgren), basic and modified rating life (ISO 281, a_ISO with the "
+        "lubricant's viscosity ratio κ from ASTM D341 and Hamrock–Dowson film thickness)",
+    ],
+    "sources": [
+        "Dynamic analysis of rotor–ball bearing system of air conditioning motor of electric vehicle "
+        "(the model's equations 8–11 and its study case: NSK 6002, 5500 rpm, 9–11 balls)",
+        "ISO 281:2007 (dynamic load rating, life, a_ISO), ISO 76:2006 (static load rating)",
+        "ASTM D341-09 (viscosity against temperature); Hamrock and Dowson (1977), minimum film thickness",
+        "Harris and Kotzalas, Rolling Bearing Analysis (Hertz contact, kinematics)",
+    ],
+    "limits": [
+        "Radial plane only: no axial load, no tilt of the rotor, no contact angle change.",
+        "Rigid rotor and housing; the bearing's own damping is a viscous coefficient.",
+        "No ball–cage or ball–race slip; the cage turns at its kinematic speed.",
+        "Ring fits (interference on shaft and housing) are not modelled in the clearance.",
+        "Each doStep holds the inputs constant over the step (omega changes linearly with alpha).",
+        "A communication step of more than max_solver_steps_per_step solver steps is refused.",
+    ],
+}

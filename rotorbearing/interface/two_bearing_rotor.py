@@ -110,3 +110,36 @@ ARRAY_OUTPUTS = _ARRAYS
 PARAMETER_RANGES = {**_parameters.RANGES, **{f"{b}.{n}": r for b in BEARINGS for n, r in _bearing.RANGES.items()}}
 INTEGER_RANGES = {**_parameters.INTEGER_RANGES, **{f"{b}.{n}": r for b in BEARINGS
                                                   for n, r in _bearing.INTEGER_RANGES.items()}}
+
+#: the FMU's documentation page: what it is, its equations in brief, its sources and its limits
+NOTES = {
+    "summary": "A rigid rotor on two deep-groove ball bearings (NSK 6002 by default) at the axial stations "
+               "bearing_a_position and bearing_b_position, four degrees of freedom: the centre of mass x, y and "
+               "the tilts about x and y, with the gyroscopic coupling of the polar inertia at speed. Each "
+               "bearing is RotorBearing's (Hertzian contact, clearance, varying compliance with its own cage, "
+               "faults, operating envelope) with its own parameters, prefixed bearing_a. and bearing_b.",
+    "equations": [
+        "station s at axial position z_s: x_s = x + z_s θ_y,  y_s = y − z_s θ_x",
+        "m x'' = W + F_x(t) − Σ_s [c_s x_s' + Σ_j K_s (x_s cos θ_sj + y_s sin θ_sj − γ_s)_+^1.5 cos θ_sj]",
+        "m y'' = F_y(t) − Σ_s [c_s y_s' + Σ_j K_s (x_s cos θ_sj + y_s sin θ_sj − γ_s)_+^1.5 sin θ_sj]",
+        "I_t θ_x'' = M_x − I_p ω θ_y',   I_t θ_y'' = M_y + I_p ω θ_x'",
+        "M_y = Σ z f_x,  M_x = −Σ z f_y over the forces f at their stations (bearings, load at "
+        "load_position, static unbalance and F_rot at unbalance_position), plus the couple unbalance's "
+        "moment couple_unbalance·ω² and M_rot, turning with the rotor",
+        "interval outputs per bearing (over each communication step), as RotorBearing's; "
+        "friction_torque, power_loss, energy_loss: the two bearings' sums",
+    ],
+    "sources": [
+        "Dynamic analysis of rotor–ball bearing system of air conditioning motor of electric vehicle "
+        "(each bearing: its equations 8–11)",
+        "Genta, Dynamics of Rotating Systems (rigid rotor on two supports, gyroscopic moments)",
+        "ISO 281:2007, ISO 76:2006, ASTM D341-09, Hamrock and Dowson (1977), as RotorBearing",
+    ],
+    "limits": [
+        "Rigid rotor: no shaft bending; small tilts (linear kinematics of the stations).",
+        "Each bearing carries radial load only: no axial load, no moment stiffness of a single bearing.",
+        "No ball–cage or ball–race slip; each cage turns at its kinematic speed.",
+        "Each doStep holds the inputs constant over the step (omega changes linearly with alpha).",
+        "A communication step of more than max_solver_steps_per_step solver steps is refused.",
+    ],
+}

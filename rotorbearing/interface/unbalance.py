@@ -53,3 +53,19 @@ PARAMETER_NAMES = tuple(_PARAMETER_NAMES)
 #: the parameters' ranges, as the model validates them: (lower, inclusive, upper, inclusive)
 PARAMETER_RANGES = unbalance.UNBALANCE_RANGES
 INTEGER_RANGES = {}
+
+#: the FMU's documentation page: what it is, its equations in brief, its sources and its limits
+NOTES = {
+    "summary": "The rotor's unbalance as a force in the rotor's frame, from an unbalance m·e or an "
+               "ISO 21940-11 balance grade, growing with the speed and lagging while the rotor "
+               "accelerates; and its couple unbalance as a moment in the rotor's frame, by the same law, "
+               "for a rotor that tilts.",
+    "equations": [
+        "F = U (ω² r̂ − α t̂),   U = m e, or U = m G / ω_s for a balance grade G at service speed ω_s",
+        "r̂ along the unbalance (rotor angle + phase), t̂ its tangent",
+        "couple: the force pair P = U_c (ω² r̂_c − α t̂_c), r̂_c along rotor angle + couple_phase; "
+        "about the fixed axes M_y = P_x, M_x = −P_y",
+    ],
+    "sources": ["ISO 21940-11:2016 (balance quality grades)"],
+    "limits": ["A static unbalance (one plane) and a couple unbalance given apart; a rigid rotor."],
+}
