@@ -48,7 +48,7 @@ def test_an_edited_c_source_rebuilds_the_native_fmus(tmp_path, fmu_dir):
     _ensure(copy)                                   # current: nothing is rebuilt
     assert (copy / "dist" / "native" / "fmi2" / "RotorBearing.fmu").stat().st_mtime_ns == built
 
-    kernel = copy / "fmu_src" / "native" / "kernel.c"
+    kernel = copy / "fmu_src" / "native" / "physics" / "kernel.c"
     kernel.write_bytes(kernel.read_bytes() + b"\n/* an edit after the build */\n")
     assert b"an edit after the build" not in _native_kernel_source(copy)
     _ensure(copy)

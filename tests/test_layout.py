@@ -3,6 +3,7 @@ import of the product's own modules (at the top of a module or inside a function
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -323,3 +324,33 @@ def test_no_product_code_edits_the_import_path():
                     ast.unparse(node.func.value) == "sys.path" and node.func.attr in ("insert", "append", "remove", "extend"):
                 edits.append(f"{path.relative_to(ROOT)}:{node.lineno}")
     assert edits == []
+
+
+# -- the native C in rooms ------------------------------------------------------------------------
+NATIVE_ROOMS = ("fmi", "models", "physics")
+
+
+def _c_includes(path: Path) -> list[str]:
+    return re.findall(r'^#include "([^"]+)"', path.read_text(encoding="utf-8"), flags=re.MULTILINE)
+
+
+def test_the_native_sources_live_in_their_rooms():
+    """fmu_src/native/: fmi/ (the FMI glue and the instance), models/ (one file per model), physics/ (the
+    kernels, the bearing, the envelope, the drive, the stepping); physics uses no model, a model no
+    other model, and each registered C model is in models/."""
+    from rotorbearing.interface import registry
+    native = FMU_SRC / "native"
+    assert sorted(p.name for p in native.iterdir()) == sorted(NATIVE_ROOMS)
+    room_of = {p.name: p.parent.name for p in native.glob("*/*.[ch]")}
+    assert len(room_of) == len(list(native.glob("*/*.[ch]")))          # each name in one room
+    models = {m.native for m in registry.NATIVE}
+    assert {name.rpartition(".")[0] for name, room in room_of.items() if room == "models"} == models
+    wrong = []
+    for path in native.glob("*/*.[ch]"):
+        own = path.name.rpartition(".")[0]
+        for header in _c_includes(path):
+            room = room_of.get(header)          # None: written by the build (model_config.h, bearing_config.h)
+            if room == "models" and (path.parent.name == "physics"
+                                     or (path.parent.name == "models" and header.rpartition(".")[0] != own)):
+                wrong.append(f"{path.relative_to(native)} includes {header}")
+    assert wrong == []

@@ -26,9 +26,14 @@ from . import model_description as md
 from .fmu_documentation import extra_files
 
 NATIVE = Path(__file__).resolve().parents[1] / "native"
+#: the C sources' rooms: fmi/ (the FMI 2.0 and 3.0 glue and the instance), models/ (one file per
+#: model), physics/ (the kernels, the bearing, the envelope, the drive, the stepping); an FMU's
+#: sources/ holds them side by side
+ROOMS = ("fmi", "models", "physics")
 #: each native model's C file stem (the registry's)
 MODEL_SOURCE = {m.name: m.native for m in registry.NATIVE}
-COMMON = ["kernel.c", "envelope.c", "instance.c", "kernel.h", "envelope.h", "variables.h", "model.h", "instance.h"]
+COMMON = ["kernel.c", "envelope.c", "stepping.c", "instance.c", "kernel.h", "envelope.h", "stepping.h", "variables.h",
+          "model.h", "instance.h"]
 #: what a model's file needs beyond the common ones (the registry's: the bearing's outputs, a kernel of its own)
 MODEL_EXTRAS = {m.name: list(m.native_extras) for m in registry.NATIVE if m.native_extras}
 API = {2: "fmi2_functions.c", 3: "fmi3_functions.c"}
@@ -44,6 +49,14 @@ PLATFORMS = {  # FMI version -> (Linux folder, Windows folder)
 
 class NativeBuildError(Exception):
     pass
+
+
+def native_source(name: str) -> Path:
+    """The C source ``name`` in its room of fmu_src/native/."""
+    found = [NATIVE / room / name for room in ROOMS if (NATIVE / room / name).is_file()]
+    if len(found) != 1:
+        raise NativeBuildError(f"{name} is in {len(found)} rooms of {NATIVE} (must be in one of {', '.join(ROOMS)})")
+    return found[0]
 
 
 def fmi_headers() -> Path:
@@ -74,7 +87,7 @@ def _token(interface: md.Interface, fmi_version: int) -> str:
     extras = [f for files in MODEL_EXTRAS.values() for f in files]
     for name in sorted(set(COMMON + extras + [API[fmi_version]] + [f"{m}.{e}" for m in MODEL_SOURCE.values()
                                                                    for e in "ch"])):
-        digest.update((NATIVE / name).read_bytes())
+        digest.update(native_source(name).read_bytes())
     digest.update(repr((interface.name, fmi_version, interface.variables, interface.arrays)).encode())
     if interface.bearings:
         digest.update(md.c_bearing_config().encode())
@@ -127,7 +140,7 @@ def build_native(name: str, fmi_version: int, dest: Path, toolchains=None) -> tu
         sources.mkdir(parents=True)
         for f in files:
             if f not in GENERATED:
-                shutil.copy2(NATIVE / f, sources / f)
+                shutil.copy2(native_source(f), sources / f)
         header, table = md.c_variable_table(interface)
         (sources / "model_config.h").write_text(header, encoding="utf-8")
         (sources / "model_config.c").write_text(table, encoding="utf-8")

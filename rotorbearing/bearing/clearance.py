@@ -10,7 +10,7 @@ temperatures, the diametral clearance changes by
 Bearing Technology*, 5th ed., ch. 4 on thermal clearance changes), and gamma,
 the rotor's radial travel to the first contact, by half of it.  A negative
 gamma is a preload: every ball is in contact with the rotor centred.  The
-native kernel (fmu_src/native/envelope.c) computes the same.
+native kernel (fmu_src/native/physics/envelope.c) computes the same.
 """
 from __future__ import annotations
 

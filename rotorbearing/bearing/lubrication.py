@@ -29,7 +29,7 @@ Rated viscosity nu1 of ISO 281:2007, 9.3.3.2 (nu1 in mm^2/s, n in r/min,
 d_m in mm): 45000 n^-0.83 d_m^-0.5 for n < 1000, 4500 n^-0.5 d_m^-0.5 above.
 
 Everything here is SI outside: m^2/s, K, m, N, rad/s.  The native kernel
-(fmu_src/native/envelope.c) computes the same, operation for operation.
+(fmu_src/native/physics/envelope.c) computes the same, operation for operation.
 """
 from __future__ import annotations
 

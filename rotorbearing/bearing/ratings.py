@@ -13,7 +13,7 @@ standards prescribe between their rows).  The tables hold for raceway groove
 radii of at most 0.52 D (inner) and 0.53 D (outer), those of standard
 bearings.
 
-The native kernel (fmu_src/native/envelope.c) computes the same, operation
+The native kernel (fmu_src/native/physics/envelope.c) computes the same, operation
 for operation.
 """
 from __future__ import annotations

@@ -33,8 +33,8 @@ class Model:
 
 MODELS = (
     Model("RotorBearing", "rotor_bearing", "rotor_bearing", ("bearing_outputs.c", "bearing_outputs.h")),
-    Model("MotorLoad", "motor_load", "motor_load"),
-    Model("Unbalance", "unbalance", "unbalance"),
+    Model("MotorLoad", "motor_load", "motor_load", ("drive.c", "drive.h")),
+    Model("Unbalance", "unbalance", "unbalance", ("drive.c", "drive.h")),
     Model("TwoBearingRotor", "two_bearing_rotor", "two_bearing", ("bearing_outputs.c", "bearing_outputs.h",
                                                                   "two_bearing_kernel.c", "two_bearing_kernel.h")),
 )

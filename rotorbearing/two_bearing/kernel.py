@@ -16,7 +16,7 @@ State ``s`` (float64[11]): x, y [m], vx, vy [m/s], tilt_x, tilt_y [rad], tilt_ra
 rotor angle, cage angle of bearing a, of bearing b [rad].  Over one call the speed is omega + alpha*t and
 the external loads are constant, as in ``kernel.advance``; within a step at constant speed the angles at
 t+h/2 and t+h come from those at t by fixed rotations, and a faulty bearing's fault angles are computed
-at every stage (``contact.fault_angles``).  The native kernel (fmu_src/native/two_bearing_kernel.c)
+at every stage (``contact.fault_angles``).  The native kernel (fmu_src/native/physics/two_bearing_kernel.c)
 computes the same, operation for operation.
 """
 import math

@@ -175,3 +175,84 @@ double rb_modified_life_from_history(double damage_capacity, double modified_dam
     double hours = 1.0 / (3600.0 * fraction_per_second);
     return hours < RB_UNLOADED_LIFE_H ? hours : RB_UNLOADED_LIFE_H;
 }
+
+/* -- friction (rotorbearing/bearing/friction.py) ------------------------------------------ */
+double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0) {
+    double nu_n = viscosity * 1e6 * fabs(omega) * 60.0 / (2.0 * RB_PI);    /* cSt * rpm */
+    double dm3 = pow(pitch_diameter * 1e3, 3.0);                             /* mm^3 */
+    if (nu_n >= 2000.0) return 1e-7 * f0 * pow(nu_n, 2.0 / 3.0) * dm3 * 1e-3;
+    return 160e-7 * f0 * dm3 * 1e-3;
+}
+
+double rb_load_torque_coefficient(double pitch_diameter, double static_load_rating) {
+    return 0.0007 * pitch_diameter / sqrt(static_load_rating);
+}
+
+/* -- Hertz contact pressure (rotorbearing/bearing/hertz.py) ----------------------------------- */
+/* complete elliptic integrals K(m), E(m) by the arithmetic-geometric mean */
+static void elliptic_integrals(double m, double *k_integral, double *e_integral) {
+    double a = 1.0, b = sqrt(1.0 - m), sum = 0.5 * m, power = 0.5;
+    for (int i = 0; i < 40 && fabs(a - b) > 1e-17 * a; i++) {
+        double c = 0.5 * (a - b);
+        double next = 0.5 * (a + b);
+        b = sqrt(a * b);
+        a = next;
+        power *= 2.0;
+        sum += power * c * c;
+    }
+    *k_integral = RB_PI / (2.0 * a);
+    *e_integral = *k_integral * (1.0 - sum);
+}
+
+/* the ellipticity k = a/b of a contact with radius ratio alpha_r = Ry/Rx (> 1), and E_e */
+static void ellipse(double alpha_r, double *k, double *e_e) {
+    double lo = 1.0 + 1e-9, hi = 1e3;
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; i++) {        /* bisection: the residual grows with k */
+        double mid = 0.5 * (lo + hi), fk, ek;
+        elliptic_integrals(1.0 - 1.0 / (mid * mid), &fk, &ek);
+        if ((mid * mid * ek - fk) / (fk - ek) - alpha_r < 0.0) lo = mid;
+        else hi = mid;
+    }
+    double fk;
+    *k = 0.5 * (lo + hi);
+    elliptic_integrals(1.0 - 1.0 / (*k * *k), &fk, e_e);
+}
+
+double rb_ellipticity(double alpha_r) {
+    double k, e_e;
+    ellipse(alpha_r, &k, &e_e);
+    return k;
+}
+
+double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, double conformity, double modulus,
+                               double poisson) {
+    double d = ball_diameter, pd = pitch_diameter;
+    double e_prime = modulus / (1.0 - pow(poisson, 2.0));
+    double ry = conformity * d / (2.0 * conformity - 1.0);
+    double radii[2] = {d * (pd - d) / (2.0 * pd), d * (pd + d) / (2.0 * pd)};
+    double largest = 0.0;
+    for (int i = 0; i < 2; i++) {
+        double rx = radii[i], k, e_e;
+        ellipse(ry / rx, &k, &e_e);
+        double r = 1.0 / (1.0 / rx + 1.0 / ry);
+        double ab_per_q23 = pow(36.0 * k * e_e * e_e * r * r / (RB_PI * RB_PI * e_prime * e_prime), 1.0 / 3.0);
+        double c = 3.0 / (2.0 * RB_PI * ab_per_q23);
+        if (c > largest) largest = c;
+    }
+    return largest;
+}
+
+/* -- rating life (rotorbearing/bearing/life.py) ------------------------------------------------ */
+static double rating_life_hours(double dynamic_load_rating, double equivalent_load, double speed_rpm) {
+    if (!(equivalent_load > 0.0 && fabs(speed_rpm) > 0.0)) return RB_UNLOADED_LIFE_H;
+    double hours = pow(dynamic_load_rating / equivalent_load, 3.0) * 1e6 / (60.0 * fabs(speed_rpm));
+    return hours < RB_UNLOADED_LIFE_H ? hours : RB_UNLOADED_LIFE_H;
+}
+
+double rb_life_from_history(double dynamic_load_rating, double cube_load_revolutions, double revolutions,
+                            double duration) {
+    if (!(revolutions > 0.0 && duration > 0.0)) return RB_UNLOADED_LIFE_H;
+    double equivalent = pow(cube_load_revolutions / revolutions, 1.0 / 3.0);
+    double mean_rpm = revolutions / duration * 60.0 / (2.0 * RB_PI);
+    return rating_life_hours(dynamic_load_rating, equivalent, mean_rpm);
+}

@@ -105,10 +105,8 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     rb_reset_stats(m->run.stats);
     int status = rb_advance(m->state, n_steps, solver_step, h_last, V(omega), V(alpha), &m->bearing,
                             V(radial_load) + V(F_ext_x), V(F_ext_y), rot_a, rot_b, m->run.stats, &done);
-    if (status != RB_OK) {
-        int64_t whole = done < n_steps ? done : n_steps;
-        double t_fail = (double)m->solver_steps * solver_step + m->extra_time + (double)whole * solver_step;
-        m->solver_steps += whole;
+    double t_fail;
+    if (rb_count_steps(&m->solver_steps, &m->extra_time, status, done, n_steps, h_last, solver_step, &t_fail)) {
         char why[128];
         if (status == RB_NOT_FINITE) snprintf(why, sizeof why, "the state became non-finite");
         else snprintf(why, sizeof why, "the displacement exceeded displacement_limit = %.6g m", m->bearing.limit);
@@ -117,8 +115,6 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
                  "unbalance, causes this.", t_fail, why, m->state[0], m->state[1], m->bearing.clearance);
         return 1;
     }
-    m->solver_steps += n_steps;      /* at most 2^31 a step (model_check_step) onto at most 2^53 */
-    m->extra_time += h_last;
     m->speed = V(omega) + V(alpha) * h;
     rb_interval_outputs(inst, &BEARING, &m->run, x_ref, y_ref, V(omega), V(alpha), h);
     update_outputs(inst, rot_a, rot_b);

@@ -1,7 +1,8 @@
 /* The bearing in its operating envelope: load ratings from the geometry, the
- * operating clearance, the oil's viscosity and film, the modified rating life
- * and the minimum load.  The same arithmetic, operation for operation, as
- * rotorbearing/bearing/ratings.py, clearance.py, lubrication.py and life.py. */
+ * operating clearance, the oil's viscosity and film, the friction torque, the
+ * Hertz contact pressure, the rating lives and the minimum load.  The same
+ * arithmetic, operation for operation, as rotorbearing/bearing/ratings.py,
+ * clearance.py, lubrication.py, friction.py, hertz.py and life.py. */
 #ifndef ROTORBEARING_ENVELOPE_H
 #define ROTORBEARING_ENVELOPE_H
 
@@ -50,5 +51,18 @@ double rb_life_modification_factor_at(double film_term, double contamination, do
 /* 2 pi 1e6 C^3: the damage sum that L10m divides, a constant of the bearing */
 double rb_damage_capacity(double dynamic_load_rating);
 double rb_modified_life_from_history(double damage_capacity, double modified_damage, double duration);
+
+/* -- friction, contact stress, life (rotorbearing/bearing/friction.py, hertz.py, life.py) -- */
+double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0);
+double rb_load_torque_coefficient(double pitch_diameter, double static_load_rating);
+double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, double conformity, double modulus,
+                               double poisson);
+/* the exact ellipticity a/b of a contact with radius ratio Ry/Rx (hertz.ellipticity) */
+double rb_ellipticity(double alpha_r);
+double rb_life_from_history(double dynamic_load_rating, double cube_load_revolutions, double revolutions,
+                            double duration);
+#define RB_UNLOADED_LIFE_H 1e12
+#define RB_STEEL_MODULUS 208e9
+#define RB_STEEL_POISSON 0.3
 
 #endif

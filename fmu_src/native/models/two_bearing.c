@@ -182,10 +182,8 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     }
     int status = tb_advance(s, n_steps, solver_step, h_last, V(omega), V(alpha), &m->rotor, loads, m->run[0].stats,
                             m->run[1].stats, &done);
-    if (status != RB_OK) {
-        int64_t whole = done < n_steps ? done : n_steps;
-        double t_fail = (double)m->solver_steps * solver_step + m->extra_time + (double)whole * solver_step;
-        m->solver_steps += whole;
+    double t_fail;
+    if (rb_count_steps(&m->solver_steps, &m->extra_time, status, done, n_steps, h_last, solver_step, &t_fail)) {
         char why[160];
         if (status == RB_NOT_FINITE) snprintf(why, sizeof why, "the state became non-finite");
         else snprintf(why, sizeof why, "a displacement (of the centre or a bearing station) exceeded "
@@ -196,8 +194,6 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
                  s[4], s[5], m->rotor.bearing[0].clearance, m->rotor.bearing[1].clearance);
         return 1;
     }
-    m->solver_steps += n_steps;      /* at most 2^31 a step (model_check_step) onto at most 2^53 */
-    m->extra_time += h_last;
     m->speed = V(omega) + V(alpha) * h;
     for (int i = 0; i < 2; i++)
         rb_interval_outputs(inst, &BEARINGS[i], &m->run[i], refs[i][0], refs[i][1], V(omega), V(alpha), h);

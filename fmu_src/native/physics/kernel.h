@@ -1,19 +1,19 @@
-/* The native kernel: the same equations, in the same order of operations,
- * as the numba kernel in rotorbearing/one_bearing/kernel.py (bearing force, RK4 advance),
- * rotorbearing/drive/motor.py (drive) and rotorbearing/drive/unbalance.py.  A test holds
- * the two equal; any change to the physics goes into both. */
+/* The native kernel: the same equations, in the same order of operations, as the numba kernel of
+ * RotorBearing (rotorbearing/one_bearing/kernel.py: the RK4 advance) and the bearing's contact
+ * (rotorbearing/bearing/contact.py, faults.py: the balls' forces, inlined beside the RK4 loop).
+ * A test holds the two equal; any change to the physics goes into both. */
 #ifndef ROTORBEARING_KERNEL_H
 #define ROTORBEARING_KERNEL_H
 
 #include <stdint.h>
+
+#include "stepping.h"    /* the status codes rb_advance returns */
 
 #define RB_MAX_BALLS 100
 /* kernel.CHANNEL_RESYNC: a fault channel's angle from exact trigonometry every this many steps */
 #define RB_CHANNEL_RESYNC 64
 #define RB_STATE_SIZE 6
 
-/* rb_advance status codes, as kernel.OK, NOT_FINITE, BEYOND_LIMIT */
-enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2 };
 
 /* surface faults, as rotorbearing/bearing/faults.py's fault array: a localized defect
  * (kind 0 none, 1 outer race, 2 inner race, 3 ball) and race waviness */
@@ -80,41 +80,8 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                const RbBearing *b, double fix_x, double fix_y, double rot_a, double rot_b, double *stats,
                int64_t *done);
 
-/* -- friction, contact stress, life (rotorbearing/bearing/friction.py, hertz.py, life.py) -- */
-double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0);
-double rb_load_torque_coefficient(double pitch_diameter, double static_load_rating);
-double rb_pressure_coefficient(double ball_diameter, double pitch_diameter, double conformity, double modulus,
-                               double poisson);
-/* the exact ellipticity a/b of a contact with radius ratio Ry/Rx (hertz.ellipticity) */
-double rb_ellipticity(double alpha_r);
-double rb_life_from_history(double dynamic_load_rating, double cube_load_revolutions, double revolutions,
-                            double duration);
-#define RB_UNLOADED_LIFE_H 1e12
-#define RB_STEEL_MODULUS 208e9
-#define RB_STEEL_POISSON 0.3
-
-/* A duration as whole steps of solver_step plus a shortened last one.  The caller keeps
- * duration/solver_step representable (the FMUs refuse more than max_solver_steps_per_step). */
-void rb_split_duration(double duration, double solver_step, int64_t *n, double *rest);
-
 double rb_cage_ratio(double inner_race_radius, double outer_race_radius);
 double rb_varying_compliance_frequency(double omega, int n_balls, double inner, double outer);
-
-/* -- the drive (rotorbearing/drive/motor.py) ------------------------------------ */
-enum { MP_J, MP_T0, MP_K_LOAD, MP_T_MAX, MP_KP, MP_KI, MP_SPEED, MP_SPEED_START, MP_SPEED_END,
-       MP_RAMP_START, MP_RAMP_TIME, MP_SIZE };
-
-double motor_speed_reference(double t, const double *mp);
-double motor_load_torque(double omega, const double *mp);
-void motor_drive(double t, double omega, double integral, const double *mp, int use_command, double command,
-                 double bearing_torque, double *d_omega, double *d_integral, double *torque);
-void motor_advance(double *s, double t0, int64_t n_steps, double h, double h_last, const double *mp,
-                   int use_command, double command, double bearing_torque);
-
-/* -- the unbalance (rotorbearing/drive/unbalance.py) ------------------------------ */
-void unbalance_rotor_frame_force(double unbalance, double phase, double omega, double alpha,
-                                 double *amplitude, double *direction);
-void unbalance_to_fixed_frame(double amplitude, double direction, double rotor_angle, double *fx, double *fy);
 
 #define RB_PI 3.141592653589793
 #define RB_RPM (2.0 * RB_PI / 60.0)

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "drive.h"
 #include "instance.h"
 #include "kernel.h"
 #include "model.h"

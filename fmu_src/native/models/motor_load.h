@@ -2,6 +2,7 @@
 #ifndef ROTORBEARING_MOTOR_LOAD_H
 #define ROTORBEARING_MOTOR_LOAD_H
 
+#include "drive.h"
 #include "kernel.h"
 
 typedef struct {
