@@ -1,6 +1,6 @@
 /* RotorBearing: a rigid rotor on a deep-groove ball bearing, stepped by the
- * native kernel; the same adapter as fmu_src/RotorBearing.py over
- * rotorbearing/one_bearing/model.py (RotorBearingModel). */
+ * native kernel; what the pythonfmu FMU's run does (rotorbearing/one_bearing/fmu_run.py over
+ * model.py and fmu_step.py), in C. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -127,7 +127,7 @@ int model_inputs_changed(Instance *inst, char *msg, size_t size) {
     return 0;    /* no feedthrough: the outputs describe the last communication point */
 }
 
-/* the checks of RotorBearing.py's _restore_model_state, in its order (the parameters' ranges are checked before) */
+/* the checks of rotorbearing/one_bearing/fmu_run.py's restore, in its order (the parameters' ranges are checked before) */
 int model_restored(Instance *inst, char *msg, size_t size) {
     ModelData *m = &inst->d.model;
     if (!m->initialized) {

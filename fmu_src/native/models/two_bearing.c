@@ -1,6 +1,6 @@
 /* TwoBearingRotor: a rigid rotor (4 degrees of freedom) on two deep-groove ball bearings, stepped by the
- * native kernel (two_bearing_kernel.c); the same adapter as fmu_src/TwoBearingRotor.py over
- * rotorbearing/two_bearing/fmu_step.py and model.py.  Each bearing's parameters, envelope
+ * native kernel (two_bearing_kernel.c); what the pythonfmu FMU's run does (rotorbearing/two_bearing/fmu_run.py
+ * over fmu_step.py and model.py), in C.  Each bearing's parameters, envelope
  * inputs and outputs carry its prefix, bearing_a. or bearing_b. (VR_bearing_a_... in model_config.h). */
 #include <math.h>
 #include <stdio.h>
@@ -209,7 +209,7 @@ int model_inputs_changed(Instance *inst, char *msg, size_t size) {
     return 0;    /* no feedthrough: the outputs describe the last communication point */
 }
 
-/* the checks of TwoBearingRotor.py's _restore_model_state, in its order (the parameters' ranges are checked
+/* the checks of rotorbearing/two_bearing/fmu_run.py's restore, in its order (the parameters' ranges are checked
  * before) */
 int model_restored(Instance *inst, char *msg, size_t size) {
     ModelData *m = &inst->d.model;

@@ -69,7 +69,7 @@ void rb_interval_outputs(struct Instance *inst, const RbBearingRefs *r, RbBearin
 /* interval.minimum_load_warning, once per run: logged with the prefix before the message */
 void rb_warn_minimum_load(struct Instance *inst, const RbBearingRefs *r, RbBearingRun *run, const char *prefix);
 
-/* A restored state's bearing (the checks of the pythonfmu FMUs' _restore_model_state): its totals, then its
+/* A restored state's bearing (the checks of rotorbearing/bearing/run.py's BearingRun.restore): its totals, then its
  * kept operating clearance (put into b, whose other fields rb_set_up_bearing rebuilt) and viscosity.  0, or 1
  * with the message in msg. */
 int rb_restored_totals(const RbBearingRun *run, char *msg, size_t size);
