@@ -14,13 +14,17 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
+from conftest import MODELS
 from fmi_helpers import capturing_callbacks
+from rotorbearing.interface.registry import interface_of
 from stepping import Stepper
 
 FLAVOURS = {"pythonfmu": lambda d, name: d / f"{name}.fmu",
             "native FMI 2.0": lambda d, name: d / "native" / "fmi2" / f"{name}.fmu",
             "native FMI 3.0": lambda d, name: d / "native" / "fmi3" / f"{name}.fmu"}
 TINY = 1e-14        # s: 1e-9 of the default solver step of 1e-5 s is 1e-14 s
+#: the registry's models that take a communication step in solver steps (and limit their count)
+SOLVER_STEPPED = tuple(n for n in MODELS if "max_solver_steps_per_step" in interface_of(n).PARAMETER_NAMES)
 
 
 #: a run with an unbalance, of each model with solver steps
@@ -63,7 +67,7 @@ def test_a_tiny_step_holds_the_outputs_in_both_flavours_and_the_state_restores(n
 
 
 @pytest.mark.parametrize("h", [1e300, 1e10])
-@pytest.mark.parametrize("name", ["RotorBearing", "MotorLoad", "TwoBearingRotor"])
+@pytest.mark.parametrize("name", SOLVER_STEPPED)
 @pytest.mark.parametrize("flavour", FLAVOURS)
 def test_a_step_of_too_many_solver_steps_is_refused_naming_the_step_and_the_limit(flavour, name, h, fmu_dir):
     s = Stepper(FLAVOURS[flavour](fmu_dir, name))
