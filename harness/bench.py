@@ -98,6 +98,32 @@ def bench_faults(quick: bool) -> dict:
             **{f"fault_cost_{k}": statistics.median(v) / base - 1.0 for k, v in times.items() if k != "off"}}
 
 
+def bench_kernel_3d(quick: bool) -> dict:
+    """The contact in three dimensions (contact_model 1) against the paper's radial contact, the same
+    11-ball advance, interleaved, medians: ``kernel_3d_ratio`` in the paper's case (3 balls loaded),
+    ``kernel_3d_preloaded_ratio`` under a 50 N wave-spring preload against the radial contact with every
+    ball loaded too (a negative clearance)."""
+    import rotorbearing as rb
+    from rotorbearing.one_bearing.model import RotorBearingInputs
+    span = 0.1 if quick else 0.4
+    cases = {"radial": {}, "3d": {"contact_model": 1}, "radial_all_loaded": {"radial_clearance": -1e-6},
+             "3d_preloaded": {"contact_model": 1, "axial_preload": 50.0}}
+    models = {k: rb.RotorBearingModel(rb.RotorBearingParameters(**c)) for k, c in cases.items()}
+    inputs = RotorBearingInputs()
+    for m in models.values():
+        m.advance(1e-3, inputs)          # compile outside the timing
+    times = {k: [] for k in cases}
+    for _ in range(5 if quick else 9):
+        for k, m in models.items():
+            start = time.perf_counter()
+            m.advance(span, inputs)
+            times[k].append(time.perf_counter() - start)
+    median = {k: statistics.median(v) for k, v in times.items()}
+    return {"kernel_3d_steps_per_s": span / 1e-5 / median["3d"],
+            "kernel_3d_ratio": median["radial"] / median["3d"],
+            "kernel_3d_preloaded_ratio": median["radial_all_loaded"] / median["3d_preloaded"]}
+
+
 def bench_fault_off_against_main(quick: bool) -> dict:
     """The defect-free path against its own arithmetic without the fault branch: the
     same advance, no fault, with an empty fault array, against the median of a second
@@ -481,7 +507,8 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
                                                    figures["native_coupled_rtf"])),
              ("native doStep in a C host", lambda: bench_native_dostep(native_fmu)),
              ("drive cycle", lambda: bench_drive_cycle(quick)),
-             ("faults", lambda: bench_faults(quick)), ("timing noise", lambda: bench_fault_off_against_main(quick)),
+             ("faults", lambda: bench_faults(quick)), ("3D contact", lambda: bench_kernel_3d(quick)),
+             ("timing noise", lambda: bench_fault_off_against_main(quick)),
              ("dataset", lambda: bench_dataset(quick))]
     steps.append(("robustness", lambda: bench_robustness(quick)))
     for name, step in steps:

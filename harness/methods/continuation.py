@@ -40,6 +40,8 @@ def run_branch(name: str, values, base: dict, direction: str, settings: BranchSe
         r = rb.simulate(params, stop_time=stop, output_interval=settings.output_interval, state0=state)
         last = r[-1]
         state = [last["x"], last["y"], last["vx"], last["vy"], last["rotor_angle"], last["cage_angle"]]
+        if "z" in r.dtype.names:           # the three-dimensional contact's axial motion goes on too
+            state += [last["z"], last["vz"]]
         if settings.section == "revolution":
             angle, period, rate = r["rotor_angle"], 2 * math.pi, params.omega
         else:
@@ -71,6 +73,10 @@ def branch_stop_time(params, settle: float, settings: BranchSettings) -> float:
 JUMP_FACTOR = 1.5
 #: up and down branches that differ by more than this (relative) hold two responses there
 COEXIST_TOLERANCE = 0.1
+#: a change between two peak-to-peaks that both lie below this [m] is no jump: a bearing whose every
+#: ball stays loaded (a preload) vibrates at 1e-13 m, where the ratio of neighbours is a ripple's
+#: (the paper's jumps are between responses of 0.04 to 1 um)
+JUMP_FLOOR = 1e-12
 
 
 @dataclass(frozen=True)
@@ -89,11 +95,13 @@ class Jump:
 def response_jumps(branches: dict, factor: float = JUMP_FACTOR) -> list[Jump]:
     """The jumps of ``{"up": rows, "down": rows}`` (rows as ``run_branch`` returns them, in the
     branch's order): where
-    the peak-to-peak of x or y changes by more than ``factor`` from one value to the next."""
+    the peak-to-peak of x or y changes by more than ``factor`` from one value to the next (one of
+    them above JUMP_FLOOR)."""
     jumps = []
     for direction, rows in branches.items():
         for a, b in zip(rows, rows[1:]):
-            ratios = [max(a[k], b[k]) / max(min(a[k], b[k]), 1e-300) for k in (2, 3)]
+            ratios = [max(a[k], b[k]) / max(min(a[k], b[k]), 1e-300) if max(a[k], b[k]) > JUMP_FLOOR else 1.0
+                      for k in (2, 3)]
             if max(ratios) > factor:
                 jumps.append(Jump(direction, float(a[0]), float(b[0]), (a[2] * 1e6, b[2] * 1e6),
                                   (a[3] * 1e6, b[3] * 1e6)))
@@ -105,7 +113,8 @@ def coexisting(branches: dict, value: float, tolerance: float = COEXIST_TOLERANC
     at = {d: next(r for r in rows if math.isclose(r[0], value, rel_tol=1e-12, abs_tol=1e-12))
           for d, rows in branches.items()}
     up, down = at["up"], at["down"]
-    return any(abs(up[k] - down[k]) > tolerance * max(up[k], down[k]) for k in (2, 3))
+    return any(abs(up[k] - down[k]) > tolerance * max(up[k], down[k]) and max(up[k], down[k]) > JUMP_FLOOR
+               for k in (2, 3))
 
 
 def continuation_values(value: float, span: float, step: float) -> list:

@@ -146,7 +146,7 @@ RANGES = {
     "inner_race_radius": (1e-4, True, 1.0, True),
     "outer_race_radius": (1e-4, True, 1.0, True),
     "ball_diameter": (1e-4, True, 0.5, True),
-    "radial_clearance": (0.0, True, 1e-3, True),
+    "radial_clearance": (-2e-5, True, 1e-3, True),
     "lubricant_viscosity": (0.0, False, 1e-2, True),
     "viscous_friction_factor": (0.0, True, 100.0, True),
     "dynamic_load_rating": (0.0, True, 1e9, True),

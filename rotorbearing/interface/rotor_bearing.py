@@ -19,6 +19,9 @@ DEFAULT_EXPERIMENT = (0.0, 0.1, 1e-4)        # start, stop, communication step [
 #: the inputs, in the order of the core's Inputs
 INPUTS = fmu_run.INPUTS
 _ACCELERATION = FORCE + ("vx_start", "vy_start", "rotor_mass", "damping", "radial_load", "unbalance") + INPUTS
+#: what the three-dimensional contact's outputs depend on at the start (with FORCE)
+_AXIAL = FORCE + ("contact_model", "z_start", "groove_conformity")
+_AXIAL_ACCELERATION = _ACCELERATION + _AXIAL + ("vz_start", "axial_load", "axial_preload", "preload_spring_stiffness")
 
 
 ROTOR_PARAMETERS = parameters_of(RotorBearingParameters, only=tuple(n for n in ROTOR_LEVEL if n != "omega"))
@@ -33,6 +36,8 @@ _TABLE = ROTOR_PARAMETERS + (
     Variable("F_rot_phase", INPUT, "rad",
              "direction of F_rot relative to the rotor angle (it acts along rotor_angle + F_rot_phase)", 0.0,
              bounds=ANGLE_BOUNDS),
+    Variable("F_ext_z", INPUT, "N", "external axial force fixed in space, along +z (contact_model 1)", 0.0,
+             bounds=FORCE_BOUNDS),
     Variable("x", OUTPUT, "m", "rotor displacement along the radial load", initial_dependencies=("x_start",)),
     Variable("y", OUTPUT, "m", "rotor displacement across the radial load", initial_dependencies=("y_start",)),
     Variable("vx", OUTPUT, "m/s", "rotor velocity along the radial load", initial_dependencies=("vx_start",)),
@@ -42,8 +47,26 @@ _TABLE = ROTOR_PARAMETERS + (
              "rotor reads), eqs. 11 at the communication point", initial_dependencies=_ACCELERATION),
     Variable("ay", OUTPUT, "m/s2", "rotor acceleration across the radial load, eqs. 11 at the communication point",
              initial_dependencies=_ACCELERATION),
+    Variable("z", OUTPUT, "m", "rotor axial displacement, along +z (0 with contact_model 0)",
+             initial_dependencies=("z_start", "contact_model")),
+    Variable("vz", OUTPUT, "m/s", "rotor axial velocity (0 with contact_model 0)",
+             initial_dependencies=("vz_start", "contact_model")),
+    Variable("az", OUTPUT, "m/s2", "rotor axial acceleration at the communication point (0 with contact_model 0)",
+             initial_dependencies=_AXIAL_ACCELERATION),
+    Variable("bearing_force_z", OUTPUT, "N", "axial restoring force of the balls on the rotor (acting as -F; 0 "
+             "with contact_model 0)", initial_dependencies=_AXIAL),
+    Variable("bearing_moment_x", OUTPUT, "N.m", "moment of the balls' forces on the inner ring about x, the tilt "
+             "held (acting as -M; 0 with contact_model 0)", initial_dependencies=_AXIAL),
+    Variable("bearing_moment_y", OUTPUT, "N.m", "moment of the balls' forces on the inner ring about y, the tilt "
+             "held (acting as -M; 0 with contact_model 0)", initial_dependencies=_AXIAL),
+    Variable("contact_angle_min", OUTPUT, "rad", "smallest contact angle of the loaded balls (0 with "
+             "contact_model 0, or with no ball loaded)", initial_dependencies=_AXIAL),
+    Variable("contact_angle_max", OUTPUT, "rad", "largest contact angle of the loaded balls (0 with "
+             "contact_model 0, or with no ball loaded)", initial_dependencies=_AXIAL),
 ) + bearing_variables("", RotorBearingParameters(), tuple)   # its own names
-_ARRAYS = (ball_loads("", tuple),)
+_ARRAYS = (ball_loads("", tuple), Variable(
+    "contact_angles", OUTPUT, "rad", "contact angle of each ball's line of contact (ball 1 first; 0 with "
+    "contact_model 0)", initial_dependencies=_AXIAL, dimension="n_balls"))
 
 #: its bearings' name prefixes: one, unprefixed
 BEARING_PREFIXES = ("",)
@@ -63,7 +86,9 @@ NOTES = {
                "freedom (x along the radial load, y across it), integrated by fixed-step RK4 inside each doStep. "
                "The balls orbit with the cage, so the bearing's stiffness varies at the ball-pass "
                "(varying-compliance) frequency; with the radial internal clearance and the Hertzian "
-               "contact this makes the response nonlinear.",
+               "contact this makes the response nonlinear. With contact_model = 1 the contact is three-"
+               "dimensional (contact angles, the axial degree of freedom z, an axial load and a wave-spring "
+               "preload).",
     "equations": [
         "m x'' + c x' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 cos θ_j = W + F_x(t)",
         "m y'' + c y' + Σ_j K (x cos θ_j + y sin θ_j − γ)_+^1.5 sin θ_j = F_y(t)",
@@ -73,6 +98,11 @@ NOTES = {
         "K: Hertzian contact stiffness of a ball on both races; γ: the radial clearance "
         "(radial_clearance at reference_temperature, changed by the rings' thermal expansion at "
         "their operating temperatures; a negative γ is a preload)",
+        "contact_model 1, the contact in three dimensions: ball j compressed by δ_j = √((A − γ + u_j)² + z²) − A, "
+        "u_j = x cos θ_j + y sin θ_j, A = (2f − 1) D the grooves' curvature centres' distance; its load K δ_j^1.5 "
+        "acts along the contact angle α_j = atan2(z, A − γ + u_j), radially and axially",
+        "m z'' + c z' + Σ_j K δ_j^1.5 sin α_j = axial_load + axial_preload − preload_spring_stiffness·z + F_ext_z "
+        "(contact_model 1; the tilt held, the balls' moment an output)",
         "interval outputs (over each communication step): vibration levels, contact pressure, "
         "friction torque (Palmgren), basic and modified rating life (ISO 281, a_ISO with the "
         "lubricant's viscosity ratio κ from ASTM D341 and Hamrock–Dowson film thickness)",
@@ -82,10 +112,14 @@ NOTES = {
         "(the model's equations 8–11 and its study case: NSK 6002, 5500 rpm, 9–11 balls)",
         "ISO 281:2007 (dynamic load rating, life, a_ISO), ISO 76:2006 (static load rating)",
         "ASTM D341-09 (viscosity against temperature); Hamrock and Dowson (1977), minimum film thickness",
-        "Harris and Kotzalas, Rolling Bearing Analysis (Hertz contact, kinematics)",
+        "Harris and Kotzalas, Rolling Bearing Analysis (Hertz contact, kinematics; the groove curvature centres "
+        "of the three-dimensional contact)",
     ],
     "limits": [
-        "Radial plane only: no axial load, no tilt of the rotor, no contact angle change.",
+        "contact_model 0 (the default, the paper's): radial plane only, no axial load, no contact angle change. "
+        "contact_model 1: the axial degree of freedom and the contact angles; the rotor's tilt is held (its "
+        "moment is a reaction), the balls' centrifugal force is left out (docs/bearing-3d.md gives its size), "
+        "and surface faults are refused with it.",
         "Rigid rotor and housing; the bearing's own damping is a viscous coefficient.",
         "No ball–cage or ball–race slip; the cage turns at its kinematic speed.",
         "Ring fits (interference on shaft and housing) are not modelled in the clearance.",

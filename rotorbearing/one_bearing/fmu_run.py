@@ -11,14 +11,13 @@ import dataclasses
 import operator
 
 from ..bearing.run import CONDITIONS, BearingRun
-from ..loads import Inputs
 from ..stepping import restored_floats, restored_step_count
 from . import fmu_step
-from .model import RotorBearingModel
+from .model import RotorBearingInputs, RotorBearingModel, axial_constants
 from .parameters import RotorBearingParameters, field_names
 
-#: the held inputs, in the order of ``Inputs``
-INPUTS = tuple(f.name for f in dataclasses.fields(Inputs))
+#: the held inputs, in the order of ``RotorBearingInputs``
+INPUTS = tuple(f.name for f in dataclasses.fields(RotorBearingInputs))
 #: the outputs in ``outputs`` (written in place by each step), and those of the interval among them
 OUTPUTS = fmu_step.OUTPUTS
 INTERVAL_OUTPUTS = OUTPUTS[len(fmu_step.STATE_OUTPUTS):]
@@ -46,7 +45,7 @@ class RotorBearingRun:
         self.model = RotorBearingModel(params)
         self.work = fmu_step.new_work()
         self.bearing = BearingRun(params.bearing, fmu_step.totals_of(self.work))
-        self._packed = fmu_step.pack(params, self.bearing.constants)
+        self._packed = fmu_step.pack(params, self.bearing.constants, axial_constants(params))
         self.inputs = inputs
         self.speed = inputs[0]          # rad/s at the communication point
         self.set_conditions(conditions)
@@ -83,7 +82,7 @@ class RotorBearingRun:
 
     def state_outputs(self) -> dict:
         """The outputs at the communication point (fmu_step.STATE_OUTPUTS), from the state."""
-        return self.model.outputs_at_state(Inputs(*self.inputs), self.speed, self._packed, self.work)
+        return self.model.outputs_at_state(RotorBearingInputs(*self.inputs), self.speed, self._packed, self.work)
 
     def operating_point(self) -> dict:
         """The bearing's operating clearance and viscosity, by the FMU's names."""
@@ -110,7 +109,8 @@ class RotorBearingRun:
         model = self.model
         state = restored_floats(data["state"], len(model.state), "the state vector is not valid")
         limit = self.params.displacement_limit
-        if not (abs(state[0]) < limit and abs(state[1]) < limit):    # the kernel never keeps a state beyond it
+        # the kernel never keeps a state beyond it
+        if not all(abs(state[i]) < limit for i in ((0, 1, 6) if model.three_dimensional else (0, 1))):
             raise ValueError("the state vector is not valid")
         solver_steps = restored_step_count(data["solver_steps"])
         extra_time, speed, *totals = restored_floats([data["extra_time"], data["speed"], *data["totals"]],

@@ -18,17 +18,21 @@ from .. import stepping
 from .._jit import njit
 from ..bearing import contact, interval_outputs as interval
 from ..bearing.kinematics import ball_passage_frequency, cage_ratio
-from . import kernel
+from . import kernel, kernel_3d
 
-#: the outputs at the communication point (a kernel record, then f_vc), then the interval's
+#: the outputs at the communication point (a kernel record, then f_vc), then the interval's, then the
+#: axial motion's and the three-dimensional contact's at the communication point (0 with contact_model 0)
 STATE_OUTPUTS = kernel.RECORD_COLUMNS + ("f_vc",)
-OUTPUTS = STATE_OUTPUTS + interval.OUTPUTS + interval.ENVELOPE_OUTPUTS
+AXIAL_OUTPUTS = kernel_3d.AXIAL_COLUMNS
+OUTPUTS = STATE_OUTPUTS + interval.OUTPUTS + interval.ENVELOPE_OUTPUTS + AXIAL_OUTPUTS
 _INTERVAL_AT = len(STATE_OUTPUTS)
+_AXIAL_AT = len(OUTPUTS) - len(AXIAL_OUTPUTS)
+_RECORD_SIZE = len(kernel.RECORD_COLUMNS)
 
 #: ``pack``'s layout: the model's constants, the bearing's (interval.C_*), the ball tables (cos, sin)
 (P_SOLVER_STEP, P_CAGE_RATIO, P_MASS, P_DAMPING, P_STIFFNESS, P_RADIAL_LOAD, P_UNBALANCE, P_LIMIT,
- P_N_BALLS) = range(9)
-P_BEARING = 9
+ P_N_BALLS, P_CONTACT_MODEL, P_GROOVE_DISTANCE, P_LEVER, P_SPRING_STIFFNESS, P_AXIAL_FORCE) = range(14)
+P_BEARING = 14
 P_BALLS = P_BEARING + interval.C_SIZE
 
 #: the work array's layout: kernel statistics, the run's totals (interval.T_*), OUTPUTS
@@ -39,11 +43,13 @@ W_SIZE = W_OUTPUTS + len(OUTPUTS)
 _passage = njit(ball_passage_frequency)
 
 
-def pack(p, constants: interval.BearingConstants) -> np.ndarray:
-    """The constants of parameters ``p`` and the bearing's ``constants`` as ``step`` takes them."""
+def pack(p, constants: interval.BearingConstants, axial: tuple) -> np.ndarray:
+    """The constants of parameters ``p``, the bearing's ``constants`` and the three-dimensional
+    contact's ``axial`` ones (model.axial_constants) as ``step`` takes them."""
     ball_cos, ball_sin = contact.ball_tables(p.n_balls)
     model = (p.solver_step, cage_ratio(p.inner_race_radius, p.outer_race_radius), p.rotor_mass, p.damping,
-             p.contact_stiffness, p.radial_load, p.unbalance, p.displacement_limit, float(p.n_balls))
+             p.contact_stiffness, p.radial_load, p.unbalance, p.displacement_limit, float(p.n_balls),
+             float(p.contact_model), *axial, p.axial_load + p.axial_preload)
     return np.concatenate((np.array(model), constants.as_array(), ball_cos, ball_sin))
 
 
@@ -63,7 +69,7 @@ def outputs_of(work: np.ndarray) -> np.ndarray:
 
 @njit
 def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_x, f_ext_y, f_rot, f_rot_phase,
-         clearance, viscosity):
+         f_ext_z, clearance, viscosity):
     """Advance ``s`` over the communication step ``duration`` [s] (n_steps solver steps, then
     h_last; see kernel.advance) and write OUTPUTS into ``work``; the interval's outputs hold
     when it had no solver step.  Returns (status, steps done, the minimum-load warning is due
@@ -80,17 +86,25 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
     rot_a = f_rot * math.cos(f_rot_phase)
     rot_b = f_rot * math.sin(f_rot_phase)
     contact.reset_stats(stats)
-    status, done = kernel.advance(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha, packed[P_CAGE_RATIO],
-                                  packed[P_MASS], packed[P_DAMPING], clearance, packed[P_STIFFNESS], fix_x, f_ext_y,
-                                  rot_a, rot_b, packed[P_UNBALANCE], ball_cos, ball_sin, packed[P_LIMIT], stats,
-                                  fault)
+    if packed[P_CONTACT_MODEL] == 1.0:
+        status, done = kernel_3d.advance_3d(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha,
+                                            packed[P_CAGE_RATIO], packed[P_MASS], packed[P_DAMPING], clearance,
+                                            packed[P_STIFFNESS], packed[P_GROOVE_DISTANCE], packed[P_LEVER],
+                                            packed[P_SPRING_STIFFNESS], fix_x, f_ext_y,
+                                            packed[P_AXIAL_FORCE] + f_ext_z, rot_a, rot_b, packed[P_UNBALANCE],
+                                            ball_cos, ball_sin, packed[P_LIMIT], stats)
+    else:
+        status, done = kernel.advance(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha,
+                                      packed[P_CAGE_RATIO], packed[P_MASS], packed[P_DAMPING], clearance,
+                                      packed[P_STIFFNESS], fix_x, f_ext_y, rot_a, rot_b, packed[P_UNBALANCE],
+                                      ball_cos, ball_sin, packed[P_LIMIT], stats, fault)
     if status != stepping.OK:
         return status, done, False
     interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, _INTERVAL_AT)
     interval.write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out,
                             _INTERVAL_AT + interval.ENVELOPE_AT)
     write_state_outputs(s, fault, packed, out, omega + alpha * duration, alpha, f_ext_x, f_ext_y, f_rot,
-                        f_rot_phase, clearance)
+                        f_rot_phase, f_ext_z, clearance)
     ratio = out[_INTERVAL_AT + interval.ENVELOPE_AT + 5]
     warn = ratio < 1.0 and totals[interval.T_WARNED_MINIMUM_LOAD] == 0.0
     if warn:
@@ -99,9 +113,22 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
 
 
 @njit
-def write_state_outputs(s, fault, packed, out, speed, alpha, f_ext_x, f_ext_y, f_rot, f_rot_phase, clearance):
-    """STATE_OUTPUTS at state ``s``, the forces of the inputs at ``speed``, into ``out``."""
+def write_state_outputs(s, fault, packed, out, speed, alpha, f_ext_x, f_ext_y, f_rot, f_rot_phase, f_ext_z,
+                        clearance):
+    """STATE_OUTPUTS and AXIAL_OUTPUTS at state ``s``, the forces of the inputs at ``speed``, into ``out``."""
     n = int(packed[P_N_BALLS])
+    if packed[P_CONTACT_MODEL] == 1.0:
+        row = np.empty(len(kernel_3d.RECORD_COLUMNS_3D))
+        kernel_3d.write_record_3d(s, speed, alpha, packed[P_MASS], packed[P_DAMPING], clearance, packed[P_STIFFNESS],
+                                  packed[P_GROOVE_DISTANCE], packed[P_LEVER], packed[P_SPRING_STIFFNESS],
+                                  packed[P_RADIAL_LOAD] + f_ext_x, f_ext_y, packed[P_AXIAL_FORCE] + f_ext_z,
+                                  f_rot * math.cos(f_rot_phase), f_rot * math.sin(f_rot_phase), packed[P_UNBALANCE],
+                                  packed[P_BALLS:P_BALLS + n], packed[P_BALLS + n:P_BALLS + 2 * n], np.empty(n),
+                                  np.empty(n), row)
+        out[:_RECORD_SIZE] = row[:_RECORD_SIZE]
+        out[_AXIAL_AT:] = row[_RECORD_SIZE:]
+        out[_INTERVAL_AT - 1] = _passage(speed, packed[P_N_BALLS], packed[P_CAGE_RATIO])
+        return
     kernel.write_record(s, speed, alpha, packed[P_CAGE_RATIO], packed[P_MASS], packed[P_DAMPING], clearance,
                         packed[P_STIFFNESS], packed[P_RADIAL_LOAD] + f_ext_x, f_ext_y, f_rot * math.cos(f_rot_phase),
                         f_rot * math.sin(f_rot_phase), packed[P_UNBALANCE], packed[P_BALLS:P_BALLS + n],
@@ -114,7 +141,8 @@ def state_outputs(s, fault, packed, work, speed, inputs, clearance) -> dict:
     ``work`` and as a dict (n_loaded_balls an int), for the adapter's use outside the steps."""
     out = outputs_of(work)
     write_state_outputs(s, fault, packed, out, speed, inputs.alpha, inputs.F_ext_x, inputs.F_ext_y, inputs.F_rot,
-                        inputs.F_rot_phase, clearance)
+                        inputs.F_rot_phase, inputs.F_ext_z, clearance)
     values = dict(zip(STATE_OUTPUTS, out[:_INTERVAL_AT].tolist()))
+    values.update(zip(AXIAL_OUTPUTS, out[_AXIAL_AT:].tolist()))
     values["n_loaded_balls"] = int(values["n_loaded_balls"])
     return values

@@ -74,6 +74,21 @@ class RotorBearingParameters:
         default=MAX_SOLVER_STEPS_PER_STEP,
         metadata=_meta("", "a communication step of more solver steps than this is refused (about 10 s of work "
                            "at the default)"))
+    # -- the contact in three dimensions (rotorbearing/bearing/contact_3d.py): off by default
+    contact_model: int = field(
+        default=0, metadata=_meta("", "the balls' contact: 0 the paper's radial contact (two degrees of freedom), "
+                                      "1 in three dimensions (groove curvature centres, contact angles, the axial "
+                                      "degree of freedom z)"))
+    axial_load: float = field(
+        default=0.0, metadata=_meta("N", "constant axial load on the rotor along +z (contact_model 1)"))
+    axial_preload: float = field(
+        default=0.0, metadata=_meta("N", "the wave spring's force at z = 0: the rotor's other, floating bearing "
+                                         "pushes it along +z against this bearing (contact_model 1)"))
+    preload_spring_stiffness: float = field(
+        default=0.0, metadata=_meta("N/m", "the wave spring's stiffness: its force falls by this per metre the "
+                                           "rotor moves along +z (contact_model 1)"))
+    z_start: float = field(default=0.0, metadata=_meta("m", "initial axial displacement (contact_model 1)"))
+    vz_start: float = field(default=0.0, metadata=_meta("m/s", "initial axial velocity (contact_model 1)"))
 
     def __post_init__(self):
         validate(self)
@@ -128,10 +143,18 @@ _ROTOR_RANGES = {
     "vx_start": (-10.0, True, 10.0, True),
     "vy_start": (-10.0, True, 10.0, True),
     "displacement_limit": (1e-9, True, 1e-2, True),
+    "axial_load": (-1e6, True, 1e6, True),
+    "axial_preload": (0.0, True, 1e5, True),
+    "preload_spring_stiffness": (0.0, True, 1e9, True),
+    "z_start": (-1e-3, True, 1e-3, True),
+    "vz_start": (-10.0, True, 10.0, True),
 }
 _ROTOR_INTEGER_RANGES = {
     "max_solver_steps_per_step": STEP_LIMIT_RANGE,
+    "contact_model": (0, 1),
 }
+#: what only the three-dimensional contact acts on: 0 with the radial one
+AXIAL_ONLY = ("axial_load", "axial_preload", "preload_spring_stiffness", "z_start", "vz_start")
 
 #: every field's range, the bearing's from BallBearingParameters, in the fields' order
 RANGES = {name: {**_ROTOR_RANGES, **bearing_parameters.RANGES}[name] for name in field_names()
@@ -147,11 +170,35 @@ def validate(p: RotorBearingParameters) -> None:
     first fault (the native RotorBearing checks in this order)."""
     check_fields(p, RANGES, INTEGER_RANGES, unit_of)
     p.bearing    # its own checks: geometry, defect, envelope
-    for name in ("x_start", "y_start"):
+    check_contact_model(p)
+    for name in ("x_start", "y_start", "z_start"):
         if abs(getattr(p, name)) >= p.displacement_limit:
             raise ParameterError(
                 f"{name} = {getattr(p, name)!r} is not allowed: must be smaller in magnitude than "
                 f"displacement_limit = {p.displacement_limit!r} [m]")
+
+
+def check_contact_model(p) -> None:
+    """The relations of contact_model: the axial parameters need the three-dimensional contact, which
+    takes no surface fault and needs the clearance inside the grooves' play."""
+    if p.contact_model == 0:
+        for name in AXIAL_ONLY:
+            if getattr(p, name) != 0.0:
+                raise ParameterError(
+                    f"{name} = {getattr(p, name)!r} is not allowed with contact_model = 0: must be 0 (the paper's "
+                    f"radial contact has no axial motion; set contact_model = 1)")
+        return
+    for name in ("defect_location", "outer_waviness_amplitude", "inner_waviness_amplitude"):
+        if getattr(p, name) != 0:
+            raise ParameterError(
+                f"{name} = {getattr(p, name)!r} is not allowed with contact_model = 1: must be 0 (surface faults "
+                f"act on the radial contact, contact_model = 0)")
+    groove_distance = (2.0 * p.groove_conformity - 1.0) * p.ball_diameter
+    if p.radial_clearance >= groove_distance:
+        raise ParameterError(
+            f"radial_clearance = {p.radial_clearance!r} is not allowed with contact_model = 1: must be smaller than "
+            f"the grooves' curvature centres' distance (2 groove_conformity - 1) ball_diameter = "
+            f"{groove_distance:.6g} [m]")
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}

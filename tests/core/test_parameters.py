@@ -21,10 +21,11 @@ def test_defaults_are_the_papers_table_1():
 REAL_FIELDS = [f for f in field_names() if f != "n_balls"]
 NOT_POSITIVE = ["rotor_mass", "contact_stiffness", "inner_race_radius", "outer_race_radius",
                 "ball_diameter", "solver_step", "displacement_limit"]
-NEGATIVE = ["damping", "radial_clearance", "unbalance"]
+NEGATIVE = ["damping", "unbalance"]
 CASES = ([(f, v) for f in REAL_FIELDS for v in (math.nan, math.inf, -math.inf, 1e300)]
          + [(f, v) for f in NOT_POSITIVE for v in (0.0, -1e-3)]
          + [(f, -1e-9) for f in NEGATIVE]
+         + [("radial_clearance", -2.1e-5)]         # a negative clearance is a radial preload, down to 20 um
          + [(f, "1.0") for f in ("rotor_mass", "damping")]
          + [("n_balls", v) for v in (0, -3, 2.5, math.nan, "11", True, 101)])
 
@@ -78,7 +79,8 @@ def test_the_rotors_bearing_fields_are_the_ball_bearings_own():
     assert set(own) <= set(flat)
     assert set(flat) - set(own) == set(rotor.ROTOR_LEVEL) == {
         "rotor_mass", "radial_load", "unbalance", "omega", "solver_step", "x_start", "y_start", "vx_start", "vy_start",
-        "displacement_limit", "max_solver_steps_per_step"}
+        "displacement_limit", "max_solver_steps_per_step", "contact_model", "axial_load", "axial_preload",
+        "preload_spring_stiffness", "z_start", "vz_start"}
     for name, f in own.items():
         assert (flat[name].default, flat[name].metadata) == (f.default, f.metadata), name
     assert {**bearing.RANGES, **bearing.INTEGER_RANGES}.items() <= {**rotor.RANGES, **rotor.INTEGER_RANGES}.items()

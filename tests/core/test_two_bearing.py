@@ -271,7 +271,7 @@ def test_ball_loads_add_up_to_each_bearing_force():
     ({"bearing_b_position": -0.05}, "bearing_b_position = -0.05 is not allowed"),
     ({"polar_inertia": 1.0}, "polar_inertia = 1.0 is not allowed"),
     ({"bearing_a.n_balls": 0}, "bearing_a.n_balls = 0 is not allowed"),
-    ({"bearing_b.radial_clearance": -1e-6}, "bearing_b.radial_clearance = -1e-06 is not allowed"),
+    ({"bearing_b.radial_clearance": -3e-5}, "bearing_b.radial_clearance = -3e-05 is not allowed"),
     ({"bearing_c.damping": 1.0}, "unknown parameter 'bearing_c.damping'"),
     ({"unbalance": 1.0}, "unknown parameter 'unbalance'"),
     ({"tilt_x_start": 0.01}, "tilt_x_start = 0.01, tilt_y_start = 0.0 are not allowed"),

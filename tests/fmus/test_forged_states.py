@@ -35,7 +35,7 @@ class NativeState:
         self.start_time = base + 8 + FAULT_SIZE
         self.time_base, self.n_steps, self.step_size = self.start_time + 8, self.start_time + 16, self.start_time + 24
         self.model = self.start_time + 32             # ModelData: int initialized first
-        self.n_balls = self.model + 64                # RotorBearing: RbBearing's 7 doubles, then n_balls
+        self.n_balls = self.model + 80                # RotorBearing: RbBearing's 9 doubles, then n_balls
         self.clearance = self.model + 24              # RbBearing's third double: the kept operating clearance
 
     def put(self, offset, fmt, value):
@@ -72,7 +72,7 @@ def scalar_references(s):
 
 def layout(s, blob):
     refs = scalar_references(s)
-    state = NativeState(blob, len(refs))
+    state = NativeState(blob, max(refs.values()) + 1)     # indexed by reference: FMI 3.0's own leave gaps
     # the layout holds: the values, the time and the model's own fields where the test expects them
     assert state.get(HEADER + 8 * refs["x"], "<d") == s.get("x")
     assert (state.get(state.phase, "<i"), state.get(state.faulted, "<i")) == (3, 0)     # PHASE_STEPPING
@@ -165,7 +165,7 @@ def test_a_forged_motor_state_is_refused(version, fmu_dir):
                                                           "number in [1e-09, 0.01] [s]")):
             s.messages.clear()
             with pytest.raises(FMICallException):
-                s.restore(NativeState(blob, len(refs)).value(refs[name], value).forged(), s.time)
+                s.restore(NativeState(blob, max(refs.values()) + 1).value(refs[name], value).forged(), s.time)
             assert s.messages == [f"deserializing the FMU state refused: {words}"]
         s.step(1e-4)
     finally:
@@ -293,7 +293,7 @@ def test_a_forged_two_bearing_state_is_refused_with_the_same_words_in_both_flavo
             forged, said = json_forgery(forge_json)(blob), f"setFMUstate refused: {words}"
         else:
             refs = scalar_references(s)
-            state = NativeState(blob, len(refs))
+            state = NativeState(blob, max(refs.values()) + 1)
             forged = forge_native(state, refs, _state_vector_at(state, before)).forged()
             said = f"deserializing the FMU state refused: {words}"
         s.messages.clear()

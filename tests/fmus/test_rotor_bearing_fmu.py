@@ -20,14 +20,16 @@ PARAMETERS = ["rotor_mass", "damping", "radial_load", "contact_stiffness", "n_ba
               "defect_angle", "outer_waviness_order", "outer_waviness_amplitude", "inner_waviness_order",
               "inner_waviness_amplitude", "reference_temperature", "thermal_expansion", "viscosity_40",
               "viscosity_100", "surface_roughness", "pressure_viscosity_coefficient", "lubricant_density",
-              "contamination_factor", "fatigue_load_limit"]
+              "contamination_factor", "fatigue_load_limit", "contact_model", "axial_load", "axial_preload",
+              "preload_spring_stiffness", "z_start", "vz_start"]
 CALCULATED_PARAMETERS = ["dynamic_load_rating_used", "static_load_rating_used", "fatigue_load_limit_used"]
 INPUTS = ["omega", "F_ext_x", "F_ext_y", "F_rot", "F_rot_phase", "inner_ring_temperature", "outer_ring_temperature",
-          "oil_temperature", "viscosity_factor"]
+          "oil_temperature", "viscosity_factor", "F_ext_z"]
 # the operating envelope's outputs come last: no earlier output's value reference moved
 OUTPUTS = ["x", "y", "vx", "vy", "bearing_force_x", "bearing_force_y", "n_loaded_balls", "max_ball_load",
            "rotor_angle", "cage_angle", "f_vc", *rb.bearing.interval_outputs.OUTPUTS, "ax", "ay", "operating_clearance",
-           "operating_viscosity", *rb.bearing.interval_outputs.ENVELOPE_OUTPUTS]
+           "operating_viscosity", *rb.bearing.interval_outputs.ENVELOPE_OUTPUTS, "z", "vz", "az", "bearing_force_z",
+           "bearing_moment_x", "bearing_moment_y", "contact_angle_min", "contact_angle_max"]
 
 
 def test_fmpy_validate_finds_no_problem(rotor_bearing_fmu):
@@ -181,7 +183,8 @@ def test_odd_communication_steps_and_start_time(slave):
 
 
 @pytest.mark.parametrize("name,value", [("rotor_mass", math.nan), ("rotor_mass", -1.0), ("damping", math.inf),
-                                        ("solver_step", 0.0), ("radial_clearance", -1e-6),
+                                        ("solver_step", 0.0), ("radial_clearance", -3e-5),
+                                        ("axial_preload", 50.0), ("contact_model", 2),
                                         ("n_balls", 0), ("contact_stiffness", 0.0)])
 def test_bad_parameter_is_refused_with_a_message_naming_it(rotor_bearing_fmu, name, value):
     fmu, vr, messages = open_slave(rotor_bearing_fmu)
@@ -190,7 +193,7 @@ def test_bad_parameter_is_refused_with_a_message_naming_it(rotor_bearing_fmu, na
         fmu.enterInitializationMode()
         with pytest.raises(fmpy.fmi1.FMICallException):
             # a non-finite value is refused when set, a finite one out of range at initialization
-            if name == "n_balls":
+            if name in ("n_balls", "contact_model"):
                 fmu.setInteger([vr[name]], [value])
             else:
                 fmu.setReal([vr[name]], [value])

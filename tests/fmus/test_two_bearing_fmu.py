@@ -112,7 +112,7 @@ def test_state_save_restore_and_serialization_are_bit_exact(two_bearing_fmu):
 
 
 @pytest.mark.parametrize("name,value,words", [
-    ("bearing_b.radial_clearance", -1e-6, "bearing_b.radial_clearance = -1e-06 is not allowed"),
+    ("bearing_b.radial_clearance", -3e-5, "bearing_b.radial_clearance = -3e-05 is not allowed"),
     ("bearing_a.n_balls", 0, "bearing_a.n_balls = 0 is not allowed"),
     ("polar_inertia", 1.0, "polar_inertia = 1.0 is not allowed"),
     ("bearing_b_position", -0.04, "bearing_b_position = -0.04 is not allowed"),

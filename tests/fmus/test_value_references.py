@@ -104,12 +104,13 @@ def test_a_new_variable_takes_a_new_reference_wherever_it_stands():
     entry = lock["RotorBearing"]
     table = list(entry["variables"])
     table.insert(3, "preload")                     # a new parameter among the first ones
-    given = references.assign("RotorBearing", table, ["ball_loads", "contact_angles"], lock)
+    given = references.assign("RotorBearing", table, ["ball_loads", "contact_angles", "outer_contact_angles"], lock)
     assert {n: given.scalars[n] for n in entry["variables"]} == entry["variables"]     # none moved
     past = max(list(entry["variables"].values()) + list(entry["fmi3_only"].values()))
     assert given.scalars["preload"] == past + 1                   # past FMI 3.0's arrays and time: the same in both
     assert given.of("ball_loads") == entry["fmi3_only"]["ball_loads"] and given.of("time") == entry["fmi3_only"]["time"]
-    assert given.of("contact_angles") == past + 2
+    assert given.of("contact_angles") == entry["fmi3_only"]["contact_angles"]
+    assert given.of("outer_contact_angles") == past + 2          # a new array: past the new scalars
     assert given.size == past + 2                                 # FMI 2.0 rows, with the arrays' and time's as gaps
 
 

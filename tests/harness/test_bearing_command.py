@@ -53,7 +53,7 @@ def test_contact_stiffness_zero_takes_k_from_the_geometry(tmp_path):
 @pytest.mark.parametrize("args, named", [
     (["--set", "foo=1"], "foo"),
     (["--set", "n_balls=9.5"], "n_balls"),
-    (["--set", "radial_clearance=-1e-6"], "radial_clearance = -1e-06"),
+    (["--set", "radial_clearance=-3e-5"], "radial_clearance = -3e-05"),
     (["--axial-load", "inf"], "axial_load = inf"),
     (["--speed-rpm", "fast"], "--speed-rpm"),
     (["--set", "groove_conformity=0.5"], "groove_conformity = 0.5"),

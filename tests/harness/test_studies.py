@@ -51,16 +51,16 @@ def test_point_metrics_match_a_direct_run():
 @pytest.mark.slow
 def test_sweep_stores_each_point_resumes_and_reports_failures(tmp_path):
     out = tmp_path / "sweep"
-    varies = [parse_vary("speed_rpm=2000:8000:4"), parse_vary("radial_clearance=-1e-6:2e-6:2")]
+    varies = [parse_vary("speed_rpm=2000:8000:4"), parse_vary("radial_clearance=-3e-5:2e-6:2")]
     counts = run_sweep(varies, {"n_balls": 10}, out, workers=2, settings=FAST, progress=False)
-    # a negative clearance is refused by the parameters: those 4 points fail, the others are stored
+    # a clearance below -20 um is refused by the parameters: those 4 points fail, the others are stored
     assert counts == {"points": 8, "computed": 4, "failed": 4, "skipped": 0}
     with open(out / "sweep.csv") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 4 and list(rows[0])[:3] == ["speed_rpm", "radial_clearance", "n_balls"]
     assert set(rows[0]) >= {"mean_x_um", "p2p_x_um", "p2p_y_um", "dominant_f_hz", "motion_class", "lyapunov"}
     errors = (out / "sweep_errors.csv").read_text()
-    assert errors.count("radial_clearance = -1e-06 is not allowed") == 4
+    assert errors.count("radial_clearance = -3e-05 is not allowed") == 4
     again = run_sweep(varies, {"n_balls": 10}, out, workers=1, settings=FAST, progress=False)
     assert again["computed"] == 0 and again["skipped"] == 4 and again["failed"] == 4
     with pytest.raises(UserError, match="holds a different sweep"):

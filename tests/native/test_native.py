@@ -12,7 +12,9 @@ from fmpy.validation import validate_fmu
 from stepping import Stepper, max_relative_difference, run
 
 from rotorbearing.bearing import contact
+from rotorbearing.bearing.contact_3d import ball_loads_3d
 import rotorbearing as rb
+from rotorbearing.one_bearing.model import axial_constants
 from rotorbearing.two_bearing import kernel as two_bearing
 from rotorbearing.two_bearing.model import TwoBearingRotorModel
 from rotorbearing.two_bearing.parameters import TwoBearingRotorParameters
@@ -65,6 +67,18 @@ ROTOR_CASES = {
     "ratings given, a heavy load": ({"n_balls": 11, "dynamic_load_rating": 5600.0, "static_load_rating": 2830.0,
                                      "fatigue_load_limit": 150.0, "contamination_factor": 0.3, "radial_load": 300.0,
                                      "lubricant_viscosity": 5e-6}, None, 1e-4),
+    # the contact in three dimensions: a wave-spring preload, an axial force that changes with a ramp and the
+    # radial forces, a negative clearance, a shortened last solver step
+    "3D contact, wave-spring preload": ({"n_balls": 9, "contact_model": 1, "axial_preload": 50.0,
+                                         "preload_spring_stiffness": 1e5, "unbalance": 2e-6}, None, 1e-4),
+    "3D contact, ramp with F_ext_z and forces": (
+        {"n_balls": 10, "contact_model": 1, "axial_load": -10.0, "unbalance": 2e-6, "z_start": -1e-5},
+        lambda k, t: {"omega": 300.0 + 4000.0 * t, "alpha": 4000.0, "F_ext_z": 5.0 * math.sin(200.0 * t),
+                      "F_ext_y": 1.5, "F_rot": 2.0, "F_rot_phase": 0.4 + t}, 1e-4),
+    "3D contact, negative clearance": ({"n_balls": 11, "contact_model": 1, "radial_clearance": -1e-6,
+                                        "axial_preload": 20.0}, None, 1e-4),
+    "3D contact, step not a whole number of solver steps": ({"n_balls": 9, "contact_model": 1, "axial_preload": 30.0},
+                                                            None, 1.23e-4),
 }
 MOTOR_CASES = {
     "ramped profile": ({"ramp_start": 0.02, "ramp_time": 0.1, "speed_start_rpm": 1000.0, "speed_end_rpm": 6000.0},
@@ -212,7 +226,9 @@ def test_unbalance_native_equals_pythonfmu(case, fmu_dir, native):
     *(("RotorBearing", case) for case in ("9 balls", "ramp (alpha != 0)", "F_ext and F_rot",
                                           "step not a whole number of solver steps", "ball defect",
                                           "defect and both wavinesses, ramp with forces",
-                                          "preload (a warm inner ring)", "viscosity curve with dilution")),
+                                          "preload (a warm inner ring)", "viscosity curve with dilution",
+                                          "3D contact, ramp with F_ext_z and forces",
+                                          "3D contact, step not a whole number of solver steps")),
     *(("TwoBearingRotor", case) for case in ("9 and 10 balls, the load off the centre, static and couple unbalance",
                                              "ramp (alpha != 0) with F_rot and M_rot",
                                              "bearing a: ball defect and outer-race waviness",
@@ -266,6 +282,8 @@ def test_divergence_at_displacement_limit_is_the_same_error(name, fmu_dir, nativ
 
 #: a run with an unbalance, for the FMU states
 UNBALANCED = {"RotorBearing": {"n_balls": 9, "unbalance": 2e-6},
+              "RotorBearing, 3D contact": {"n_balls": 9, "unbalance": 2e-6, "contact_model": 1, "axial_preload": 30.0,
+                                           "preload_spring_stiffness": 1e5},
               "TwoBearingRotor": {"bearing_a.n_balls": 9, "static_unbalance": 2e-6, "couple_unbalance": 1e-7,
                                   "couple_unbalance_phase": 0.4}}
 
@@ -275,8 +293,10 @@ UNBALANCED = {"RotorBearing": {"n_balls": 9, "unbalance": 2e-6},
 def test_state_get_set_and_serialize_in_the_middle_of_a_run(name, version, fmu_dir, native):
     """Save at 0.1 s, go on, restore (through bytes), go on: equal to the straight run,
     and to the pythonfmu FMU doing the same."""
+    starts, name = UNBALANCED[name], name.split(",")[0]
+
     def replay(path):
-        s = Stepper(path, UNBALANCED[name])
+        s = Stepper(path, starts)
         try:
             for _ in range(1000):
                 s.step(1e-4)
@@ -295,7 +315,7 @@ def test_state_get_set_and_serialize_in_the_middle_of_a_run(name, version, fmu_d
         finally:
             s.close()
 
-    straight = run(native / version / f"{name}.fmu", UNBALANCED[name], 2000, 1e-4)
+    straight = run(native / version / f"{name}.fmu", starts, 2000, 1e-4)
     replayed = replay(native / version / f"{name}.fmu")
     assert replayed == {k: v[-1] for k, v in straight.outputs.items()}
     if version == "fmi2":
@@ -346,6 +366,34 @@ def test_fmi3_ball_loads_are_the_kernels_and_sum_to_the_bearing_force(native):
     assert np.isclose((loads * np.cos(theta)).sum(), out["bearing_force_x"], rtol=1e-12)
     assert np.isclose((loads * np.sin(theta)).sum(), out["bearing_force_y"], rtol=1e-12, atol=1e-12)
     assert (loads > 0).sum() == out["n_loaded_balls"] and loads.max() == out["max_ball_load"]
+
+
+def test_fmi3_contact_angles_and_ball_loads_of_the_3d_contact_are_the_kernels(native):
+    """contact_model 1: FMI 3.0's ball_loads and contact_angles are contact_3d.ball_loads_3d's at the
+    state, and the balls' loads at their angles sum to the bearing's radial and axial force."""
+    starts = {"n_balls": 9, "contact_model": 1, "axial_preload": 40.0, "unbalance": 2e-6}
+    s = Stepper(native / "fmi3" / "RotorBearing.fmu", starts)
+    try:
+        for _ in range(777):
+            s.step(1e-4)
+        loads, angles = s.get("ball_loads"), s.get("contact_angles")
+        out = s.read()
+    finally:
+        s.close()
+    p = rb.RotorBearingParameters(**starts)
+    groove_distance, _, _ = axial_constants(p)
+    ball_cos, ball_sin = contact.ball_tables(9)
+    expected, expected_angles = np.empty(9), np.empty(9)
+    cage = out["cage_angle"]
+    ball_loads_3d(out["x"], out["y"], out["z"], math.cos(cage), math.sin(cage), p.radial_clearance,
+                  p.contact_stiffness, groove_distance, ball_cos, ball_sin, expected, expected_angles)
+    assert np.array_equal(loads, expected) and np.array_equal(angles, expected_angles)
+    theta = 2 * np.pi * np.arange(9) / 9 + cage
+    assert np.isclose((loads * np.cos(angles) * np.cos(theta)).sum(), out["bearing_force_x"], rtol=1e-12)
+    assert np.isclose((loads * np.sin(angles)).sum(), out["bearing_force_z"], rtol=1e-12)
+    assert np.isclose((loads * np.sin(angles)).sum(), 40.0, rtol=1e-2)       # the preload, carried
+    loaded = loads > 0
+    assert out["contact_angle_min"] == angles[loaded].min() and out["contact_angle_max"] == angles[loaded].max()
 
 
 def test_fmi3_ball_loads_of_each_bearing_are_the_kernels_and_sum_to_its_force(native):
@@ -414,7 +462,8 @@ def test_the_native_interface_is_the_pythonfmu_interface(name, fmu_dir, native):
     md3 = fmpy.read_model_description(str(native / "fmi3" / f"{name}.fmu"))
     prefixes = {"RotorBearing": [""], "TwoBearingRotor": [f"{b}." for b in two_bearing.BEARINGS]}.get(name, [])
     arrays = {v.name: v for v in md3.modelVariables if v.dimensions}
-    assert sorted(arrays) == sorted(f"{p}ball_loads" for p in prefixes)
+    angles = ["contact_angles"] if name == "RotorBearing" else []    # the three-dimensional contact's
+    assert sorted(arrays) == sorted([f"{p}ball_loads" for p in prefixes] + angles)
     for prefix in prefixes:
         loads = arrays[f"{prefix}ball_loads"]
         assert loads.dimensions[0].variable.name == f"{prefix}n_balls" and loads.unit == "N"
@@ -438,8 +487,10 @@ def test_the_harness_runs_the_native_system_equal_to_the_pythonfmu_system(fmu_di
 @pytest.mark.parametrize("name", UNBALANCED)
 def test_variable_communication_steps_are_the_same_in_both_flavours(name, fmu_dir, native):
     steps = [1e-4, 2.5e-4, 0.7e-4, 1e-3, 3e-5] * 60
+    starts, name = UNBALANCED[name], name.split(",")[0]
+
     def drive(path):
-        s = Stepper(path, UNBALANCED[name])
+        s = Stepper(path, starts)
         try:
             rows = []
             for h in steps:

@@ -31,6 +31,7 @@ typedef struct {
 
 typedef struct {
     double mass, damping, clearance, stiffness, unbalance, limit, cage_ratio;
+    double groove_distance, lever;   /* the three-dimensional contact's (contact_3d.h): A and R_i [m] */
     int n_balls;
     double ball_cos[RB_MAX_BALLS], ball_sin[RB_MAX_BALLS];
     RbFault fault;

@@ -1,0 +1,97 @@
+"""One ball bearing's contact in three dimensions, as a rotor model's kernel calls it at every RK4
+stage (``contact_model`` 1): the force and moment of the balls on an inner ring displaced radially
+(x, y) and axially (z), its tilt held at 0 (the rotor's other support holds it).
+
+The geometry is rotorbearing/bearing/quasi_static.py's (Harris's groove curvature centres, A apart
+unloaded): ball j, at angle theta_j = beta_j + psi, has its inner groove centre moved radially by
+u_j = x cos(theta_j) + y sin(theta_j) and axially by z; the centres are
+A_j = sqrt((A - gamma + u_j)^2 + z^2) apart, the ball is compressed by delta_j = A_j - A along the
+line at the contact angle alpha_j and carries Q_j = K delta_j^1.5. The balls' restoring force is
+sum Q_j (cos a cos theta, cos a sin theta, sin a), and their moment about the bearing's centre the
+tilt's generalised force, R_i sum Q_j sin a (sin theta, -cos theta) (R_i: ``centre_radius``).
+cos a = (A - gamma + u_j)/A_j and sin a = z/A_j: no trigonometry per ball. A test holds this
+equal to ``quasi_static.ball_state`` at the tilt 0.
+
+Pure functions of numbers and arrays, compiled by numba (see ``_jit``); ``bearing_force_3d`` is
+inlined into the RK4 stages (``inline="always"``).
+"""
+import math
+
+from .._jit import njit
+
+
+@njit(inline="always")
+def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin):
+    """The balls' restoring force and moment on the inner ring (acting on the rotor as minus these):
+    (Fx, Fy, Fz [N], Mx, My [N.m], loaded balls, largest ball load [N]); (cpsi, spsi) of the cage
+    angle, ``groove_distance`` A [m], ``lever`` R_i [m]."""
+    u = x * cpsi + y * spsi
+    v = y * cpsi - x * spsi
+    centred = groove_distance - clearance
+    zz = z * z
+    # a ball whose centres are closer than A (1e-12 spare over A^2's rounding) is out of contact: no sqrt
+    reach = groove_distance * groove_distance * (1.0 - 1e-12)
+    fu = 0.0
+    fv = 0.0
+    fz = 0.0
+    mu = 0.0
+    mv = 0.0
+    n_loaded = 0
+    max_load = 0.0
+    for j in range(ball_cos.size):
+        radial = centred + u * ball_cos[j] + v * ball_sin[j]
+        squared = radial * radial + zz
+        if squared <= reach:
+            continue
+        distance = math.sqrt(squared)
+        deflection = distance - groove_distance
+        # radial > 0: the inner groove's centre has not passed the outer's (beyond any real displacement)
+        if deflection > 0.0 and radial > 0.0:
+            load = stiffness * deflection * math.sqrt(deflection)
+            along = load / distance
+            radial_part = along * radial
+            axial_part = along * z
+            fu += radial_part * ball_cos[j]
+            fv += radial_part * ball_sin[j]
+            fz += axial_part
+            mu += axial_part * ball_cos[j]
+            mv += axial_part * ball_sin[j]
+            n_loaded += 1
+            if load > max_load:
+                max_load = load
+    # the sums over theta_j = beta_j + psi from those over beta_j: one rotation
+    return (fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, fz, lever * (mu * spsi + mv * cpsi),
+            -lever * (mu * cpsi - mv * spsi), n_loaded, max_load)
+
+
+@njit
+def ball_loads_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, ball_cos, ball_sin, loads, angles):
+    """Each ball's load [N] into ``loads`` (0 out of contact) and its contact angle [rad] into
+    ``angles`` (atan2(z, A - gamma + u_j): the angle its line of contact would have, loaded or not)."""
+    u = x * cpsi + y * spsi
+    v = y * cpsi - x * spsi
+    centred = groove_distance - clearance
+    zz = z * z
+    for j in range(ball_cos.size):
+        radial = centred + u * ball_cos[j] + v * ball_sin[j]
+        distance = math.sqrt(radial * radial + zz)
+        deflection = distance - groove_distance
+        loaded = deflection > 0.0 and radial > 0.0
+        loads[j] = stiffness * deflection * math.sqrt(deflection) if loaded else 0.0
+        angles[j] = math.atan2(z, radial)
+
+
+@njit
+def contact_angle_range(loads, angles):
+    """(smallest, largest) contact angle [rad] of the loaded balls; (0, 0) when none is loaded."""
+    low = math.inf
+    high = -math.inf
+    for j in range(loads.size):
+        if loads[j] > 0.0:
+            if angles[j] < low:
+                low = angles[j]
+            if angles[j] > high:
+                high = angles[j]
+    if low > high:
+        return 0.0, 0.0
+    return low, high

@@ -1,0 +1,207 @@
+"""Numerical kernel of the rotor on one bearing with the contact in three dimensions
+(RotorBearing's ``contact_model`` 1): the radial motion of kernel.py plus the axial one, RK4.
+
+State vector ``s`` (float64[8]): x, y [m], vx, vy [m/s], rotor angle phi, cage angle psi [rad]
+(kernel.py's six, in its order), then z [m], vz [m/s]. The balls' contact is
+rotorbearing/bearing/contact_3d.py's, the tilt held at 0 (its moment is a reaction, an output).
+Axially the rotor carries the force fixed in space ``fix_z`` (the axial load, the external axial
+force and the wave spring's preload) less ``spring_stiffness * z`` (the spring relaxes as the
+rotor moves along +z towards it), the balls' axial force and the damping ``damping * vz``.
+
+The angles and the unbalance follow kernel.advance's arithmetic (fixed half-step rotations at
+constant speed, exact angles at every stage when accelerating); surface faults are not part of
+this contact (the parameters refuse them together).  Pure functions of numbers and arrays,
+compiled by numba (see ``_jit``).
+"""
+import math
+
+from .._jit import njit
+from ..bearing.contact import accumulate
+from ..bearing.contact_3d import ball_loads_3d, bearing_force_3d, contact_angle_range
+from ..loads import unbalance_force
+from ..stepping import BEYOND_LIMIT, NOT_FINITE, OK
+from .kernel import RECORD_COLUMNS
+
+STATE_SIZE = 8
+#: kernel.RECORD_COLUMNS, then the axial motion and the three-dimensional contact's outputs
+AXIAL_COLUMNS = ("z", "vz", "bearing_force_z", "bearing_moment_x", "bearing_moment_y", "contact_angle_min",
+                 "contact_angle_max", "az")
+RECORD_COLUMNS_3D = RECORD_COLUMNS + AXIAL_COLUMNS
+
+
+@njit(inline="always")
+def _acceleration_3d(x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
+                     groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a, rot_b, ball_cos, ball_sin):
+    """The rotor's acceleration (ax, ay, az) and the bearing's radial force and largest ball load it
+    contains (Fx, Fy, largest): eqs. 11 with the axial equation beside them."""
+    fbx, fby, fbz, _, _, _, max_load = bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance,
+                                                         lever, ball_cos, ball_sin)
+    fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
+    fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
+    fz = fix_z - spring_stiffness * z - damping * vz - fbz
+    return fx * inv_mass, fy * inv_mass, fz * inv_mass, fbx, fby, max_load
+
+
+@njit
+def advance_3d(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clearance, stiffness, groove_distance,
+               lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit,
+               stats):
+    """kernel.advance for the state of eight: advance ``s`` in place by n_steps RK4 steps of h, then
+    one of h_last (if > 0), the forces held, the speed omega + alpha*tau; ``stats`` as there (the
+    radial samples), empty to collect nothing.  Returns (status, steps done); on a fault (non-finite
+    state, or |x|, |y| or |z| beyond ``limit``) ``s`` holds the last good state."""
+    x, y, vx, vy, phi0, psi0, z, vz = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]
+    collect = stats.size > 0
+    x_ref, y_ref = x, y
+    inv_mass = 1.0 / mass
+    n_total = n_steps + (1 if h_last > 0.0 else 0)
+    accelerating = alpha != 0.0
+    ua, ub = unbalance_force(unbalance, omega, alpha)
+    ra = rot_a + ua
+    rb = rot_b + ub
+    rotor_force = ra != 0.0 or rb != 0.0 or (accelerating and unbalance != 0.0)
+    step = h
+    c_half_psi, s_half_psi = math.cos(0.5 * step * omega * cage_ratio), math.sin(0.5 * step * omega * cage_ratio)
+    c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
+    cphi = cphi_m = cphi_e = 1.0
+    sphi = sphi_m = sphi_e = 0.0
+    ra_m = ra_e = ra
+    for k in range(n_total):
+        if k == n_steps:
+            step = h_last
+            c_half_psi, s_half_psi = (math.cos(0.5 * step * omega * cage_ratio),
+                                      math.sin(0.5 * step * omega * cage_ratio))
+            c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
+        hh = 0.5 * step
+        tau = k * h
+        if accelerating:
+            a0 = omega * tau + 0.5 * alpha * tau * tau
+            am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
+            ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
+            cpsi, spsi = math.cos(psi0 + cage_ratio * a0), math.sin(psi0 + cage_ratio * a0)
+            cpsi_m, spsi_m = math.cos(psi0 + cage_ratio * am), math.sin(psi0 + cage_ratio * am)
+            cpsi_e, spsi_e = math.cos(psi0 + cage_ratio * ae), math.sin(psi0 + cage_ratio * ae)
+            if rotor_force:
+                cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
+                cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
+                cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
+                ra = rot_a + unbalance_force(unbalance, omega + alpha * tau, alpha)[0]
+                ra_m = rot_a + unbalance_force(unbalance, omega + alpha * (tau + hh), alpha)[0]
+                ra_e = rot_a + unbalance_force(unbalance, omega + alpha * (tau + step), alpha)[0]
+        else:
+            psi = psi0 + omega * cage_ratio * tau
+            cpsi, spsi = math.cos(psi), math.sin(psi)
+            cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
+            spsi_m = spsi * c_half_psi + cpsi * s_half_psi
+            cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
+            spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
+            if rotor_force:
+                phi = phi0 + omega * tau
+                cphi, sphi = math.cos(phi), math.sin(phi)
+                cphi_m = cphi * c_half_phi - sphi * s_half_phi
+                sphi_m = sphi * c_half_phi + cphi * s_half_phi
+                cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
+                sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
+        ax1, ay1, az1, fbx1, fby1, load1 = _acceleration_3d(
+            x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, groove_distance,
+            lever, spring_stiffness, fix_x, fix_y, fix_z, ra, rb, ball_cos, ball_sin)
+        if collect:
+            accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+        vx2 = vx + hh * ax1
+        vy2 = vy + hh * ay1
+        vz2 = vz + hh * az1
+        ax2, ay2, az2, _, _, _ = _acceleration_3d(
+            x + hh * vx, y + hh * vy, z + hh * vz, vx2, vy2, vz2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, damping,
+            clearance, stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb, ball_cos,
+            ball_sin)
+        vx3 = vx + hh * ax2
+        vy3 = vy + hh * ay2
+        vz3 = vz + hh * az2
+        ax3, ay3, az3, _, _, _ = _acceleration_3d(
+            x + hh * vx2, y + hh * vy2, z + hh * vz2, vx3, vy3, vz3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass,
+            damping, clearance, stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb,
+            ball_cos, ball_sin)
+        vx4 = vx + step * ax3
+        vy4 = vy + step * ay3
+        vz4 = vz + step * az3
+        ax4, ay4, az4, _, _, _ = _acceleration_3d(
+            x + step * vx3, y + step * vy3, z + step * vz3, vx4, vy4, vz4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass,
+            damping, clearance, stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, ra_e, rb,
+            ball_cos, ball_sin)
+        sixth = step / 6.0
+        x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
+        y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4)
+        z_new = z + sixth * (vz + 2.0 * (vz2 + vz3) + vz4)
+        vx_new = vx + sixth * (ax1 + 2.0 * (ax2 + ax3) + ax4)
+        vy_new = vy + sixth * (ay1 + 2.0 * (ay2 + ay3) + ay4)
+        vz_new = vz + sixth * (az1 + 2.0 * (az2 + az3) + az4)
+        # NaN fails every comparison, so this also catches non-finite values
+        if not (abs(x_new) < limit and abs(y_new) < limit and abs(z_new) < limit
+                and abs(vx_new) < math.inf and abs(vy_new) < math.inf and abs(vz_new) < math.inf):
+            finite = (math.isfinite(x_new) and math.isfinite(y_new) and math.isfinite(z_new)
+                      and math.isfinite(vx_new) and math.isfinite(vy_new) and math.isfinite(vz_new))
+            s[0], s[1], s[2], s[3], s[6], s[7] = x, y, vx, vy, z, vz
+            turned = omega * tau + 0.5 * alpha * tau * tau
+            s[4] = phi0 + turned
+            s[5] = psi0 + cage_ratio * turned
+            return (BEYOND_LIMIT if finite else NOT_FINITE), k
+        x, y, z, vx, vy, vz = x_new, y_new, z_new, vx_new, vy_new, vz_new
+    duration = n_steps * h + (h_last if h_last > 0.0 else 0.0)
+    turned = omega * duration + 0.5 * alpha * duration * duration
+    s[0], s[1], s[2], s[3], s[6], s[7] = x, y, vx, vy, z, vz
+    s[4] = phi0 + turned
+    s[5] = psi0 + cage_ratio * turned
+    return OK, n_total
+
+
+@njit
+def write_record_3d(s, omega, alpha, mass, damping, clearance, stiffness, groove_distance, lever, spring_stiffness,
+                    fix_x, fix_y, fix_z, rot_a, rot_b, unbalance, ball_cos, ball_sin, loads, angles, row):
+    """One row of RECORD_COLUMNS_3D for state ``s``, the forces at speed omega and acceleration alpha;
+    ``loads`` and ``angles`` (one per ball) get each ball's load and contact angle."""
+    cpsi, spsi = math.cos(s[5]), math.sin(s[5])
+    cphi, sphi = math.cos(s[4]), math.sin(s[4])
+    ua, ub = unbalance_force(unbalance, omega, alpha)
+    fbx, fby, fbz, mx, my, n_loaded, max_load = bearing_force_3d(s[0], s[1], s[6], cpsi, spsi, clearance, stiffness,
+                                                                 groove_distance, lever, ball_cos, ball_sin)
+    ax, ay, az, _, _, _ = _acceleration_3d(s[0], s[1], s[6], s[2], s[3], s[7], cpsi, spsi, cphi, sphi, 1.0 / mass,
+                                           damping, clearance, stiffness, groove_distance, lever, spring_stiffness,
+                                           fix_x, fix_y, fix_z, rot_a + ua, rot_b + ub, ball_cos, ball_sin)
+    ball_loads_3d(s[0], s[1], s[6], cpsi, spsi, clearance, stiffness, groove_distance, ball_cos, ball_sin, loads,
+                  angles)
+    low, high = contact_angle_range(loads, angles)
+    for j in range(6):
+        row[j] = s[j]
+    row[6] = fbx
+    row[7] = fby
+    row[8] = n_loaded
+    row[9] = max_load
+    row[10] = ax
+    row[11] = ay
+    row[12] = s[6]
+    row[13] = s[7]
+    row[14] = fbz
+    row[15] = mx
+    row[16] = my
+    row[17] = low
+    row[18] = high
+    row[19] = az
+
+
+@njit
+def integrate_3d(s, n_records, steps_per_record, h, omega, cage_ratio, mass, damping, clearance, stiffness,
+                 groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a, rot_b, unbalance, ball_cos,
+                 ball_sin, limit, loads, angles, record):
+    """kernel.integrate for the state of eight: ``n_records`` intervals at constant speed and forces,
+    a row of RECORD_COLUMNS_3D after each.  Returns (status, rows written)."""
+    no_stats = loads[:0]
+    for i in range(n_records):
+        status, _ = advance_3d(s, steps_per_record, h, 0.0, omega, 0.0, cage_ratio, mass, damping, clearance,
+                               stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a,
+                               rot_b, unbalance, ball_cos, ball_sin, limit, no_stats)
+        if status != OK:
+            return status, i
+        write_record_3d(s, omega, 0.0, mass, damping, clearance, stiffness, groove_distance, lever,
+                        spring_stiffness, fix_x, fix_y, fix_z, rot_a, rot_b, unbalance, ball_cos, ball_sin, loads,
+                        angles, record[i])
+    return OK, n_records
