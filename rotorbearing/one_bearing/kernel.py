@@ -73,6 +73,49 @@ def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clear
     return ax, ay
 
 
+@njit(inline="always")
+def stage_angles(tau, hh, step, omega, alpha, phi0, psi0, cage_ratio, accelerating, rotor_force, unbalance, rot_a,
+                 ra0, c_half_psi, s_half_psi, c_half_phi, s_half_phi):
+    """cos and sin of the cage's and the rotor's angles at a step's three stage times (tau, tau + h/2,
+    tau + h from the call's start), and the rotor-fixed force along the rotor there: (cpsi, spsi,
+    cpsi_m, spsi_m, cpsi_e, spsi_e, cphi, sphi, cphi_m, sphi_m, cphi_e, sphi_e, ra, ra_m, ra_e).  At
+    constant speed by the half-step rotations from the step's start; accelerating, directly
+    (phi0 + omega*t + alpha*t^2/2).  The rotor's angle only where a force turns with it (else
+    (1, 0)), the force ``ra0`` unless the unbalance's changes with the speed."""
+    cphi = cphi_m = cphi_e = 1.0
+    sphi = sphi_m = sphi_e = 0.0
+    ra = ra_m = ra_e = ra0
+    if accelerating:
+        a0 = omega * tau + 0.5 * alpha * tau * tau
+        am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
+        ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
+        cpsi, spsi = math.cos(psi0 + cage_ratio * a0), math.sin(psi0 + cage_ratio * a0)
+        cpsi_m, spsi_m = math.cos(psi0 + cage_ratio * am), math.sin(psi0 + cage_ratio * am)
+        cpsi_e, spsi_e = math.cos(psi0 + cage_ratio * ae), math.sin(psi0 + cage_ratio * ae)
+        if rotor_force:
+            cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
+            cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
+            cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
+            ra = rot_a + unbalance_force(unbalance, omega + alpha * tau, alpha)[0]
+            ra_m = rot_a + unbalance_force(unbalance, omega + alpha * (tau + hh), alpha)[0]
+            ra_e = rot_a + unbalance_force(unbalance, omega + alpha * (tau + step), alpha)[0]
+    else:
+        psi = psi0 + omega * cage_ratio * tau
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
+        spsi_m = spsi * c_half_psi + cpsi * s_half_psi
+        cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
+        spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
+        if rotor_force:
+            phi = phi0 + omega * tau
+            cphi, sphi = math.cos(phi), math.sin(phi)
+            cphi_m = cphi * c_half_phi - sphi * s_half_phi
+            sphi_m = sphi * c_half_phi + cphi * s_half_phi
+            cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
+            sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
+    return cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e, cphi, sphi, cphi_m, sphi_m, cphi_e, sphi_e, ra, ra_m, ra_e
+
+
 #: at constant speed a fault channel turns by the same rotation every step, so each step
 #: starts from the last one's end (angle addition, no trigonometry); rounding would pile up
 #: over a long call, so every CHANNEL_RESYNC steps of a call (and at its start) the angle is
@@ -126,16 +169,13 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     n_total = n_steps + (1 if h_last > 0.0 else 0)
     accelerating = alpha != 0.0
     ua, ub = unbalance_force(unbalance, omega, alpha)
-    ra = rot_a + ua   # constant unless accelerating
+    ra0 = rot_a + ua   # constant unless accelerating
     rb = rot_b + ub
-    rotor_force = ra != 0.0 or rb != 0.0 or (accelerating and unbalance != 0.0)
+    rotor_force = ra0 != 0.0 or rb != 0.0 or (accelerating and unbalance != 0.0)
     # half-step rotations (constant speed only), recomputed for the short last step
     step = h
     c_half_psi, s_half_psi = math.cos(0.5 * step * omega * cage_ratio), math.sin(0.5 * step * omega * cage_ratio)
     c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
-    cphi = cphi_m = cphi_e = 1.0
-    sphi = sphi_m = sphi_e = 0.0
-    ra_m = ra_e = ra
     # the faults' angle channels: off + m*turned (defect, outer and inner waviness)
     faulty = fault.size > 0
     d_on = o_on = i_on = outer_defect = False
@@ -171,35 +211,9 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 ch_i, sh_i = math.cos(0.5 * step * omega * m_i), math.sin(0.5 * step * omega * m_i)
         hh = 0.5 * step
         tau = k * h
-        if accelerating:
-            # the angles at the three stage times directly: phi0 + omega*t + alpha*t^2/2
-            a0 = omega * tau + 0.5 * alpha * tau * tau
-            am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
-            ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
-            cpsi, spsi = math.cos(psi0 + cage_ratio * a0), math.sin(psi0 + cage_ratio * a0)
-            cpsi_m, spsi_m = math.cos(psi0 + cage_ratio * am), math.sin(psi0 + cage_ratio * am)
-            cpsi_e, spsi_e = math.cos(psi0 + cage_ratio * ae), math.sin(psi0 + cage_ratio * ae)
-            if rotor_force:
-                cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
-                cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
-                cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
-                ra = rot_a + unbalance_force(unbalance, omega + alpha * tau, alpha)[0]
-                ra_m = rot_a + unbalance_force(unbalance, omega + alpha * (tau + hh), alpha)[0]
-                ra_e = rot_a + unbalance_force(unbalance, omega + alpha * (tau + step), alpha)[0]
-        else:
-            psi = psi0 + omega * cage_ratio * tau
-            cpsi, spsi = math.cos(psi), math.sin(psi)
-            cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
-            spsi_m = spsi * c_half_psi + cpsi * s_half_psi
-            cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
-            spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
-            if rotor_force:
-                phi = phi0 + omega * tau
-                cphi, sphi = math.cos(phi), math.sin(phi)
-                cphi_m = cphi * c_half_phi - sphi * s_half_phi
-                sphi_m = sphi * c_half_phi + cphi * s_half_phi
-                cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
-                sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
+        (cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e, cphi, sphi, cphi_m, sphi_m, cphi_e, sphi_e, ra, ra_m,
+         ra_e) = stage_angles(tau, hh, step, omega, alpha, phi0, psi0, cage_ratio, accelerating, rotor_force,
+                              unbalance, rot_a, ra0, c_half_psi, s_half_psi, c_half_phi, s_half_phi)
         if faulty:
             if accelerating:
                 a0 = omega * tau + 0.5 * alpha * tau * tau

@@ -8,8 +8,7 @@ Axially the rotor carries the force fixed in space ``fix_z`` (the axial load, th
 force and the wave spring's preload) less ``spring_stiffness * z`` (the spring relaxes as the
 rotor moves along +z towards it), the balls' axial force and the damping ``damping * vz``.
 
-The angles and the unbalance follow kernel.advance's arithmetic (fixed half-step rotations at
-constant speed, exact angles at every stage when accelerating); surface faults are not part of
+The angles and the unbalance are kernel.advance's (``kernel.stage_angles``); surface faults are not part of
 this contact (the parameters refuse them together).  Pure functions of numbers and arrays,
 compiled by numba (see ``_jit``).
 """
@@ -20,7 +19,7 @@ from ..bearing.contact import accumulate
 from ..bearing.contact_3d import ball_loads_3d, bearing_force_3d, contact_angle_range
 from ..loads import unbalance_force
 from ..stepping import BEYOND_LIMIT, NOT_FINITE, OK
-from .kernel import RECORD_COLUMNS
+from .kernel import RECORD_COLUMNS, stage_angles
 
 STATE_SIZE = 8
 #: kernel.RECORD_COLUMNS, then the axial motion and the three-dimensional contact's outputs
@@ -57,15 +56,12 @@ def advance_3d(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, c
     n_total = n_steps + (1 if h_last > 0.0 else 0)
     accelerating = alpha != 0.0
     ua, ub = unbalance_force(unbalance, omega, alpha)
-    ra = rot_a + ua
+    ra0 = rot_a + ua
     rb = rot_b + ub
-    rotor_force = ra != 0.0 or rb != 0.0 or (accelerating and unbalance != 0.0)
+    rotor_force = ra0 != 0.0 or rb != 0.0 or (accelerating and unbalance != 0.0)
     step = h
     c_half_psi, s_half_psi = math.cos(0.5 * step * omega * cage_ratio), math.sin(0.5 * step * omega * cage_ratio)
     c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
-    cphi = cphi_m = cphi_e = 1.0
-    sphi = sphi_m = sphi_e = 0.0
-    ra_m = ra_e = ra
     for k in range(n_total):
         if k == n_steps:
             step = h_last
@@ -74,34 +70,9 @@ def advance_3d(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, c
             c_half_phi, s_half_phi = math.cos(0.5 * step * omega), math.sin(0.5 * step * omega)
         hh = 0.5 * step
         tau = k * h
-        if accelerating:
-            a0 = omega * tau + 0.5 * alpha * tau * tau
-            am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh)
-            ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step)
-            cpsi, spsi = math.cos(psi0 + cage_ratio * a0), math.sin(psi0 + cage_ratio * a0)
-            cpsi_m, spsi_m = math.cos(psi0 + cage_ratio * am), math.sin(psi0 + cage_ratio * am)
-            cpsi_e, spsi_e = math.cos(psi0 + cage_ratio * ae), math.sin(psi0 + cage_ratio * ae)
-            if rotor_force:
-                cphi, sphi = math.cos(phi0 + a0), math.sin(phi0 + a0)
-                cphi_m, sphi_m = math.cos(phi0 + am), math.sin(phi0 + am)
-                cphi_e, sphi_e = math.cos(phi0 + ae), math.sin(phi0 + ae)
-                ra = rot_a + unbalance_force(unbalance, omega + alpha * tau, alpha)[0]
-                ra_m = rot_a + unbalance_force(unbalance, omega + alpha * (tau + hh), alpha)[0]
-                ra_e = rot_a + unbalance_force(unbalance, omega + alpha * (tau + step), alpha)[0]
-        else:
-            psi = psi0 + omega * cage_ratio * tau
-            cpsi, spsi = math.cos(psi), math.sin(psi)
-            cpsi_m = cpsi * c_half_psi - spsi * s_half_psi
-            spsi_m = spsi * c_half_psi + cpsi * s_half_psi
-            cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi
-            spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi
-            if rotor_force:
-                phi = phi0 + omega * tau
-                cphi, sphi = math.cos(phi), math.sin(phi)
-                cphi_m = cphi * c_half_phi - sphi * s_half_phi
-                sphi_m = sphi * c_half_phi + cphi * s_half_phi
-                cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi
-                sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi
+        (cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e, cphi, sphi, cphi_m, sphi_m, cphi_e, sphi_e, ra, ra_m,
+         ra_e) = stage_angles(tau, hh, step, omega, alpha, phi0, psi0, cage_ratio, accelerating, rotor_force,
+                              unbalance, rot_a, ra0, c_half_psi, s_half_psi, c_half_phi, s_half_phi)
         ax1, ay1, az1, fbx1, fby1, load1 = _acceleration_3d(
             x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, groove_distance,
             lever, spring_stiffness, fix_x, fix_y, fix_z, ra, rb, ball_cos, ball_sin)

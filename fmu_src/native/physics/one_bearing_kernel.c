@@ -102,17 +102,14 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
     int accelerating = alpha != 0.0;
     /* unbalance_force(unbalance, omega, alpha) = (U*omega*omega, -U*alpha) */
-    double ra = rot_a + unbalance * omega * omega;
+    double ra0 = rot_a + unbalance * omega * omega;
     double rb = rot_b + -unbalance * alpha;
-    int rotor_force = ra != 0.0 || rb != 0.0 || (accelerating && unbalance != 0.0);
+    int rotor_force = ra0 != 0.0 || rb != 0.0 || (accelerating && unbalance != 0.0);
     double step = h;
     /* the rotations are computed only where they are used: a short doStep pays for each */
     double c_half_psi = cos(0.5 * step * omega * cage_ratio), s_half_psi = sin(0.5 * step * omega * cage_ratio);
     double c_half_phi = 1.0, s_half_phi = 0.0;
     if (rotor_force) { c_half_phi = cos(0.5 * step * omega); s_half_phi = sin(0.5 * step * omega); }
-    double cphi = 1.0, cphi_m = 1.0, cphi_e = 1.0, sphi = 0.0, sphi_m = 0.0, sphi_e = 0.0;
-    double cpsi, spsi, cpsi_m, spsi_m, cpsi_e, spsi_e;
-    double ra_m = ra, ra_e = ra;
     /* the faults' angle channels: off + m*turned (defect, outer and inner waviness) */
     const RbFault *f = &b->fault;
     int faulty = f->on, d_on = 0, o_on = 0, i_on = 0, outer_defect = 0;
@@ -149,38 +146,12 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         }
         double hh = 0.5 * step;
         double tau = (double)k * h;
-        if (accelerating) {
-            double a0 = omega * tau + 0.5 * alpha * tau * tau;
-            double am = omega * (tau + hh) + 0.5 * alpha * (tau + hh) * (tau + hh);
-            double ae = omega * (tau + step) + 0.5 * alpha * (tau + step) * (tau + step);
-            cpsi = cos(psi0 + cage_ratio * a0); spsi = sin(psi0 + cage_ratio * a0);
-            cpsi_m = cos(psi0 + cage_ratio * am); spsi_m = sin(psi0 + cage_ratio * am);
-            cpsi_e = cos(psi0 + cage_ratio * ae); spsi_e = sin(psi0 + cage_ratio * ae);
-            if (rotor_force) {
-                cphi = cos(phi0 + a0); sphi = sin(phi0 + a0);
-                cphi_m = cos(phi0 + am); sphi_m = sin(phi0 + am);
-                cphi_e = cos(phi0 + ae); sphi_e = sin(phi0 + ae);
-                double w0 = omega + alpha * tau, wm = omega + alpha * (tau + hh), we = omega + alpha * (tau + step);
-                ra = rot_a + unbalance * w0 * w0;
-                ra_m = rot_a + unbalance * wm * wm;
-                ra_e = rot_a + unbalance * we * we;
-            }
-        } else {
-            double psi = psi0 + omega * cage_ratio * tau;
-            cpsi = cos(psi); spsi = sin(psi);
-            cpsi_m = cpsi * c_half_psi - spsi * s_half_psi;
-            spsi_m = spsi * c_half_psi + cpsi * s_half_psi;
-            cpsi_e = cpsi_m * c_half_psi - spsi_m * s_half_psi;
-            spsi_e = spsi_m * c_half_psi + cpsi_m * s_half_psi;
-            if (rotor_force) {
-                double phi = phi0 + omega * tau;
-                cphi = cos(phi); sphi = sin(phi);
-                cphi_m = cphi * c_half_phi - sphi * s_half_phi;
-                sphi_m = sphi * c_half_phi + cphi * s_half_phi;
-                cphi_e = cphi_m * c_half_phi - sphi_m * s_half_phi;
-                sphi_e = sphi_m * c_half_phi + cphi_m * s_half_phi;
-            }
-        }
+        RbStageAngles g;
+        rb_stage_angles(tau, hh, step, omega, alpha, phi0, psi0, cage_ratio, accelerating, rotor_force, unbalance, rot_a,
+                        ra0, c_half_psi, s_half_psi, c_half_phi, s_half_phi, &g);
+        double cpsi = g.cpsi, spsi = g.spsi, cpsi_m = g.cpsi_m, spsi_m = g.spsi_m, cpsi_e = g.cpsi_e, spsi_e = g.spsi_e;
+        double cphi = g.cphi, sphi = g.sphi, cphi_m = g.cphi_m, sphi_m = g.sphi_m, cphi_e = g.cphi_e, sphi_e = g.sphi_e;
+        double ra = g.ra, ra_m = g.ra_m, ra_e = g.ra_e;
         double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4, fbx, fby, largest;
         double vx2, vy2, vx3, vy3, vx4, vy4;
         if (faulty) {

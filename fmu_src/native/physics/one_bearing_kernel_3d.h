@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "contact_3d.h"
+#include "one_bearing_kernel.h"    /* rb_stage_angles */
 #include "stepping.h"    /* the status codes rb_advance_3d returns */
 
 /* kernel_3d.STATE_SIZE: x, y, vx, vy, rotor angle, cage angle, z, vz */
