@@ -36,8 +36,17 @@ ENVELOPE_AT = len(OUTPUTS)
 
 #: BearingConstants.as_array's layout: its fields in order, the film's six last
 (C_PITCH_DIAMETER, C_PRESSURE, C_LOAD_FRICTION, C_F0, C_DYNAMIC_LOAD_RATING, C_STATIC_LOAD_RATING,
- C_FATIGUE_LOAD_LIMIT, C_FILM, C_ROUGHNESS, C_CONTAMINATION) = (0, 1, 2, 3, 4, 5, 6, 7, 13, 14)
-C_SIZE = 15
+ C_FATIGUE_LOAD_LIMIT, C_FILM, C_ROUGHNESS, C_CONTAMINATION, C_SETTLING_TIME) = (0, 1, 2, 3, 4, 5, 6, 7, 13, 14, 15)
+C_SIZE = 16
+#: the start transient's time constants the minimum-load warning waits for: the rotor falls through its
+#: clearance onto the balls and rings down as exp(-t/tau), to e^-5 (0.7 %) after five of them
+SETTLING_TIME_CONSTANTS = 5.0
+
+
+def settling_time(decay_rate: float) -> float:
+    """When the start transient, decaying as exp(-decay_rate t) [1/s], has settled [s]: five time
+    constants; never (inf) without damping."""
+    return SETTLING_TIME_CONSTANTS / decay_rate if decay_rate > 0.0 else math.inf
 
 
 @dataclass(frozen=True)
@@ -53,21 +62,23 @@ class BearingConstants:
     film: FilmConstants
     roughness: float               # m
     contamination: float           # e_C
+    settling_time: float           # s, after which the minimum-load warning judges the load (``settling_time``)
 
     @classmethod
-    def of(cls, p) -> "BearingConstants":
-        """Of one bearing's parameters ``p`` (a BallBearingParameters, or any with its fields)."""
+    def of(cls, p, settling: float) -> "BearingConstants":
+        """Of one bearing's parameters ``p`` (a BallBearingParameters, or any with its fields), in a rotor
+        whose start transient has settled after ``settling`` [s]."""
         dm = p.inner_race_radius + p.outer_race_radius
         c, c0, cu = ratings.ratings_used(p)
         return cls(dm, pressure_coefficient(p.ball_diameter, dm, p.groove_conformity),
                    friction.load_torque_coefficient(dm, c0), p.viscous_friction_factor, c, c0, cu,
-                   FilmConstants.of(p), p.surface_roughness, p.contamination_factor)
+                   FilmConstants.of(p), p.surface_roughness, p.contamination_factor, settling)
 
     def as_array(self) -> np.ndarray:
         """The constants as compiled code takes them (layout C_*)."""
         values = (self.pitch_diameter, self.pressure, self.load_friction, self.f0, self.dynamic_load_rating,
                   self.static_load_rating, self.fatigue_load_limit, *astuple(self.film), self.roughness,
-                  self.contamination)
+                  self.contamination, self.settling_time)
         assert len(values) == C_SIZE
         return np.array(values, dtype=np.float64)
 
@@ -182,6 +193,18 @@ def _minimum_load_ratio(radial_load, speed, viscosity, pitch_diameter):
         return UNLOADED_RATIO
     ratio = radial_load / minimum
     return ratio if ratio < UNLOADED_RATIO else UNLOADED_RATIO
+
+
+@njit
+def minimum_load_warning_due(ratio, stats, totals, c):
+    """Whether the run's one minimum-load warning is due after this interval (and it is then marked
+    given): the interval's ``ratio`` below 1, on an interval that began after the start transient
+    settled (its load then is the running one, not the fall onto the balls at the start)."""
+    began = totals[T_DURATION] - stats[contact.ST_WEIGHT]
+    if ratio < 1.0 and totals[T_WARNED_MINIMUM_LOAD] == 0.0 and began >= c[C_SETTLING_TIME]:
+        totals[T_WARNED_MINIMUM_LOAD] = 1.0
+        return True
+    return False
 
 
 def minimum_load_warning(ratio: float) -> str:

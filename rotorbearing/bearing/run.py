@@ -25,11 +25,12 @@ CONDITION_OUTPUTS = ("operating_clearance", "operating_viscosity")
 
 
 class BearingRun:
-    """Bearing ``bearing`` (a BallBearingParameters) through one run, its totals in ``totals``."""
+    """Bearing ``bearing`` (a BallBearingParameters) through one run, its totals in ``totals``, in a rotor
+    whose start transient has settled after ``settling`` [s] (interval_outputs.settling_time)."""
 
-    def __init__(self, bearing, totals: np.ndarray):
+    def __init__(self, bearing, totals: np.ndarray, settling: float):
         self.bearing = bearing
-        self.constants = BearingConstants.of(bearing)
+        self.constants = BearingConstants.of(bearing, settling)
         self.constants_array = self.constants.as_array()
         self.totals = RunTotals(totals)
         self.clearance = bearing.radial_clearance     # m, the contact's: the operating one once conditions are set

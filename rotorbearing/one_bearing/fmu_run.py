@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import operator
 
+from ..bearing.interval_outputs import settling_time
 from ..bearing.run import CONDITIONS, BearingRun
 from ..stepping import restored_floats, restored_step_count
 from . import fmu_step
@@ -44,7 +45,8 @@ class RotorBearingRun:
     def __init__(self, params: RotorBearingParameters, inputs: tuple, conditions: tuple):
         self.model = RotorBearingModel(params)
         self.work = fmu_step.new_work()
-        self.bearing = BearingRun(params.bearing, fmu_step.totals_of(self.work))
+        self.bearing = BearingRun(params.bearing, fmu_step.totals_of(self.work),
+                                  settling_time(params.damping / (2.0 * params.rotor_mass)))
         self._packed = fmu_step.pack(params, self.bearing.constants, axial_constants(params))
         self.inputs = inputs
         self.speed = inputs[0]          # rad/s at the communication point

@@ -105,10 +105,7 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
                             _INTERVAL_AT + interval.ENVELOPE_AT)
     write_state_outputs(s, fault, packed, out, omega + alpha * duration, alpha, f_ext_x, f_ext_y, f_rot,
                         f_rot_phase, f_ext_z, clearance)
-    ratio = out[_INTERVAL_AT + interval.ENVELOPE_AT + 5]
-    warn = ratio < 1.0 and totals[interval.T_WARNED_MINIMUM_LOAD] == 0.0
-    if warn:
-        totals[interval.T_WARNED_MINIMUM_LOAD] = 1.0
+    warn = interval.minimum_load_warning_due(out[_INTERVAL_AT + interval.ENVELOPE_AT + 5], stats, totals, c)
     return status, done, warn
 
 

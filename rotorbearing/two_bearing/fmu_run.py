@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import operator
 
+from ..bearing.interval_outputs import settling_time
 from ..bearing.run import CONDITIONS, BearingRun
 from ..stepping import restored_floats, restored_step_count
 from . import fmu_step
@@ -34,6 +35,13 @@ _NONE = ()
 _PARAMETERS = tuple(TwoBearingRotorParameters().flat())
 
 
+
+def start_decay_rate(p: TwoBearingRotorParameters) -> float:
+    """How fast the start transient dies away [1/s]: the slower of the rotor's translation,
+    (c_a + c_b)/(2 m), and its tilt, (c_a z_a^2 + c_b z_b^2)/(2 I_t), on the bearings' damping."""
+    ca, cb, za, zb = p.bearing_a.damping, p.bearing_b.damping, p.bearing_a_position, p.bearing_b_position
+    return min((ca + cb) / (2.0 * p.rotor_mass), (ca * za * za + cb * zb * zb) / (2.0 * p.transverse_inertia))
+
 class TwoBearingRotorRun:
     """A run of ``params`` from the held ``inputs`` (INPUTS' values) and each bearing's envelope
     ``conditions`` (a pair of tuples of CONDITIONS' values, a then b)."""
@@ -54,7 +62,8 @@ class TwoBearingRotorRun:
     def __init__(self, params: TwoBearingRotorParameters, inputs: tuple, conditions: tuple):
         self.model = TwoBearingRotorModel(params)
         self.work = fmu_step.new_work()
-        self.bearings = tuple(BearingRun(self.model.bearing_params(i), fmu_step.totals_of(self.work, i))
+        settling = settling_time(start_decay_rate(params))
+        self.bearings = tuple(BearingRun(self.model.bearing_params(i), fmu_step.totals_of(self.work, i), settling)
                               for i in range(2))
         self._constants = tuple(b.constants_array for b in self.bearings)
         self.inputs = inputs

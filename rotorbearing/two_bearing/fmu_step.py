@@ -83,10 +83,7 @@ def _write_interval(work, i, stats, x_ref, y_ref, omega, alpha, duration, viscos
     at = BEARING_AT[i] + _INTERVAL_AT
     interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, at)
     interval.write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at + interval.ENVELOPE_AT)
-    warn = out[BEARING_AT[i] + _RATIO_AT] < 1.0 and totals[interval.T_WARNED_MINIMUM_LOAD] == 0.0
-    if warn:
-        totals[interval.T_WARNED_MINIMUM_LOAD] = 1.0
-    return warn
+    return interval.minimum_load_warning_due(out[BEARING_AT[i] + _RATIO_AT], stats, totals, c)
 
 
 @njit

@@ -311,10 +311,37 @@ def test_minimum_load_ratio_and_one_warning(flavour, fmu_dir):
     assert s.get("minimum_load_ratio") == pytest.approx(mean_load / f_rm, rel=2e-3)
     warnings = [m for m in s.messages if "minimum_load_ratio" in m]
     assert len(warnings) == 1 and "skidding" in warnings[0]
+    # it judges the settled load, not the rotor's fall onto the balls (the first interval's ratio is 0)
+    assert float(warnings[0].split("minimum_load_ratio = ")[1].split(":")[0]) == pytest.approx(mean_load / f_rm,
+                                                                                              rel=0.02)
     s = Stepper(_path(fmu_dir, flavour), {"n_balls": 9, "radial_load": 60.0})
     for _ in range(30):
         s.step(1e-2)
     assert s.get("minimum_load_ratio") > 1.0 and not [m for m in s.messages if "minimum_load_ratio" in m]
+
+
+@pytest.mark.parametrize("flavour", ("pythonfmu", "native fmi2", "native fmi3"))
+def test_the_minimum_load_warning_waits_for_the_start_transient(flavour, fmu_dir):
+    """At the paper's 1e-4 s step the first intervals carry no load (the rotor falls through its clearance):
+    the warning waits five time constants 2m/c (60 ms here) and then gives the running load's ratio (the
+    paper's study printed 0 before, for every case)."""
+    s = Stepper(_path(fmu_dir, flavour), {"n_balls": 9})
+    ratios, given_at = [], None
+    for k in range(800):
+        s.step(1e-4)
+        ratios.append(s.get("minimum_load_ratio"))
+        if given_at is None and [m for m in s.messages if "minimum_load_ratio" in m]:
+            given_at = k
+    assert ratios[0] == 0.0                                  # what the warning judged before
+    settling = 5 * 2 * 1.2 / 200.0
+    # the first interval that began after it (the run's time a sum of steps: 0.06 to rounding either way)
+    assert settling - 1e-9 <= given_at * 1e-4 <= settling + 1e-4 + 1e-9
+    warning = [m for m in s.messages if "minimum_load_ratio" in m][0]
+    assert warning.split("minimum_load_ratio = ")[1].split(":")[0] == f"{ratios[given_at]:.3g}"
+    # a 0.1 ms interval's load: the radial load, give or take the varying compliance's swing (2.5 ms a period)
+    f_rm = 1e3 * 0.025 * (20.0 * 5500.0 / 1000) ** (2 / 3) * (DM_MM / 100) ** 2
+    settled = ratios[given_at:]
+    assert 0.8 * 6.0 / f_rm < min(settled) <= ratios[given_at] <= max(settled) < 1.2 * 6.0 / f_rm
 
 
 # -- bad input -------------------------------------------------------------------------------------

@@ -77,6 +77,7 @@ static void set_up_bearing(Instance *inst) {
     b->unbalance = V(unbalance);
     b->limit = V(displacement_limit);
     rb_set_up_bearing(inst, &BEARING, b, &inst->d.model.run);
+    inst->d.model.run.settling_time = rb_settling_time(V(damping) / (2.0 * V(rotor_mass)));
     inst->d.model.three_dimensional = (int)V(contact_model) == 1;
     b->groove_distance = 0.0;
     b->lever = 0.0;

@@ -101,6 +101,12 @@ static void set_up_rotor(Instance *inst) {
         b->mass = b->unbalance = b->limit = 0.0;      /* the rotor's, not the bearing's */
         rb_set_up_bearing(inst, &BEARINGS[i], b, &m->run[i]);
     }
+    /* fmu_run.start_decay_rate: the slower of the rotor's translation and tilt on the bearings' damping */
+    double ca = r->bearing[0].damping, cb = r->bearing[1].damping, za = r->position[0], zb = r->position[1];
+    double translation = (ca + cb) / (2.0 * V(rotor_mass));
+    double tilt = (ca * za * za + cb * zb * zb) / (2.0 * V(transverse_inertia));
+    double settling = rb_settling_time(tilt < translation ? tilt : translation);
+    m->run[0].settling_time = m->run[1].settling_time = settling;
 }
 
 /* two_bearing_model.external_loads: the kernel's loads of the inputs */

@@ -91,6 +91,10 @@ int rb_check_bearing_geometry(Instance *inst, const RbBearingRefs *r, char *msg,
     return 0;
 }
 
+double rb_settling_time(double decay_rate) {
+    return decay_rate > 0.0 ? RB_SETTLING_TIME_CONSTANTS / decay_rate : INFINITY;
+}
+
 void rb_set_up_bearing(Instance *inst, const RbBearingRefs *r, RbBearing *b, RbBearingRun *run) {
     b->damping = P(damping);
     b->clearance = P(radial_clearance);

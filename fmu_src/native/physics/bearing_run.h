@@ -17,6 +17,8 @@
 struct Instance;
 
 #define RB_KEPT_SIZE 4
+/* interval_outputs.SETTLING_TIME_CONSTANTS: the start transient's time constants the warning waits for */
+#define RB_SETTLING_TIME_CONSTANTS 5.0
 
 /* values of a few arguments, kept with those arguments (rb_kept) */
 typedef struct {
@@ -38,6 +40,7 @@ typedef struct {
     /* the run's totals: friction energy [J], load history of the lives, the minimum-load warning given */
     double energy, cube_load_revolutions, revolutions, duration, modified_damage, warned_minimum_load;
     double viscosity;               /* m^2/s, the operating viscosity of the last step */
+    double settling_time;           /* s: the minimum-load warning judges intervals that begin after it */
     double damage_capacity;         /* rb_damage_capacity of the dynamic rating used */
     /* what the outputs take from the operating point alone, kept with the arguments it came
      * from: a steady run's steps skip it (the same functions of the same arguments) */
@@ -52,8 +55,11 @@ typedef struct {
 int rb_check_bearing_geometry(struct Instance *inst, const RbBearingRefs *r, char *msg, size_t size);
 int rb_check_bearing_envelope(struct Instance *inst, const RbBearingRefs *r, char *msg, size_t size);
 
+/* interval_outputs.settling_time: when a start transient that decays as exp(-decay_rate t) has settled [s] */
+double rb_settling_time(double decay_rate);
+
 /* The kernel's bearing b (all but mass, unbalance and limit) and the outputs' constants in run from the
- * parameters; the ratings used into their calculated parameters. */
+ * parameters (all but the settling time, the rotor's); the ratings used into their calculated parameters. */
 void rb_set_up_bearing(struct Instance *inst, const RbBearingRefs *r, RbBearing *b, RbBearingRun *run);
 
 /* The operating clearance (into b) and viscosity (into run) from the envelope inputs, held over the next step,

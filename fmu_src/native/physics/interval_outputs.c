@@ -133,7 +133,9 @@ void rb_interval_outputs(Instance *inst, const RbBearingRefs *r, RbBearingRun *r
 
 void rb_warn_minimum_load(Instance *inst, const RbBearingRefs *r, RbBearingRun *run, const char *prefix) {
     double ratio = OUT(RB_OUT_MINIMUM_LOAD_RATIO);
-    if (!(ratio < 1.0) || run->warned_minimum_load != 0.0) return;
+    /* interval_outputs.minimum_load_warning_due: on an interval that began after the start transient settled */
+    double began = run->duration - run->stats[RB_ST_WEIGHT];
+    if (!(ratio < 1.0) || run->warned_minimum_load != 0.0 || !(began >= run->settling_time)) return;
     run->warned_minimum_load = 1.0;
     if (!inst->log || !inst->logging_on) return;
     char message[MESSAGE_SIZE];
