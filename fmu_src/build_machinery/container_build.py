@@ -35,6 +35,10 @@ INNER_STEP = 1e-4      # s, the harness's default step
 #: MotorLoad's parameters exposed with its one unconnected input, speed_command: the switch that
 #: makes the drive follow it, and the compressor's load torque T0 + k*omega^2
 EXPOSED_PARAMETERS = ("use_speed_command", "load_torque_constant", "load_torque_coefficient")
+#: RotorBearing's outputs of the contact in three dimensions: the built-in system keeps contact_model 0
+#: (its RotorBearing's parameters are not exposed), where they are always 0, so the system leaves them out
+THREE_DIMENSIONAL_OUTPUTS = ("z", "vz", "az", "bearing_force_z", "bearing_moment_x", "bearing_moment_y",
+                             "contact_angle_min", "contact_angle_max")
 #: the packer writes license="Proprietary" and the builder's login as the author
 ATTRIBUTES = {"author": "rotorbearing project",
               "license": "MIT (the models); BSD-2-Clause (the container runtime, Renault SAS)"}
@@ -65,6 +69,8 @@ NOTES = {
         "cover its last inner step, not the communication interval; the totals (energy_loss, the "
         "lives) cover the whole run.",
         "No FMU state get/set or serialization.",
+        "RotorBearing's contact is the paper's radial one (contact_model 0): the three-dimensional "
+        "contact's parameters and outputs are not part of the system FMU.",
     ],
 }
 
@@ -178,7 +184,8 @@ def build_container(system, order, outputs_of: str, path: Path, step: float = IN
             shutil.copy2(components[name].fmu_path, work / f"{name}.fmu")
         variables = {name: read_model_description(str(work / f"{name}.fmu")).modelVariables for name in order}
         units = {v.name: v.unit for name in reversed(order) for v in variables[name] if v.unit}
-        outputs = [v.name for v in variables[outputs_of] if v.causality == "output"]
+        outputs = [v.name for v in variables[outputs_of]
+                   if v.causality == "output" and v.name not in THREE_DIMENSIONAL_OUTPUTS]
         try:
             rotor = FMUContainer(INNER_NAME, work, fmi_version=2)
             for name in inner:

@@ -160,7 +160,8 @@ def test_a_native_fmu_with_a_new_variable_mid_table_keeps_every_released_referen
     lock = vrl.read_lock()["RotorBearing"]
     assert {n: declared[n] for n in lock["variables"]} == lock["variables"]
     gap = lock["fmi3_only"]["ball_loads"]
-    assert declared["new_parameter"] == lock["fmi3_only"]["time"] + 1 and gap not in declared.values()
+    past = max(list(lock["variables"].values()) + list(lock["fmi3_only"].values()))
+    assert declared["new_parameter"] == past + 1 and gap not in declared.values()
     slave = FMU2Slave(guid=fmpy.read_model_description(str(fmu)).guid, unzipDirectory=fmpy.extract(str(fmu)),
                       modelIdentifier="RotorBearing", instanceName="gap")
     slave.instantiate()

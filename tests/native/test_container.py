@@ -13,6 +13,7 @@ import pytest
 from fmpy.validation import validate_fmu
 
 import harness
+from fmu_src.build_machinery import container_build
 from test_native_hosts import HEADERS, HOST_SOURCE, MINGW, WINE, extract, missing, parse   # the native FMUs' hosts
 
 STEP = 1e-4              # s, the container's inner step and the harness's step
@@ -99,11 +100,14 @@ def test_it_validates_clean_with_the_drives_input_and_every_rotor_bearing_output
     assert sorted(by_causality["parameter"]) == ["load_torque_coefficient", "load_torque_constant",
                                                  "use_speed_command"]
     rotor = fmpy.read_model_description(str(fmu_dir / "native" / "fmi2" / "RotorBearing.fmu"))
-    assert by_causality["output"] == [v.name for v in rotor.modelVariables if v.causality == "output"]
+    # RotorBearing's outputs but those of the three-dimensional contact, which the system keeps off
+    outputs = [v.name for v in rotor.modelVariables
+               if v.causality == "output" and v.name not in container_build.THREE_DIMENSIONAL_OUTPUTS]
+    assert by_causality["output"] == outputs and "bearing_force_z" not in outputs
     # every variable keeps its unit: the outputs RotorBearing's, the input and parameters MotorLoad's
     motor = fmpy.read_model_description(str(fmu_dir / "native" / "fmi2" / "MotorLoad.fmu"))
     units = {v.name: v.unit for v in md.modelVariables if v.causality != "local"}
-    expected = {v.name: v.unit for v in rotor.modelVariables if v.causality == "output"}
+    expected = {v.name: v.unit for v in rotor.modelVariables if v.name in outputs}
     expected.update({v.name: v.unit for v in motor.modelVariables if v.name in units and v.causality != "output"})
     assert units.pop("time") is None and units == expected
     assert units["x"] == "m" and units["speed_command"] == "rad/s"
