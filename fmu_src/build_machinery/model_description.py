@@ -11,7 +11,7 @@ import dataclasses
 import math
 from xml.etree import ElementTree as ET
 
-from rotorbearing.bearing import interval_outputs, parameters as bearing_parameters, run as bearing_run
+from rotorbearing.bearing import interval_outputs, parameters as bearing_parameters, reference_life, run as bearing_run
 from rotorbearing.interface import registry
 from rotorbearing.interface.references import INDEPENDENT
 from rotorbearing.interface.variables import CALCULATED_PARAMETER, OUTPUT, PARAMETER, UNITS
@@ -342,6 +342,10 @@ def c_bearing_config() -> str:
     return "\n".join([
         "/* Written by build_fmu.py from one bearing's variables (rotorbearing/bearing/): do not edit. */",
         "#ifndef ROTORBEARING_BEARING_CONFIG_H", "#define ROTORBEARING_BEARING_CONFIG_H", "",
+        "/* reference_life's integrals of the rating's load distribution (Q_max cos(psi)^1.5) */",
+        f"#define RB_RADIAL_INTEGRAL {reference_life.RADIAL_INTEGRAL!r}",
+        f"#define RB_ROTATING_INTEGRAL {reference_life.ROTATING_INTEGRAL!r}",
+        f"#define RB_STATIONARY_INTEGRAL {reference_life.STATIONARY_INTEGRAL!r}", "",
         "/* interval.OUTPUTS, then interval.ENVELOPE_OUTPUTS */",
         "enum {", *_wrapped([f"RB_OUT_{n.upper()}" for n in interval] + ["RB_INTERVAL_OUTPUTS"], "    "), "};", "",
         "/* the value references of one bearing's variables in the model's table */", "typedef struct {",

@@ -197,7 +197,8 @@ def _table(result) -> dict[str, np.ndarray]:
              "acceleration_rms": "m_s2", "max_ball_load_peak": "n", "max_contact_pressure": "pa",
              "friction_torque": "nm", "power_loss": "w", "energy_loss": "j", "l10_life": "h",
              "operating_clearance": "m", "operating_viscosity": "m2_s", "film_thickness": "m", "lambda_ratio": "1",
-             "viscosity_ratio": "1", "life_modification_factor": "1", "l10m_life": "h", "minimum_load_ratio": "1"}
+             "viscosity_ratio": "1", "life_modification_factor": "1", "l10m_life": "h", "minimum_load_ratio": "1",
+             "l10r_life": "h", "l10rm_life": "h"}
     for name in OUTPUTS + ("operating_clearance", "operating_viscosity") + ENVELOPE_OUTPUTS:
         table[f"{name}_{units[name]}"] = result[f"RotorBearing.{name}"]
     return table
@@ -233,6 +234,8 @@ def _summary(table, duration, step, wall, balance_grade, n_balls, native) -> dic
             "time_lambda_below_1_s": float(np.count_nonzero(table["lambda_ratio_1"][stepping] < 1.0) * step),
             "min_operating_clearance_um": float(table["operating_clearance_m"].min() * 1e6),
             "l10m_life_h": float(table["l10m_life_h"][-1]),
+            "l10r_life_h": float(table["l10r_life_h"][-1]),
+            "l10rm_life_h": float(table["l10rm_life_h"][-1]),
             "time_below_minimum_load_s": float(np.count_nonzero(table["minimum_load_ratio_1"][stepping] < 1.0) * step),
             "wall_time_s": wall, "real_time_factor": duration / wall}
 
@@ -278,7 +281,7 @@ def run(args) -> int:
     print(f"drive cycle of {s['duration_s']:g} s: friction energy {s['energy_loss_j']:.1f} J (mean "
           f"{s['mean_power_loss_w']:.2f} W), vibration up to {s['max_displacement_rms_um']:.3f} µm rms, contact "
           f"pressure up to {s['max_contact_pressure_mpa']:.0f} MPa, L10 {s['l10_life_h']:.3g} h, L10m "
-          f"{s['l10m_life_h']:.3g} h; least lambda {s['min_lambda']:.2f}, least operating clearance "
+          f"{s['l10m_life_h']:.3g} h, L10r {s['l10r_life_h']:.3g} h, L10rm {s['l10rm_life_h']:.3g} h; least lambda {s['min_lambda']:.2f}, least operating clearance "
           f"{s['min_operating_clearance_um']:.2f} µm, {s['time_below_minimum_load_s']:g} s below the minimum load; "
           f"{s['real_time_factor']:.0f}x real time")
     print(f"wrote {args.out}/drive_cycle.csv, drive_cycle.json, drive_cycle.png")
@@ -334,11 +337,15 @@ def drive_cycle_figure(table, profile, filename=None):
     ax = axes[5]
     ax.semilogy(t[after], table["l10_life_h"][after], color="C4", lw=1.0, label="L10 (basic)")
     ax.semilogy(t[after], table["l10m_life_h"][after], color="C8", lw=1.0, label="L10m (a_ISO, modified)")
+    ax.semilogy(t[after], table["l10r_life_h"][after], color="C4", lw=1.0, ls="--",
+                label="L10r (ISO/TS 16281, from the ball loads)")
+    ax.semilogy(t[after], table["l10rm_life_h"][after], color="C8", lw=1.0, ls="--", label="L10rm (a_ISO)")
     ax.set_ylabel("life so far [h]")
     ax.set_xlabel("time [s]")
-    ax.legend(loc="upper right", fontsize=8)
-    ax.set_title(f"ISO 281 rating lives from the history so far: L10 {table['l10_life_h'][-1]:.3g} h, L10m "
-                 f"{table['l10m_life_h'][-1]:.3g} h at the end", fontsize=9, loc="left")
+    ax.legend(loc="upper right", fontsize=8, ncol=2)
+    ax.set_title(f"rating lives from the history so far: L10 {table['l10_life_h'][-1]:.3g} h, L10m "
+                 f"{table['l10m_life_h'][-1]:.3g} h (ISO 281); L10r {table['l10r_life_h'][-1]:.3g} h, L10rm "
+                 f"{table['l10rm_life_h'][-1]:.3g} h (ISO/TS 16281) at the end", fontsize=9, loc="left")
     for a in axes:
         a.grid(alpha=0.3)
     if filename is not None:

@@ -25,6 +25,35 @@ def ball_tables(n_balls: int):
     return np.cos(beta), np.sin(beta)
 
 
+@njit(inline="always")
+def bearing_force_life(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin):
+    """``bearing_force`` and the sums the reference life takes of the balls' loads (see
+    ``accumulate``): (Fx, Fy, loaded balls, largest ball load, sum Q^3 [N^3], sum Q^3 delta^0.5
+    [N^3 m^0.5]); K^(1/3) sum Q^3 delta^0.5 is sum Q^(10/3), with no cube root per ball."""
+    u = x * cpsi + y * spsi
+    v = y * cpsi - x * spsi
+    fu = 0.0
+    fv = 0.0
+    n_loaded = 0
+    max_load = 0.0
+    cubes = 0.0
+    thirds = 0.0
+    for j in range(ball_cos.size):
+        deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
+        if deflection > 0.0:
+            root = math.sqrt(deflection)
+            load = stiffness * deflection * root
+            fu += load * ball_cos[j]
+            fv += load * ball_sin[j]
+            n_loaded += 1
+            if load > max_load:
+                max_load = load
+            cube = load * load * load
+            cubes += cube
+            thirds += cube * root
+    return fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, n_loaded, max_load, cubes, thirds
+
+
 @njit
 def bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin):
     """Total Hertzian force of the balls on the inner race (eqs. 8-9).
@@ -32,22 +61,9 @@ def bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin):
     Returns (Fx, Fy, number of loaded balls, largest ball load) [N, N, 1, N];
     the force is the restoring force, i.e. it acts on the rotor as -F.
     """
-    u = x * cpsi + y * spsi
-    v = y * cpsi - x * spsi
-    fu = 0.0
-    fv = 0.0
-    n_loaded = 0
-    max_load = 0.0
-    for j in range(ball_cos.size):
-        deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
-        if deflection > 0.0:
-            load = stiffness * deflection * math.sqrt(deflection)
-            fu += load * ball_cos[j]
-            fv += load * ball_sin[j]
-            n_loaded += 1
-            if load > max_load:
-                max_load = load
-    return fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, n_loaded, max_load
+    fx, fy, n_loaded, max_load, _, _ = bearing_force_life(x, y, cpsi, spsi, clearance, stiffness, ball_cos,
+                                                          ball_sin)
+    return fx, fy, n_loaded, max_load
 
 
 @njit
@@ -61,8 +77,9 @@ def ball_loads(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, loads
 
 
 @njit(inline="always")
-def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, loads):
-    """bearing_force with the surface faults of ``fault`` (see rotorbearing/bearing/faults.py).
+def fault_force_life(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si,
+                     loads):
+    """bearing_force_life with the surface faults of ``fault`` (see rotorbearing/bearing/faults.py).
 
     (cd, sd): cos and sin of the defect channel's angle: for a race defect, ball 1's
     angle from the defect (outer race: theta_1 - defect; inner race: theta_1 - phi -
@@ -89,6 +106,8 @@ def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, faul
     fv = 0.0
     n_loaded = 0
     max_load = 0.0
+    cubes = 0.0
+    thirds = 0.0
     for j in range(n):
         deflection = u * ball_cos[j] + v * ball_sin[j] - clearance
         if a_o != 0.0:
@@ -108,15 +127,27 @@ def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, faul
                 deflection -= ball_inner_depth * math.cos(HALF_PI * math.atan2(-sd, -cd) / half)
         load = 0.0
         if deflection > 0.0:
-            load = stiffness * deflection * math.sqrt(deflection)
+            root = math.sqrt(deflection)
+            load = stiffness * deflection * root
             fu += load * ball_cos[j]
             fv += load * ball_sin[j]
             n_loaded += 1
             if load > max_load:
                 max_load = load
+            cube = load * load * load
+            cubes += cube
+            thirds += cube * root
         if fill:
             loads[j] = load
-    return fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, n_loaded, max_load
+    return fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, n_loaded, max_load, cubes, thirds
+
+
+@njit(inline="always")
+def fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, loads):
+    """bearing_force with the surface faults of ``fault`` (see fault_force_life)."""
+    fx, fy, n_loaded, max_load, _, _ = fault_force_life(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin,
+                                                        fault, cd, sd, co, so, ci, si, loads)
+    return fx, fy, n_loaded, max_load
 
 
 @njit
@@ -146,8 +177,8 @@ def outer_defect_angle(cpsi, spsi, ca, sa):
 #: array): sums weighted by the solver step, of the samples at the start of
 #: every solver step; x and y about the interval's first sample
 (ST_WEIGHT, ST_X, ST_Y, ST_XX, ST_YY, ST_AX, ST_AY, ST_AXX, ST_AYY, ST_X_MIN, ST_X_MAX, ST_Y_MIN, ST_Y_MAX,
- ST_LOAD_PEAK, ST_FR15, ST_FR15_SPEED, ST_FR3_SPEED, ST_SPEED, ST_FR) = range(19)
-STATS_SIZE = 19
+ ST_LOAD_PEAK, ST_FR15, ST_FR15_SPEED, ST_FR3_SPEED, ST_SPEED, ST_FR, ST_INNER_DAMAGE, ST_OUTER_DAMAGE) = range(21)
+STATS_SIZE = 21
 
 
 def new_stats():
@@ -166,8 +197,11 @@ def reset_stats(stats):
 
 
 @njit
-def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed):
-    """One sample (weight w: its solver step) into the interval statistics."""
+def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage, outer_damage):
+    """One sample (weight w: its solver step) into the interval statistics; ``inner_damage`` and
+    ``outer_damage`` are the balls' sum Q^3 and sum Q^(10/3) [N^3, N^(10/3)], each ball's term scaled by its
+    contact's capacity relative to the contact angle 0 (1 in the radial contact): the reference life's
+    damage of the rotating and the stationary race per revolution (interval_outputs.py)."""
     stats[ST_WEIGHT] += w
     stats[ST_X] += w * dx
     stats[ST_Y] += w * dy
@@ -198,6 +232,8 @@ def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed):
     stats[ST_FR3_SPEED] += revs * fr2 * fr
     stats[ST_SPEED] += revs
     stats[ST_FR] += w * fr
+    stats[ST_INNER_DAMAGE] += revs * inner_damage
+    stats[ST_OUTER_DAMAGE] += revs * outer_damage
 
 
 #: ``advance``'s stats argument to collect nothing, and its fault argument for no fault

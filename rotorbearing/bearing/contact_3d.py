@@ -20,11 +20,20 @@ import math
 from .._jit import njit
 
 
+#: the exponents of a contact's capacity in g = D cos(alpha) / d_m (reference_life.py: Q_c goes as
+#: (1 -+ g)^1.39 / (1 +- g)^(1/3)), raised to each race's life exponent: 3 (the rotating inner race), 10/3
+#: (the stationary outer race)
+INNER_EXPONENT, OUTER_EXPONENT, OUTER_ROOT_EXPONENT = 3.0 * 1.39, (10.0 / 3.0) * 1.39, (10.0 / 3.0) * (1.0 / 3.0)
+
+
 @njit(inline="always")
-def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin):
-    """The balls' restoring force and moment on the inner ring (acting on the rotor as minus these):
-    (Fx, Fy, Fz [N], Mx, My [N.m], loaded balls, largest ball load [N]); (cpsi, spsi) of the cage
-    angle, ``groove_distance`` A [m], ``lever`` R_i [m]."""
+def bearing_force_3d_life(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin,
+                          ball_to_pitch, life):
+    """``bearing_force_3d``, and with ``life`` the reference life's sums of the balls' loads
+    (contact.accumulate): sum Q^3 w_i [N^3] and sum Q^3 delta^0.5 w_e [N^3 m^0.5] (K^(1/3) times it is
+    sum Q^(10/3) w_e), w the ball's (Q_c(0) / Q_c(alpha))^e at its contact angle, ``ball_to_pitch`` D/d_m:
+    w_i = ((1 - g_0)/(1 - g))^4.17 (1 + g)/(1 + g_0), w_e = ((1 + g_0)/(1 + g))^4.63 ((1 - g)/(1 - g_0))^(10/9);
+    without ``life`` both 0."""
     u = x * cpsi + y * spsi
     v = y * cpsi - x * spsi
     centred = groove_distance - clearance
@@ -38,6 +47,11 @@ def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance,
     mv = 0.0
     n_loaded = 0
     max_load = 0.0
+    cubes = 0.0
+    thirds = 0.0
+    # log(1 -+ g) at alpha = 0; each ball's weights as one exp of logs: two logs and two exps a ball
+    inner_free = math.log(1.0 - ball_to_pitch) if life else 0.0
+    outer_free = math.log(1.0 + ball_to_pitch) if life else 0.0
     for j in range(ball_cos.size):
         radial = centred + u * ball_cos[j] + v * ball_sin[j]
         squared = radial * radial + zz
@@ -47,7 +61,8 @@ def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance,
         deflection = distance - groove_distance
         # radial > 0: the inner groove's centre has not passed the outer's (beyond any real displacement)
         if deflection > 0.0 and radial > 0.0:
-            load = stiffness * deflection * math.sqrt(deflection)
+            root = math.sqrt(deflection)
+            load = stiffness * deflection * root
             along = load / distance
             radial_part = along * radial
             axial_part = along * z
@@ -59,9 +74,26 @@ def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance,
             n_loaded += 1
             if load > max_load:
                 max_load = load
+            if life:
+                g = ball_to_pitch * (radial / distance)
+                inner = inner_free - math.log(1.0 - g)        # log((1 - g_0) / (1 - g)): below 0 as alpha grows
+                outer = outer_free - math.log(1.0 + g)        # log((1 + g_0) / (1 + g))
+                cube = load * load * load
+                cubes += cube * math.exp(INNER_EXPONENT * inner - outer)
+                thirds += cube * root * math.exp(OUTER_EXPONENT * outer - OUTER_ROOT_EXPONENT * inner)
     # the sums over theta_j = beta_j + psi from those over beta_j: one rotation
     return (fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, fz, lever * (mu * spsi + mv * cpsi),
-            -lever * (mu * cpsi - mv * spsi), n_loaded, max_load)
+            -lever * (mu * cpsi - mv * spsi), n_loaded, max_load, cubes, thirds)
+
+
+@njit(inline="always")
+def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin):
+    """The balls' restoring force and moment on the inner ring (acting on the rotor as minus these):
+    (Fx, Fy, Fz [N], Mx, My [N.m], loaded balls, largest ball load [N]); (cpsi, spsi) of the cage
+    angle, ``groove_distance`` A [m], ``lever`` R_i [m]."""
+    fx, fy, fz, mx, my, n_loaded, max_load, _, _ = bearing_force_3d_life(
+        x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin, 0.0, False)
+    return fx, fy, fz, mx, my, n_loaded, max_load
 
 
 @njit

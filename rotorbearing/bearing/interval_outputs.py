@@ -21,7 +21,7 @@ from dataclasses import astuple, dataclass
 import numpy as np
 
 from .._jit import njit
-from . import contact, friction, life, ratings
+from . import contact, friction, life, ratings, reference_life
 from .hertz import pressure_coefficient
 from .lubrication import FilmConstants, film_thickness_of, rated_viscosity
 
@@ -30,14 +30,15 @@ OUTPUTS = ("x_mean", "y_mean", "x_p2p", "y_p2p", "displacement_rms", "accelerati
            "max_contact_pressure", "friction_torque", "power_loss", "energy_loss", "l10_life")
 #: the operating envelope's interval outputs, after the others in the FMU
 ENVELOPE_OUTPUTS = ("film_thickness", "lambda_ratio", "viscosity_ratio", "life_modification_factor", "l10m_life",
-                    "minimum_load_ratio")
+                    "minimum_load_ratio", "l10r_life", "l10rm_life")
 #: where the envelope's outputs start in an array of OUTPUTS + ENVELOPE_OUTPUTS
 ENVELOPE_AT = len(OUTPUTS)
 
-#: BearingConstants.as_array's layout: its fields in order, the film's six last
+#: BearingConstants.as_array's layout: its fields in order, the film's six from C_FILM
 (C_PITCH_DIAMETER, C_PRESSURE, C_LOAD_FRICTION, C_F0, C_DYNAMIC_LOAD_RATING, C_STATIC_LOAD_RATING,
- C_FATIGUE_LOAD_LIMIT, C_FILM, C_ROUGHNESS, C_CONTAMINATION, C_SETTLING_TIME) = (0, 1, 2, 3, 4, 5, 6, 7, 13, 14, 15)
-C_SIZE = 16
+ C_FATIGUE_LOAD_LIMIT, C_FILM, C_ROUGHNESS, C_CONTAMINATION, C_SETTLING_TIME, C_BALL_TO_PITCH, C_INNER_CAPACITY,
+ C_OUTER_CAPACITY) = (0, 1, 2, 3, 4, 5, 6, 7, 13, 14, 15, 16, 17, 18)
+C_SIZE = 19
 #: the start transient's time constants the minimum-load warning waits for: the rotor falls through its
 #: clearance onto the balls and rings down as exp(-t/tau), to e^-5 (0.7 %) after five of them
 SETTLING_TIME_CONSTANTS = 5.0
@@ -63,6 +64,9 @@ class BearingConstants:
     roughness: float               # m
     contamination: float           # e_C
     settling_time: float           # s, after which the minimum-load warning judges the load (``settling_time``)
+    ball_to_pitch: float           # D / d_m, of each contact's capacity at its contact angle
+    inner_capacity: float          # N^3: Z Q_ci^3, the rotating inner race's at the contact angle 0
+    outer_capacity: float          # N^(10/3): Z Q_ce^(10/3), the stationary outer race's
 
     @classmethod
     def of(cls, p, settling: float) -> "BearingConstants":
@@ -70,23 +74,29 @@ class BearingConstants:
         whose start transient has settled after ``settling`` [s]."""
         dm = p.inner_race_radius + p.outer_race_radius
         c, c0, cu = ratings.ratings_used(p)
+        n = int(p.n_balls)
+        q_ci, q_ce = reference_life.free_capacities(c, n, p.ball_diameter, dm, p.groove_conformity)
         return cls(dm, pressure_coefficient(p.ball_diameter, dm, p.groove_conformity),
                    friction.load_torque_coefficient(dm, c0), p.viscous_friction_factor, c, c0, cu,
-                   FilmConstants.of(p), p.surface_roughness, p.contamination_factor, settling)
+                   FilmConstants.of(p), p.surface_roughness, p.contamination_factor, settling,
+                   p.ball_diameter / dm, n * q_ci ** reference_life.ROTATING, n * q_ce ** reference_life.STATIONARY)
 
     def as_array(self) -> np.ndarray:
         """The constants as compiled code takes them (layout C_*)."""
         values = (self.pitch_diameter, self.pressure, self.load_friction, self.f0, self.dynamic_load_rating,
                   self.static_load_rating, self.fatigue_load_limit, *astuple(self.film), self.roughness,
-                  self.contamination, self.settling_time)
+                  self.contamination, self.settling_time, self.ball_to_pitch, self.inner_capacity, self.outer_capacity)
         assert len(values) == C_SIZE
         return np.array(values, dtype=np.float64)
 
 
 #: RunTotals.values' layout: energy [J], sum Fr^3 dphi [N^3 rad], sum dphi [rad], duration [s], sum over
-#: intervals of sum Fr^3 dphi / a_ISO [N^3 rad], and 1 once the minimum-load warning was given
-(T_ENERGY, T_CUBE_LOAD_REVOLUTIONS, T_REVOLUTIONS, T_DURATION, T_MODIFIED_DAMAGE, T_WARNED_MINIMUM_LOAD) = range(6)
-T_SIZE = 6
+#: intervals of sum Fr^3 dphi / a_ISO [N^3 rad], 1 once the minimum-load warning was given; the reference
+#: life's race damages (contact.ST_INNER_DAMAGE, ST_OUTER_DAMAGE summed over the run [N^3 rad, N^(10/3) rad]),
+#: and the same over each interval's a_ISO (the inner race's) and a_ISO^(10/9) (the outer's)
+(T_ENERGY, T_CUBE_LOAD_REVOLUTIONS, T_REVOLUTIONS, T_DURATION, T_MODIFIED_DAMAGE, T_WARNED_MINIMUM_LOAD,
+ T_INNER_DAMAGE, T_OUTER_DAMAGE, T_MODIFIED_INNER_DAMAGE, T_MODIFIED_OUTER_DAMAGE) = range(10)
+T_SIZE = 10
 
 
 class RunTotals:
@@ -136,6 +146,8 @@ def write_initial(x, y, load, radial_load, omega, viscosity, c, out, at):
     out[e + 3] = life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], radial_load)
     out[e + 4] = life.UNLOADED_LIFE_H
     out[e + 5] = _minimum_load_ratio(radial_load, abs(omega), viscosity, c[C_PITCH_DIAMETER])
+    out[e + 6] = life.UNLOADED_LIFE_H
+    out[e + 7] = life.UNLOADED_LIFE_H
 
 
 @njit
@@ -165,6 +177,9 @@ def write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at)
         if stats[contact.ST_SPEED] > 0.0 else 0.0
     a_iso = life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], equivalent)
     totals[T_MODIFIED_DAMAGE] += stats[contact.ST_FR3_SPEED] / a_iso
+    # each race's damage over a_ISO to the power that makes a constant a_ISO multiply L10r (reference_life_from_history)
+    totals[T_MODIFIED_INNER_DAMAGE] += stats[contact.ST_INNER_DAMAGE] / a_iso
+    totals[T_MODIFIED_OUTER_DAMAGE] += stats[contact.ST_OUTER_DAMAGE] / a_iso ** life.RACES_EXPONENT
     out[at] = film
     out[at + 1] = film / c[C_ROUGHNESS]
     out[at + 2] = kappa
@@ -172,6 +187,11 @@ def write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at)
     out[at + 4] = life.modified_life_from_history(c[C_DYNAMIC_LOAD_RATING], totals[T_MODIFIED_DAMAGE],
                                                   totals[T_DURATION])
     out[at + 5] = _minimum_load_ratio(stats[contact.ST_FR] / w, mean_speed, viscosity, c[C_PITCH_DIAMETER])
+    out[at + 6] = life.reference_life_from_history(totals[T_INNER_DAMAGE], totals[T_OUTER_DAMAGE], totals[T_REVOLUTIONS],
+                                                   totals[T_DURATION], c[C_INNER_CAPACITY], c[C_OUTER_CAPACITY])
+    out[at + 7] = life.reference_life_from_history(totals[T_MODIFIED_INNER_DAMAGE], totals[T_MODIFIED_OUTER_DAMAGE],
+                                                   totals[T_REVOLUTIONS], totals[T_DURATION], c[C_INNER_CAPACITY],
+                                                   c[C_OUTER_CAPACITY])
 
 
 @njit
@@ -243,6 +263,8 @@ def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, to
     totals[T_CUBE_LOAD_REVOLUTIONS] += stats[contact.ST_FR3_SPEED]
     totals[T_REVOLUTIONS] += stats[contact.ST_SPEED]
     totals[T_DURATION] += w
+    totals[T_INNER_DAMAGE] += stats[contact.ST_INNER_DAMAGE]
+    totals[T_OUTER_DAMAGE] += stats[contact.ST_OUTER_DAMAGE]
     peak = stats[contact.ST_LOAD_PEAK]
     out[at] = x_ref + mx
     out[at + 1] = y_ref + my

@@ -79,3 +79,36 @@ def modified_life_from_history(dynamic_load_rating: float, modified_damage: floa
     fraction_per_second = modified_damage / (2.0 * math.pi * 1e6 * dynamic_load_rating ** 3.0) / duration
     hours = 1.0 / (3600.0 * fraction_per_second)
     return hours if hours < UNLOADED_LIFE_H else UNLOADED_LIFE_H
+
+
+# -- the reference rating life from the balls' loads, ISO/TS 16281 (reference_life.py) --------
+#: Lundberg and Palmgren's combination of the two races' lives, L = (L_i^-e + L_e^-e)^(-1/e), e = 10/9
+RACES_EXPONENT = 10.0 / 9.0
+
+
+@njit
+def reference_life_from_history(inner_damage: float, outer_damage: float, revolutions: float, duration: float,
+                                inner_capacity: float, outer_capacity: float) -> float:
+    """L10r [h] from sums over the run: each race's damage, sum dphi sum_j (Q_j w_j)^e [N^e rad] (e = 3 for
+    the rotating inner race, 10/3 for the stationary outer race, w_j the ball's capacity at its contact
+    angle relative to the angle 0), sum dphi [rad] and the duration [s], over the races' Z Q_c^e at the
+    contact angle 0.
+
+    Each race's damage per revolution is averaged over the run (Palmgren-Miner, by revolutions): its
+    life is then [mean (Q/Q_ci)^3]^-1 and [mean (Q/Q_ce)^(10/3)]^-0.9 millions of revolutions, as
+    reference_life.reference_life computes them of one set of ball loads, combined in the same way;
+    at constant loads the two agree."""
+    if not (revolutions > 0.0 and duration > 0.0):
+        return UNLOADED_LIFE_H
+    inner = inner_damage / (revolutions * inner_capacity)      # 1 / L_i [1 / 10^6 revolutions]
+    outer = outer_damage / (revolutions * outer_capacity)      # L_e^(-1/0.9)
+    if inner > 0.0 and outer > 0.0:
+        rate = (inner ** RACES_EXPONENT + outer) ** 0.9
+    elif inner > 0.0:
+        rate = inner
+    elif outer > 0.0:
+        rate = outer ** 0.9
+    else:
+        return UNLOADED_LIFE_H
+    hours = 1e6 * 2.0 * math.pi * duration / (3600.0 * rate * revolutions)
+    return hours if hours < UNLOADED_LIFE_H else UNLOADED_LIFE_H

@@ -23,8 +23,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import quad
 
+from .life import RACES_EXPONENT
 from .ratings import table_value
 
 #: ISO 281:2007 Table 3, single-row radial deep-groove ball bearings, normal clearance:
@@ -36,7 +36,7 @@ X_AXIAL = 0.56
 #: (bearing catalogues, e.g. SKF's: 0.25 C_0 for small and light bearings, 0.5 C_0 otherwise)
 AXIAL_LIMIT = 0.25
 #: ISO 281's life exponents of ball bearings: a race of a rotating ring, of a stationary ring, the two races
-ROTATING, STATIONARY, RACES = 3.0, 10.0 / 3.0, 10.0 / 9.0
+ROTATING, STATIONARY, RACES = 3.0, 10.0 / 3.0, RACES_EXPONENT
 
 
 def equivalent_load(radial: float, axial: float, static_rating: float, f0: float) -> tuple[float, float, float]:
@@ -70,12 +70,27 @@ def _stribeck_means() -> tuple[float, float, float]:
     """The rating's load distribution Q_max cos(psi)^1.5 over |psi| < pi/2: (F_r / (Z Q_max), and the
     equivalent loads of the rotating and stationary race over Q_max)."""
     def mean(power):
-        return quad(lambda psi: math.cos(psi) ** power, -0.5 * math.pi, 0.5 * math.pi,
-                    epsabs=0.0, epsrel=1e-13)[0] / (2.0 * math.pi)
+        # the integral of cos^p over (-pi/2, pi/2): sqrt(pi) Gamma((p + 1)/2) / Gamma(p/2 + 1)
+        return math.sqrt(math.pi) * math.gamma(0.5 * (power + 1.0)) / math.gamma(0.5 * power + 1.0) / (2.0 * math.pi)
     return mean(2.5), mean(1.5 * ROTATING) ** (1.0 / ROTATING), mean(1.5 * STATIONARY) ** (1.0 / STATIONARY)
 
 
 RADIAL_INTEGRAL, ROTATING_INTEGRAL, STATIONARY_INTEGRAL = _stribeck_means()
+
+
+def free_capacities(dynamic_rating: float, n_balls: int, ball_diameter: float, pitch_diameter: float,
+                    conformity: float) -> tuple[float, float]:
+    """(Q_ci, Q_ce) [N] of a contact at the contact angle 0, scaled to the bearing's C [N]: scalar
+    arithmetic that the native models repeat operation for operation (bearing_run.c)."""
+    g0 = ball_diameter / pitch_diameter
+    # the laminae's rating under the rating's distribution, per unit c_0 (alpha = 0)
+    inner_shape = _capacity_shape(conformity, g0, True)
+    outer_shape = _capacity_shape(conformity, g0, False)
+    inner = n_balls * RADIAL_INTEGRAL / ROTATING_INTEGRAL * inner_shape
+    outer = n_balls * RADIAL_INTEGRAL / STATIONARY_INTEGRAL * outer_shape
+    unit_rating = (inner ** -STATIONARY + outer ** -STATIONARY) ** (-1.0 / STATIONARY)
+    scale = dynamic_rating / unit_rating
+    return scale * inner_shape, scale * outer_shape
 
 
 def contact_capacities(dynamic_rating: float, n_balls: int, ball_diameter: float, pitch_diameter: float,
@@ -83,14 +98,11 @@ def contact_capacities(dynamic_rating: float, n_balls: int, ball_diameter: float
     """(Q_ci, Q_ce) [N] of each ball at its contact angle (at the outer race ``outer_angles`` where they
     differ), scaled to the bearing's C [N]."""
     g0 = ball_diameter / pitch_diameter
-    # the laminae's rating under the rating's distribution, per unit c_0 (alpha = 0)
-    inner = n_balls * RADIAL_INTEGRAL / ROTATING_INTEGRAL * _capacity_shape(conformity, g0, True)
-    outer = n_balls * RADIAL_INTEGRAL / STATIONARY_INTEGRAL * _capacity_shape(conformity, g0, False)
-    unit_rating = (inner ** -STATIONARY + outer ** -STATIONARY) ** (-1.0 / STATIONARY)
-    scale = dynamic_rating / unit_rating
+    inner_free, outer_free = free_capacities(dynamic_rating, n_balls, ball_diameter, pitch_diameter, conformity)
     gamma = g0 * np.cos(np.asarray(contact_angles, dtype=float))
     gamma_outer = gamma if outer_angles is None else g0 * np.cos(np.asarray(outer_angles, dtype=float))
-    return scale * _capacity_shape(conformity, gamma, True), scale * _capacity_shape(conformity, gamma_outer, False)
+    return (inner_free / _capacity_shape(conformity, g0, True) * _capacity_shape(conformity, gamma, True),
+            outer_free / _capacity_shape(conformity, g0, False) * _capacity_shape(conformity, gamma_outer, False))
 
 
 def reference_life(ball_loads, contact_angles, dynamic_rating: float, ball_diameter: float,

@@ -102,6 +102,11 @@ ENVELOPE_OUTPUTS = {
     "minimum_load_ratio": ("", "the last interval's mean radial bearing load over the minimum load F_rm = 0.025 "
                                "(nu n/1000)^(2/3) (d_m/100)^2 kN; below 1 the balls risk skidding",
                            FORCE + VISCOSITY + ("omega",)),
+    "l10r_life": ("h", "ISO/TS 16281 reference rating life L10r from the balls' loads and contact angles at every "
+                       "solver step so far: each race's damage per revolution averaged (Palmgren-Miner), the "
+                       "races combined by Lundberg-Palmgren", ()),
+    "l10rm_life": ("h", "modified reference rating life L10rm: l10r_life with each interval's a_ISO "
+                        "(life_modification_factor), summed by Palmgren-Miner", ()),
 }
 #: what the bearing computes from its parameters once (FMI's calculated parameters)
 CALCULATED = {

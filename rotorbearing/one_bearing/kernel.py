@@ -29,8 +29,8 @@ import numpy as np
 
 from .._jit import njit
 from ..bearing.contact import (F_ANGLE, F_COS_ANGLE, F_INNER_AMP, F_INNER_ORDER, F_KIND, F_OUTER_AMP, F_OUTER_ORDER,
-                               F_SIN_ANGLE, F_SPIN, accumulate, bearing_force, fault_angles, fault_force,
-                               outer_defect_angle)
+                               F_SIN_ANGLE, F_SPIN, accumulate, bearing_force, bearing_force_life, fault_angles,
+                               fault_force, fault_force_life, outer_defect_angle)
 from ..loads import unbalance_force
 from ..stepping import BEYOND_LIMIT, NOT_FINITE, OK
 
@@ -44,32 +44,33 @@ RECORD_COLUMNS = ("x", "y", "vx", "vy", "rotor_angle", "cage_angle",
 def _acceleration_and_force_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                                    fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si,
                                    no_loads):
-    """_acceleration_and_force with the faults (see fault_force)."""
-    fbx, fby, _, max_load = fault_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin, fault,
-                                        cd, sd, co, so, ci, si, no_loads)
+    """_acceleration_and_force with the faults (see fault_force_life)."""
+    fbx, fby, _, max_load, cubes, thirds = fault_force_life(x, y, cpsi, spsi, clearance, stiffness, ball_cos,
+                                                            ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
     fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
     fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
-    return fx * inv_mass, fy * inv_mass, fbx, fby, max_load
+    return fx * inv_mass, fy * inv_mass, fbx, fby, max_load, cubes, thirds
 
 
 @njit(inline="always")
 def _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                             fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
     """Eqs. 11a/11b divided by m, and the bearing force they contain:
-    (ax, ay, Fx, Fy, largest ball load).  fix_* is the force fixed in space (load
-    and external force); (rot_a, rot_b) the force fixed in the rotor, in rotor axes."""
-    fbx, fby, _, max_load = bearing_force(x, y, cpsi, spsi, clearance, stiffness, ball_cos, ball_sin)
+    (ax, ay, Fx, Fy, largest ball load, and the life's sums of bearing_force_life).  fix_* is the force
+    fixed in space (load and external force); (rot_a, rot_b) the force fixed in the rotor, in rotor axes."""
+    fbx, fby, _, max_load, cubes, thirds = bearing_force_life(x, y, cpsi, spsi, clearance, stiffness, ball_cos,
+                                                              ball_sin)
     fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
     fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
-    return fx * inv_mass, fy * inv_mass, fbx, fby, max_load
+    return fx * inv_mass, fy * inv_mass, fbx, fby, max_load, cubes, thirds
 
 
 @njit
 def _acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                   fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin):
     """Eqs. 11a/11b divided by m (see _acceleration_and_force)."""
-    ax, ay, _, _, _ = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
-                                              stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin)
+    ax, ay, _, _, _, _, _ = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance,
+                                                    stiffness, fix_x, fix_y, rot_a, rot_b, ball_cos, ball_sin)
     return ax, ay
 
 
@@ -165,6 +166,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
     x, y, vx, vy, phi0, psi0 = s[0], s[1], s[2], s[3], s[4], s[5]
     collect = stats.size > 0
     x_ref, y_ref = x, y
+    stiffness_cbrt = stiffness ** (1.0 / 3.0) if collect else 0.0     # K^(1/3): bearing_force_life's sums
     inv_mass = 1.0 / mass
     n_total = n_steps + (1 if h_last > 0.0 else 0)
     accelerating = alpha != 0.0
@@ -232,35 +234,37 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                                                       co_e, so_e)
             ci, si, ci_m, si_m, ci_e, si_e = _channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, k,
                                                       ci_e, si_e)
-            ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force_faulty(
+            ax1, ay1, fbx1, fby1, load1, cubes1, thirds1 = _acceleration_and_force_faulty(
                 x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra, rb,
                 ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
             if collect:
-                accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+                accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau,
+                           cubes1, thirds1 * stiffness_cbrt)
             vx2 = vx + hh * ax1
             vy2 = vy + hh * ay1
-            ax2, ay2, _, _, _ = _acceleration_and_force_faulty(
+            ax2, ay2, _, _, _, _, _ = _acceleration_and_force_faulty(
                 x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, damping, clearance,
                 stiffness, fix_x, fix_y, ra_m, rb, ball_cos, ball_sin, fault, cd_m, sd_m, co_m, so_m, ci_m, si_m,
                 no_loads)
             vx3 = vx + hh * ax2
             vy3 = vy + hh * ay2
-            ax3, ay3, _, _, _ = _acceleration_and_force_faulty(
+            ax3, ay3, _, _, _, _, _ = _acceleration_and_force_faulty(
                 x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, damping, clearance,
                 stiffness, fix_x, fix_y, ra_m, rb, ball_cos, ball_sin, fault, cd_m, sd_m, co_m, so_m, ci_m, si_m,
                 no_loads)
             vx4 = vx + step * ax3
             vy4 = vy + step * ay3
-            ax4, ay4, _, _, _ = _acceleration_and_force_faulty(
+            ax4, ay4, _, _, _, _, _ = _acceleration_and_force_faulty(
                 x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, damping,
                 clearance, stiffness, fix_x, fix_y, ra_e, rb, ball_cos, ball_sin, fault, cd_e, sd_e, co_e, so_e,
                 ci_e, si_e, no_loads)
         else:
-            ax1, ay1, fbx1, fby1, load1 = _acceleration_and_force(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass,
-                                                                  damping, clearance, stiffness, fix_x, fix_y, ra, rb,
-                                                                  ball_cos, ball_sin)
+            ax1, ay1, fbx1, fby1, load1, cubes1, thirds1 = _acceleration_and_force(
+                x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y, ra, rb,
+                ball_cos, ball_sin)
             if collect:
-                accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau)
+                accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau,
+                           cubes1, thirds1 * stiffness_cbrt)
             vx2 = vx + hh * ax1
             vy2 = vy + hh * ay1
             ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,
@@ -337,7 +341,7 @@ def state_outputs(s, omega, alpha, cage_ratio, mass, damping, clearance, stiffne
         no_loads = np.empty(0)
         fbx, fby, n_loaded, max_load = fault_force(s[0], s[1], cpsi, spsi, clearance, stiffness, ball_cos, ball_sin,
                                                    fault, cd, sd, co, so, ci, si, no_loads)
-        ax, ay, _, _, _ = _acceleration_and_force_faulty(
+        ax, ay, _, _, _, _, _ = _acceleration_and_force_faulty(
             s[0], s[1], s[2], s[3], cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, fix_x, fix_y,
             rot_a + ua, rot_b + ub, ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
     return fbx, fby, n_loaded, max_load, ax, ay

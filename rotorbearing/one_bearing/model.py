@@ -50,6 +50,7 @@ class RotorBearingModel(SteppedModel):
         start = [p.x_start, p.y_start, p.vx_start, p.vy_start, 0.0, 0.0]
         self.state = np.array(start + [p.z_start, p.vz_start] if self.three_dimensional else start)
         self._axial = axial_constants(p) if self.three_dimensional else (0.0, 0.0, 0.0)
+        self._ball_to_pitch = p.ball_diameter / (p.inner_race_radius + p.outer_race_radius)   # the life's D/d_m
         # the kernel's constant arguments, packed once (this is on every doStep's path)
         self._bearing = (p.rotor_mass, p.damping, p.radial_clearance, p.contact_stiffness)
         self._tables = (p.unbalance, self._ball_cos, self._ball_sin, p.displacement_limit)
@@ -92,7 +93,8 @@ class RotorBearingModel(SteppedModel):
             status, done = kernel_3d.advance_3d(self.state, n_steps, p.solver_step, h_last, inputs.omega,
                                                 inputs.alpha, self._cage_ratio, *self._bearing, *self._axial, fix_x,
                                                 fix_y, self.axial_force(inputs), rot_a, rot_b, p.unbalance,
-                                                self._ball_cos, self._ball_sin, p.displacement_limit, stats)
+                                                self._ball_cos, self._ball_sin, p.displacement_limit, stats,
+                                                self._ball_to_pitch)
         else:
             status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
                                           self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,

@@ -24,7 +24,8 @@ import math
 import numpy as np
 
 from .._jit import njit
-from ..bearing.contact import accumulate, ball_loads, bearing_force, fault_angles, fault_force
+from ..bearing.contact import (accumulate, ball_loads, bearing_force_life, fault_angles, fault_force,
+                              fault_force_life)
 from ..loads import unbalance_force
 from ..stepping import BEYOND_LIMIT, NOT_FINITE, OK
 
@@ -86,19 +87,20 @@ def ball_tables(b):
 def _bearing(x, y, vx, vy, tx, ty, wx, wy, c, sn, phi, psi, bc, ball_cos, ball_sin, fault, no_loads):
     """A bearing (its ``_bearing_constants`` and ``ball_tables``) at the rotor's state: the force it puts on the
     rotor (gx, gy) (restoring force and damping at its station), its restoring force (Fx, Fy), loaded
-    balls and largest ball load."""
+    balls, largest ball load and the reference life's sums (contact.bearing_force_life)."""
     z, damping, clearance, stiffness, ratio = bc
     xs = x + z * ty
     ys = y - z * tx
     if fault.size > 0:
         cd, sd, co, so, ci, si = fault_angles(phi, psi, ratio, fault)
-        fx, fy, n_loaded, max_load = fault_force(xs, ys, c, sn, clearance, stiffness, ball_cos, ball_sin,
-                                                 fault, cd, sd, co, so, ci, si, no_loads)
+        fx, fy, n_loaded, max_load, cubes, thirds = fault_force_life(xs, ys, c, sn, clearance, stiffness, ball_cos,
+                                                                     ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
     else:
-        fx, fy, n_loaded, max_load = bearing_force(xs, ys, c, sn, clearance, stiffness, ball_cos, ball_sin)
+        fx, fy, n_loaded, max_load, cubes, thirds = bearing_force_life(xs, ys, c, sn, clearance, stiffness, ball_cos,
+                                                                       ball_sin)
     gx = -(fx + damping * (vx + z * wy))
     gy = -(fy + damping * (vy - z * wx))
-    return gx, gy, fx, fy, n_loaded, max_load
+    return gx, gy, fx, fy, n_loaded, max_load, cubes, thirds
 
 
 @njit(inline="always")
@@ -114,10 +116,10 @@ def _accelerations(x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb,
     fry = fa * sphi + fb * cphi
     mrx = ma * cphi - mb * sphi
     mry = ma * sphi + mb * cphi
-    gax, gay, fax, fay, _, la = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpa, spa, phi, psi_a, bca, cos_a, sin_a,
-                                         fault_a, no_loads)
-    gbx, gby, fbx, fby, _, lb = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpb, spb, phi, psi_b, bcb, cos_b, sin_b,
-                                         fault_b, no_loads)
+    gax, gay, fax, fay, _, la, cubes_a, thirds_a = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpa, spa, phi, psi_a, bca,
+                                                            cos_a, sin_a, fault_a, no_loads)
+    gbx, gby, fbx, fby, _, lb, cubes_b, thirds_b = _bearing(x, y, vx, vy, tx, ty, wx, wy, cpb, spb, phi, psi_b, bcb,
+                                                            cos_b, sin_b, fault_b, no_loads)
     zl, zu, za, zb = rc[3], rc[4], bca[0], bcb[0]
     fx = fix_x + frx + gax + gbx
     fy = fix_y + fry + gay + gby
@@ -126,7 +128,7 @@ def _accelerations(x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb,
     inv_mass, inv_it = rc[0], rc[1]
     gyro = rc[2] * speed
     return (fx * inv_mass, fy * inv_mass, (mx - gyro * wy) * inv_it, (my + gyro * wx) * inv_it,
-            fax, fay, la, fbx, fby, lb)
+            fax, fay, la, fbx, fby, lb, cubes_a, thirds_a, cubes_b, thirds_b)
 
 
 @njit(inline="always")
@@ -162,6 +164,9 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
     cos_a, sin_a = ball_tables(ba)
     cos_b, sin_b = ball_tables(bb)
     rc, bca, bcb = _rotor_constants(rotor), _bearing_constants(ba), _bearing_constants(bb)
+    # K^(1/3) of each bearing: bearing_force_life's sums
+    cbrt_a = bca[3] ** (1.0 / 3.0) if collect else 0.0
+    cbrt_b = bcb[3] ** (1.0 / 3.0) if collect else 0.0
     # without a load turning with the rotor its angle's cos and sin multiply zeros: not computed
     turning = (rot_a != 0.0 or rot_b != 0.0 or mom_a != 0.0 or mom_b != 0.0 or rotor[R_STATIC_UNBALANCE] != 0.0
                or rotor[R_COUPLE_UNBALANCE] != 0.0)
@@ -201,33 +206,33 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
         speed0 = omega + alpha * tau
         speed_m = omega + alpha * (tau + hh)
         speed_e = omega + alpha * (tau + step)
-        ax1, ay1, bx1, by1, fax, fay, la, fbx, fby, lb = _accelerations(
+        ax1, ay1, bx1, by1, fax, fay, la, fbx, fby, lb, cubes_a, thirds_a, cubes_b, thirds_b = _accelerations(
             x, y, vx, vy, tx, ty, wx, wy, cphi, sphi, cpa, spa, cpb, spb, phi0 + a0, psi_a0 + ratio_a * a0,
             psi_b0 + ratio_b * a0, speed0, alpha, rc, bca, bcb, cos_a, sin_a, cos_b, sin_b, fault_a, fault_b, loads,
             no_loads)
         if collect:
             accumulate(stats_a, step, x + za * ty - xa_ref, y - za * tx - ya_ref, ax1 + za * by1, ay1 - za * bx1,
-                        fax, fay, la, speed0)
+                        fax, fay, la, speed0, cubes_a, thirds_a * cbrt_a)
             accumulate(stats_b, step, x + zb * ty - xb_ref, y - zb * tx - yb_ref, ax1 + zb * by1, ay1 - zb * bx1,
-                        fbx, fby, lb, speed0)
+                        fbx, fby, lb, speed0, cubes_b, thirds_b * cbrt_b)
         # stage 2 (t + h/2, after half a step of stage 1's rates)
         x2, y2, tx2, ty2 = x + hh * vx, y + hh * vy, tx + hh * wx, ty + hh * wy
         vx2, vy2, wx2, wy2 = vx + hh * ax1, vy + hh * ay1, wx + hh * bx1, wy + hh * by1
-        ax2, ay2, bx2, by2, _, _, _, _, _, _ = _accelerations(
+        ax2, ay2, bx2, by2, _, _, _, _, _, _, _, _, _, _ = _accelerations(
             x2, y2, vx2, vy2, tx2, ty2, wx2, wy2, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am,
             psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rc, bca, bcb, cos_a, sin_a, cos_b,
             sin_b, fault_a, fault_b, loads, no_loads)
         # stage 3 (t + h/2, after half a step of stage 2's rates)
         x3, y3, tx3, ty3 = x + hh * vx2, y + hh * vy2, tx + hh * wx2, ty + hh * wy2
         vx3, vy3, wx3, wy3 = vx + hh * ax2, vy + hh * ay2, wx + hh * bx2, wy + hh * by2
-        ax3, ay3, bx3, by3, _, _, _, _, _, _ = _accelerations(
+        ax3, ay3, bx3, by3, _, _, _, _, _, _, _, _, _, _ = _accelerations(
             x3, y3, vx3, vy3, tx3, ty3, wx3, wy3, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am,
             psi_a0 + ratio_a * am, psi_b0 + ratio_b * am, speed_m, alpha, rc, bca, bcb, cos_a, sin_a, cos_b,
             sin_b, fault_a, fault_b, loads, no_loads)
         # stage 4 (t + h, after a whole step of stage 3's rates)
         x4, y4, tx4, ty4 = x + step * vx3, y + step * vy3, tx + step * wx3, ty + step * wy3
         vx4, vy4, wx4, wy4 = vx + step * ax3, vy + step * ay3, wx + step * bx3, wy + step * by3
-        ax4, ay4, bx4, by4, _, _, _, _, _, _ = _accelerations(
+        ax4, ay4, bx4, by4, _, _, _, _, _, _, _, _, _, _ = _accelerations(
             x4, y4, vx4, vy4, tx4, ty4, wx4, wy4, cphi_e, sphi_e, cpa_e, spa_e, cpb_e, spb_e, phi0 + ae,
             psi_a0 + ratio_a * ae, psi_b0 + ratio_b * ae, speed_e, alpha, rc, bca, bcb, cos_a, sin_a, cos_b,
             sin_b, fault_a, fault_b, loads, no_loads)
@@ -282,7 +287,7 @@ def write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y,
     cos_b, sin_b = ball_tables(bb)
     rc, bca, bcb = _rotor_constants(rotor), _bearing_constants(ba), _bearing_constants(bb)
     phi, psi_a, psi_b = s[8], s[9], s[10]
-    ax, ay, bx, by, _, _, _, _, _, _ = _accelerations(
+    ax, ay, bx, by, _, _, _, _, _, _, _, _, _, _ = _accelerations(
         s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(phi), math.sin(phi), math.cos(psi_a),
         math.sin(psi_a), math.cos(psi_b), math.sin(psi_b), phi, psi_a, psi_b, speed, alpha, rc, bca, bcb,
         cos_a, sin_a, cos_b, sin_b, fault_a, fault_b, loads, no_loads)
@@ -297,9 +302,9 @@ def write_record(s, speed, alpha, rotor, ba, bb, fault_a, fault_b, fix_x, fix_y,
         at = _BEARING_AT[i]
         z = b[B_POSITION]
         ball_cos, ball_sin = ball_tables(b)
-        _, _, fx, fy, n_loaded, max_load = _bearing(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(psi),
-                                                    math.sin(psi), phi, psi, _bearing_constants(b), ball_cos,
-                                                    ball_sin, fault, no_loads)
+        _, _, fx, fy, n_loaded, max_load, _, _ = _bearing(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], math.cos(psi),
+                                                          math.sin(psi), phi, psi, _bearing_constants(b), ball_cos,
+                                                          ball_sin, fault, no_loads)
         row[at] = s[0] + z * s[5]
         row[at + 1] = s[1] - z * s[4]
         row[at + 2] = fx

@@ -59,7 +59,11 @@ def test_public_variables_units_and_structure(rotor_bearing_fmu):
         assert by_name[name].unit == unit, name
     assert all(v.description for v in md.modelVariables)
     assert {u.name for u in md.unitDefinitions} >= set(units.values())
-    assert [u.variable.name for u in md.outputs] == OUTPUTS
+    # every output, each once, in the order of the model variables (FMI 2.0's ModelStructure)
+    listed = [u.variable.name for u in md.outputs]
+    assert sorted(listed) == sorted(OUTPUTS) and len(listed) == len(OUTPUTS)
+    index = {v.name: i for i, v in enumerate(md.modelVariables)}
+    assert [index[n] for n in listed] == sorted(index[n] for n in listed)
     assert all(u.dependencies == [] for u in md.outputs)        # no direct feedthrough
     initial = {u.variable.name: {d.name for d in u.dependencies} for u in md.initialUnknowns}
     assert initial["x"] == {"x_start"} and "omega" in initial["f_vc"]

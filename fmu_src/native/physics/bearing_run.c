@@ -95,6 +95,27 @@ double rb_settling_time(double decay_rate) {
     return decay_rate > 0.0 ? RB_SETTLING_TIME_CONSTANTS / decay_rate : INFINITY;
 }
 
+/* reference_life._capacity_shape: Q_c / (c_0 (D/d_m)^0.3 D^1.8 Z^(-1/3)) at g, sign 1 (inner) or -1 (outer) */
+static double capacity_shape(double conformity, double gamma, double sign) {
+    return pow(2.0 * conformity / (2.0 * conformity - 1.0), 0.41) * pow(1.0 - sign * gamma, 1.39) /
+           pow(1.0 + sign * gamma, 1.0 / 3.0);
+}
+
+/* reference_life.free_capacities: (Q_ci, Q_ce) [N] at the contact angle 0, scaled to the rating C [N]; the
+ * rating's load distribution's integrals RB_*_INTEGRAL from bearing_config.h */
+static void free_capacities(double dynamic_rating, int n_balls, double ball_diameter, double pitch_diameter,
+                        double conformity, double *inner, double *outer) {
+    double g0 = ball_diameter / pitch_diameter;
+    double inner_shape = capacity_shape(conformity, g0, 1.0), outer_shape = capacity_shape(conformity, g0, -1.0);
+    double stationary = 10.0 / 3.0;
+    double laminae_inner = n_balls * RB_RADIAL_INTEGRAL / RB_ROTATING_INTEGRAL * inner_shape;
+    double laminae_outer = n_balls * RB_RADIAL_INTEGRAL / RB_STATIONARY_INTEGRAL * outer_shape;
+    double unit_rating = pow(pow(laminae_inner, -stationary) + pow(laminae_outer, -stationary), -1.0 / stationary);
+    double scale = dynamic_rating / unit_rating;
+    *inner = scale * inner_shape;
+    *outer = scale * outer_shape;
+}
+
 void rb_set_up_bearing(Instance *inst, const RbBearingRefs *r, RbBearing *b, RbBearingRun *run) {
     b->damping = P(damping);
     b->clearance = P(radial_clearance);
@@ -121,8 +142,13 @@ void rb_set_up_bearing(Instance *inst, const RbBearingRefs *r, RbBearing *b, RbB
     P(fatigue_load_limit_used) = run->fatigue_limit;
     run->load_friction = rb_load_torque_coefficient(run->pitch_diameter, run->static_rating);
     run->damage_capacity = rb_damage_capacity(run->dynamic_rating);
+    b->ball_to_pitch = P(ball_diameter) / dm;
+    double q_ci, q_ce;
+    free_capacities(run->dynamic_rating, b->n_balls, P(ball_diameter), dm, P(groove_conformity), &q_ci, &q_ce);
+    run->inner_capacity = b->n_balls * pow(q_ci, 3.0);
+    run->outer_capacity = b->n_balls * pow(q_ce, 10.0 / 3.0);
     /* what was kept derives from parameters that may have been restored */
-    run->base_viscosity.valid = run->friction.valid = run->at_mean_speed.valid = 0;
+    run->base_viscosity.valid = run->friction.valid = run->at_mean_speed.valid = run->outer_a_iso.valid = 0;
     rb_film_constants(&run->film, P(ball_diameter), dm, P(groove_conformity), P(pressure_viscosity_coefficient),
                       P(lubricant_density));
 }
@@ -175,7 +201,8 @@ int rb_restored_progress(const double *state, int n, double limit, int64_t solve
 
 int rb_restored_totals(const RbBearingRun *run, char *msg, size_t size) {
     double totals[] = {run->energy, run->cube_load_revolutions, run->revolutions, run->duration, run->modified_damage,
-                       run->warned_minimum_load};
+                       run->warned_minimum_load, run->inner_damage, run->outer_damage, run->modified_inner_damage,
+                       run->modified_outer_damage};
     for (size_t i = 0; i < sizeof totals / sizeof totals[0]; i++) {
         if (!(totals[i] >= 0.0 && isfinite(totals[i]))) {
             snprintf(msg, size, "the state's totals are not valid");

@@ -39,14 +39,18 @@ typedef struct {
     RbFilm film;
     /* the run's totals: friction energy [J], load history of the lives, the minimum-load warning given */
     double energy, cube_load_revolutions, revolutions, duration, modified_damage, warned_minimum_load;
+    /* and the reference life's race damages, over a_ISO too (interval_outputs.T_INNER_DAMAGE ...) */
+    double inner_damage, outer_damage, modified_inner_damage, modified_outer_damage;
     double viscosity;               /* m^2/s, the operating viscosity of the last step */
     double settling_time;           /* s: the minimum-load warning judges intervals that begin after it */
     double damage_capacity;         /* rb_damage_capacity of the dynamic rating used */
+    double inner_capacity, outer_capacity;   /* Z Q_ci^3 [N^3], Z Q_ce^(10/3) [N^(10/3)] at the contact angle 0 */
     /* what the outputs take from the operating point alone, kept with the arguments it came
      * from: a steady run's steps skip it (the same functions of the same arguments) */
     RbKept base_viscosity;          /* of oil_temperature, viscosity_40, viscosity_100: the curve's */
     RbKept friction;                /* of omega, alpha, step, viscosity: m0, p0, the film's speed factor */
     RbKept at_mean_speed;           /* of the mean speed, viscosity: kappa, a_ISO's film term, F_rm */
+    RbKept outer_a_iso;             /* of a_ISO: a_ISO^(10/9), the outer race's modified damage */
 } RbBearingRun;
 
 /* The relations between the bearing's parameters (parameters.validate, in its order): the races and the balls'

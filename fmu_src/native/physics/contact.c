@@ -15,7 +15,12 @@ void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin) {
 
 void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
                       double *fx, double *fy, int *n_loaded, double *max_load) {
-    rb_bearing_force_inline(x, y, cpsi, spsi, b, fx, fy, n_loaded, max_load);
+    rb_bearing_force_inline(x, y, cpsi, spsi, b, fx, fy, n_loaded, max_load, NULL);
+}
+
+void rb_bearing_force_life(double x, double y, double cpsi, double spsi, const RbBearing *b,
+                           double *fx, double *fy, int *n_loaded, double *max_load, double *life) {
+    rb_bearing_force_inline(x, y, cpsi, spsi, b, fx, fy, n_loaded, max_load, life);
 }
 
 void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing *b, double *loads) {
@@ -29,8 +34,8 @@ void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing
 
 void rb_fault_force(double x, double y, double cpsi, double spsi, const RbBearing *b, double cd, double sd, double co,
                     double so, double ci, double si, double *fx, double *fy, int *n_loaded, double *max_load,
-                    double *loads) {
-    rb_fault_force_inline(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, loads);
+                    double *loads, double *life) {
+    rb_fault_force_inline(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, loads, life);
 }
 
 void rb_fault_angles(double phi, double psi, const RbBearing *b, double *cd, double *sd, double *co, double *so,
@@ -57,6 +62,6 @@ void rb_reset_stats(double *stats) {
 }
 
 void rb_accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx, double fby,
-                   double max_load, double speed) {
-    rb_accumulate_inline(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed);
+                   double max_load, double speed, double inner_damage, double outer_damage) {
+    rb_accumulate_inline(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage, outer_damage);
 }

@@ -33,6 +33,7 @@ typedef struct {
     double mass, damping, clearance, stiffness, unbalance, limit, cage_ratio;
     double groove_distance, lever;   /* the three-dimensional contact's (contact_3d.h): A and R_i [m] */
     int n_balls;
+    double ball_to_pitch;            /* D / d_m: the reference life's capacity at a contact angle */
     double ball_cos[RB_MAX_BALLS], ball_sin[RB_MAX_BALLS];
     RbFault fault;
 } RbBearing;
@@ -42,12 +43,16 @@ void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin);
 /* Restoring force of the balls (Fx, Fy), loaded balls, largest ball load. */
 void rb_bearing_force(double x, double y, double cpsi, double spsi, const RbBearing *b,
                       double *fx, double *fy, int *n_loaded, double *max_load);
+/* the same, with the reference life's sums of rb_bearing_force_inline into life (two values) */
+void rb_bearing_force_life(double x, double y, double cpsi, double spsi, const RbBearing *b,
+                           double *fx, double *fy, int *n_loaded, double *max_load, double *life);
 
 /* contact.fault_force: rb_bearing_force with the faults of b->fault, at the fault channels' cos and sin
- * (cd, sd), (co, so), (ci, si) of rb_fault_angles; fills loads unless it is NULL */
+ * (cd, sd), (co, so), (ci, si) of rb_fault_angles; fills loads unless it is NULL, and the life's sums (as
+ * rb_bearing_force_life) unless life is */
 void rb_fault_force(double x, double y, double cpsi, double spsi, const RbBearing *b, double cd, double sd, double co,
                     double so, double ci, double si, double *fx, double *fy, int *n_loaded, double *max_load,
-                    double *loads);
+                    double *loads, double *life);
 /* contact.fault_angles: the channels of rb_fault_force at rotor angle phi and cage angle psi */
 void rb_fault_angles(double phi, double psi, const RbBearing *b, double *cd, double *sd, double *co, double *so,
                      double *ci, double *si);
@@ -59,40 +64,56 @@ void rb_ball_loads(double x, double y, double cpsi, double spsi, const RbBearing
  * samples at the start of every step, x and y about the call's first sample */
 enum { RB_ST_WEIGHT, RB_ST_X, RB_ST_Y, RB_ST_XX, RB_ST_YY, RB_ST_AX, RB_ST_AY, RB_ST_AXX, RB_ST_AYY, RB_ST_X_MIN,
        RB_ST_X_MAX, RB_ST_Y_MIN, RB_ST_Y_MAX, RB_ST_LOAD_PEAK, RB_ST_FR15, RB_ST_FR15_SPEED, RB_ST_FR3_SPEED,
-       RB_ST_SPEED, RB_ST_FR, RB_STATS_SIZE };
+       RB_ST_SPEED, RB_ST_FR, RB_ST_INNER_DAMAGE, RB_ST_OUTER_DAMAGE, RB_STATS_SIZE };
 
 void rb_reset_stats(double *stats);
-/* contact.accumulate: one sample (weight w, its solver step) into the interval statistics */
+/* contact.accumulate: one sample (weight w, its solver step) into the interval statistics, with the reference
+ * life's race damages (sum Q^3 and sum Q^(10/3), each ball's scaled by its capacity at its contact angle) */
 void rb_accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx, double fby,
-                   double max_load, double speed);
+                   double max_load, double speed, double inner_damage, double outer_damage);
 
 /* -- the forms the RK4 loops inline ---------------------------------------------------------- */
 
+/* rb_bearing_force; with life (not NULL) also contact.bearing_force_life's sums: life[0] = sum Q^3,
+ * life[1] = sum Q^3 delta^0.5 (NULL: the compiler drops them) */
 RB_ALWAYS_INLINE void rb_bearing_force_inline(double x, double y, double cpsi, double spsi, const RbBearing *b,
-                                              double *fx, double *fy, int *n_loaded, double *max_load) {
+                                              double *fx, double *fy, int *n_loaded, double *max_load,
+                                              double *life) {
     double u = x * cpsi + y * spsi;
     double v = y * cpsi - x * spsi;
-    double fu = 0.0, fv = 0.0, largest = 0.0;
+    double fu = 0.0, fv = 0.0, largest = 0.0, cubes = 0.0, thirds = 0.0;
     int loaded = 0;
     for (int j = 0; j < b->n_balls; j++) {
         double deflection = u * b->ball_cos[j] + v * b->ball_sin[j] - b->clearance;
         if (deflection > 0.0) {
-            double load = b->stiffness * deflection * sqrt(deflection);
+            double root = sqrt(deflection);
+            double load = b->stiffness * deflection * root;
             fu += load * b->ball_cos[j];
             fv += load * b->ball_sin[j];
             loaded += 1;
             if (load > largest) largest = load;
+            if (life) {
+                double cube = load * load * load;
+                cubes += cube;
+                thirds += cube * root;
+            }
         }
     }
     *fx = fu * cpsi - fv * spsi;
     *fy = fu * spsi + fv * cpsi;
     *n_loaded = loaded;
     *max_load = largest;
+    if (life) {
+        life[0] = cubes;
+        life[1] = thirds;
+    }
 }
 
+/* rb_fault_force, with the life's sums of rb_bearing_force_inline */
 RB_ALWAYS_INLINE void rb_fault_force_inline(double x, double y, double cpsi, double spsi, const RbBearing *b,
                                             double cd, double sd, double co, double so, double ci, double si,
-                                            double *fx, double *fy, int *n_loaded, double *max_load, double *loads) {
+                                            double *fx, double *fy, int *n_loaded, double *max_load, double *loads,
+                                            double *life) {
     const RbFault *f = &b->fault;
     double u = x * cpsi + y * spsi;
     double v = y * cpsi - x * spsi;
@@ -100,7 +121,7 @@ RB_ALWAYS_INLINE void rb_fault_force_inline(double x, double y, double cpsi, dou
     int race_defect = kind == 1.0 || kind == 2.0;
     double depth = f->depth, ball_inner_depth = f->ball_inner_depth, half = f->half_width, cos_half = f->cos_half;
     double a_o = f->outer_amp, a_i = f->inner_amp;
-    double fu = 0.0, fv = 0.0, largest = 0.0;
+    double fu = 0.0, fv = 0.0, largest = 0.0, cubes = 0.0, thirds = 0.0;
     int loaded = 0;
     for (int j = 0; j < b->n_balls; j++) {
         double deflection = u * b->ball_cos[j] + v * b->ball_sin[j] - b->clearance;
@@ -119,11 +140,17 @@ RB_ALWAYS_INLINE void rb_fault_force_inline(double x, double y, double cpsi, dou
         }
         double load = 0.0;
         if (deflection > 0.0) {
-            load = b->stiffness * deflection * sqrt(deflection);
+            double root = sqrt(deflection);
+            load = b->stiffness * deflection * root;
             fu += load * b->ball_cos[j];
             fv += load * b->ball_sin[j];
             loaded += 1;
             if (load > largest) largest = load;
+            if (life) {
+                double cube = load * load * load;
+                cubes += cube;
+                thirds += cube * root;
+            }
         }
         if (loads) loads[j] = load;
     }
@@ -131,10 +158,15 @@ RB_ALWAYS_INLINE void rb_fault_force_inline(double x, double y, double cpsi, dou
     *fy = fu * spsi + fv * cpsi;
     *n_loaded = loaded;
     *max_load = largest;
+    if (life) {
+        life[0] = cubes;
+        life[1] = thirds;
+    }
 }
 
 RB_ALWAYS_INLINE void rb_accumulate_inline(double *stats, double w, double dx, double dy, double ax, double ay,
-                                           double fbx, double fby, double max_load, double speed) {
+                                           double fbx, double fby, double max_load, double speed,
+                                           double inner_damage, double outer_damage) {
     stats[RB_ST_WEIGHT] += w;
     stats[RB_ST_X] += w * dx;
     stats[RB_ST_Y] += w * dy;
@@ -158,6 +190,8 @@ RB_ALWAYS_INLINE void rb_accumulate_inline(double *stats, double w, double dx, d
     stats[RB_ST_FR3_SPEED] += revs * fr2 * fr;
     stats[RB_ST_SPEED] += revs;
     stats[RB_ST_FR] += w * fr;
+    stats[RB_ST_INNER_DAMAGE] += revs * inner_damage;
+    stats[RB_ST_OUTER_DAMAGE] += revs * outer_damage;
 }
 
 #endif

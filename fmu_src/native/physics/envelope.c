@@ -176,6 +176,20 @@ double rb_modified_life_from_history(double damage_capacity, double modified_dam
     return hours < RB_UNLOADED_LIFE_H ? hours : RB_UNLOADED_LIFE_H;
 }
 
+double rb_reference_life_from_history(double inner_damage, double outer_damage, double revolutions, double duration,
+                                      double inner_capacity, double outer_capacity) {
+    if (!(revolutions > 0.0 && duration > 0.0)) return RB_UNLOADED_LIFE_H;
+    double inner = inner_damage / (revolutions * inner_capacity);
+    double outer = outer_damage / (revolutions * outer_capacity);
+    double rate;
+    if (inner > 0.0 && outer > 0.0) rate = pow(pow(inner, RB_RACES_EXPONENT) + outer, 0.9);
+    else if (inner > 0.0) rate = inner;
+    else if (outer > 0.0) rate = pow(outer, 0.9);
+    else return RB_UNLOADED_LIFE_H;
+    double hours = 1e6 * 2.0 * RB_PI * duration / (3600.0 * rate * revolutions);
+    return hours < RB_UNLOADED_LIFE_H ? hours : RB_UNLOADED_LIFE_H;
+}
+
 /* -- friction (rotorbearing/bearing/friction.py) ------------------------------------------ */
 double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0) {
     double nu_n = viscosity * 1e6 * fabs(omega) * 60.0 / (2.0 * RB_PI);    /* cSt * rpm */

@@ -51,6 +51,12 @@ double rb_life_modification_factor_at(double film_term, double contamination, do
 /* 2 pi 1e6 C^3: the damage sum that L10m divides, a constant of the bearing */
 double rb_damage_capacity(double dynamic_load_rating);
 double rb_modified_life_from_history(double damage_capacity, double modified_damage, double duration);
+/* life.RACES_EXPONENT */
+#define RB_RACES_EXPONENT (10.0 / 9.0)
+/* life.reference_life_from_history: L10r [h] from the races' damages over the run, sum dphi [rad], its
+ * duration [s] and the races' Z Q_c^e */
+double rb_reference_life_from_history(double inner_damage, double outer_damage, double revolutions, double duration,
+                                      double inner_capacity, double outer_capacity);
 
 /* -- friction, contact stress, life (rotorbearing/bearing/friction.py, hertz.py, life.py) -- */
 double rb_viscous_torque(double omega, double viscosity, double pitch_diameter, double f0);

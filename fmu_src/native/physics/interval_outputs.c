@@ -50,6 +50,7 @@ void rb_initial_outputs(Instance *inst, const RbBearingRefs *r, RbBearingRun *ru
     OUT(RB_OUT_L10M_LIFE) = RB_UNLOADED_LIFE_H;
     OUT(RB_OUT_MINIMUM_LOAD_RATIO) = minimum_load_ratio(radial_load,
                                                         minimum_load(speed, run->viscosity, run->pitch_diameter));
+    OUT(RB_OUT_L10R_LIFE) = OUT(RB_OUT_L10RM_LIFE) = RB_UNLOADED_LIFE_H;
 }
 
 /* of the speed omega + alpha*t over a step of duration and the viscosity: the viscous friction's
@@ -82,6 +83,14 @@ static const double *mean_speed_terms(RbBearingRun *run, double mean_speed) {
     return out;
 }
 
+/* a_ISO^(10/9), kept with a_ISO: it changes seldom (50, its cap, over most of a light load's run) */
+static double outer_life_factor(RbBearingRun *run, double a_iso) {
+    double *out = run->outer_a_iso.value;
+    if (rb_kept(&run->outer_a_iso, &a_iso, 1)) return out[0];
+    out[0] = pow(a_iso, RB_RACES_EXPONENT);
+    return out[0];
+}
+
 static double positive(double value) { return value > 0.0 ? value : 0.0; }
 
 void rb_interval_outputs(Instance *inst, const RbBearingRefs *r, RbBearingRun *run, double x_ref, double y_ref,
@@ -102,6 +111,8 @@ void rb_interval_outputs(Instance *inst, const RbBearingRefs *r, RbBearingRun *r
     run->cube_load_revolutions += st[RB_ST_FR3_SPEED];
     run->revolutions += st[RB_ST_SPEED];
     run->duration += w;
+    run->inner_damage += st[RB_ST_INNER_DAMAGE];
+    run->outer_damage += st[RB_ST_OUTER_DAMAGE];
     double peak = st[RB_ST_LOAD_PEAK];
     OUT(RB_OUT_X_MEAN) = x_ref + mx;
     OUT(RB_OUT_Y_MEAN) = y_ref + my;
@@ -123,12 +134,19 @@ void rb_interval_outputs(Instance *inst, const RbBearingRefs *r, RbBearingRun *r
     double equivalent = st[RB_ST_SPEED] > 0.0 ? pow(st[RB_ST_FR3_SPEED] / st[RB_ST_SPEED], 1.0 / 3.0) : 0.0;
     double a_iso = rb_life_modification_factor_at(at_mean[1], P(contamination_factor), run->fatigue_limit, equivalent);
     run->modified_damage += st[RB_ST_FR3_SPEED] / a_iso;
+    run->modified_inner_damage += st[RB_ST_INNER_DAMAGE] / a_iso;
+    run->modified_outer_damage += st[RB_ST_OUTER_DAMAGE] / outer_life_factor(run, a_iso);
     OUT(RB_OUT_FILM_THICKNESS) = film;
     OUT(RB_OUT_LAMBDA_RATIO) = film / P(surface_roughness);
     OUT(RB_OUT_VISCOSITY_RATIO) = at_mean[0];
     OUT(RB_OUT_LIFE_MODIFICATION_FACTOR) = a_iso;
     OUT(RB_OUT_L10M_LIFE) = rb_modified_life_from_history(run->damage_capacity, run->modified_damage, run->duration);
     OUT(RB_OUT_MINIMUM_LOAD_RATIO) = minimum_load_ratio(st[RB_ST_FR] / w, at_mean[2]);
+    OUT(RB_OUT_L10R_LIFE) = rb_reference_life_from_history(run->inner_damage, run->outer_damage, run->revolutions,
+                                                           run->duration, run->inner_capacity, run->outer_capacity);
+    OUT(RB_OUT_L10RM_LIFE) = rb_reference_life_from_history(run->modified_inner_damage, run->modified_outer_damage,
+                                                            run->revolutions, run->duration, run->inner_capacity,
+                                                            run->outer_capacity);
 }
 
 void rb_warn_minimum_load(Instance *inst, const RbBearingRefs *r, RbBearingRun *run, const char *prefix) {

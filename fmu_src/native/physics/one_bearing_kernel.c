@@ -22,9 +22,9 @@ RB_ALWAYS_INLINE void newton(double vx, double vy, double cphi, double sphi, dou
 RB_ALWAYS_INLINE void acceleration(double x, double y, double vx, double vy, double cpsi, double spsi, double cphi,
                                    double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
                                    double rot_a, double rot_b, double *ax, double *ay, double *fbx, double *fby,
-                                   double *largest) {
+                                   double *largest, double *life) {
     int loaded;
-    rb_bearing_force_inline(x, y, cpsi, spsi, b, fbx, fby, &loaded, largest);
+    rb_bearing_force_inline(x, y, cpsi, spsi, b, fbx, fby, &loaded, largest, life);
     newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
@@ -32,9 +32,9 @@ RB_ALWAYS_INLINE void acceleration_faulty(double x, double y, double vx, double 
                                           double sphi, double inv_mass, const RbBearing *b, double fix_x, double fix_y,
                                           double rot_a, double rot_b, double cd, double sd, double co, double so,
                                           double ci, double si, double *ax, double *ay, double *fbx, double *fby,
-                                          double *largest) {
+                                          double *largest, double *life) {
     int loaded;
-    rb_fault_force_inline(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fbx, fby, &loaded, largest, NULL);
+    rb_fault_force_inline(x, y, cpsi, spsi, b, cd, sd, co, so, ci, si, fbx, fby, &loaded, largest, NULL, life);
     newton(vx, vy, cphi, sphi, inv_mass, b, fix_x, fix_y, rot_a, rot_b, *fbx, *fby, ax, ay);
 }
 
@@ -70,11 +70,11 @@ void rb_state_outputs(const double *s, double omega, double alpha, const RbBeari
     double ra = rot_a + b->unbalance * omega * omega, rb = rot_b + -b->unbalance * alpha;
     double inv_mass = 1.0 / b->mass;
     if (!b->fault.on) {
-        rb_bearing_force_inline(s[0], s[1], cpsi, spsi, b, fx, fy, n_loaded, max_load);
+        rb_bearing_force_inline(s[0], s[1], cpsi, spsi, b, fx, fy, n_loaded, max_load, NULL);
     } else {
         double cd, sd, co, so, ci, si;
         rb_fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
-        rb_fault_force_inline(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
+        rb_fault_force_inline(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL, NULL);
     }
     /* the force once: the acceleration's is the same evaluation */
     newton(s[2], s[3], cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, *fx, *fy, ax, ay);
@@ -89,7 +89,7 @@ void rb_state_ball_loads(const double *s, const RbBearing *b, double *loads) {
     double cd, sd, co, so, ci, si, fx, fy, largest;
     int loaded;
     rb_fault_angles(s[4], s[5], b, &cd, &sd, &co, &so, &ci, &si);
-    rb_fault_force_inline(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, &fx, &fy, &loaded, &largest, loads);
+    rb_fault_force_inline(s[0], s[1], cpsi, spsi, b, cd, sd, co, so, ci, si, &fx, &fy, &loaded, &largest, loads, NULL);
 }
 
 int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega, double alpha,
@@ -99,6 +99,8 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     const double x_ref = x, y_ref = y;
     const double cage_ratio = b->cage_ratio, unbalance = b->unbalance, limit = b->limit;
     double inv_mass = 1.0 / b->mass;
+    /* K^(1/3): the life's sums (contact.bearing_force_life) */
+    double stiffness_cbrt = stats ? pow(b->stiffness, 1.0 / 3.0) : 0.0, life[2] = {0.0, 0.0};
     int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
     int accelerating = alpha != 0.0;
     /* unbalance_force(unbalance, omega, alpha) = (U*omega*omega, -U*alpha) */
@@ -172,37 +174,46 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
             }
             channel(o_on, off_o, m_o, accelerating, a0, am, ae, ch_o, sh_o, k, o);
             channel(i_on, off_i, m_i, accelerating, a0, am, ae, ch_i, sh_i, k, w);
-            acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0], d[1],
-                                o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest);
-            if (stats)
+            /* two inlined forms, with and without the life's sums: no test in the contact's loop */
+            if (stats) {
+                acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0],
+                                    d[1], o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest, life);
                 rb_accumulate_inline(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest,
-                                     omega + alpha * tau);
+                                     omega + alpha * tau, life[0], life[1] * stiffness_cbrt);
+            } else {
+                acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0],
+                                    d[1], o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest, NULL);
+            }
             vx2 = vx + hh * ax1; vy2 = vy + hh * ay1;
             acceleration_faulty(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                                fix_y, ra_m, rb, d[2], d[3], o[2], o[3], w[2], w[3], &ax2, &ay2, &fbx, &fby, &largest);
+                                fix_y, ra_m, rb, d[2], d[3], o[2], o[3], w[2], w[3], &ax2, &ay2, &fbx, &fby, &largest, NULL);
             vx3 = vx + hh * ax2; vy3 = vy + hh * ay2;
             acceleration_faulty(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b,
                                 fix_x, fix_y, ra_m, rb, d[2], d[3], o[2], o[3], w[2], w[3], &ax3, &ay3, &fbx, &fby,
-                                &largest);
+                                &largest, NULL);
             vx4 = vx + step * ax3; vy4 = vy + step * ay3;
             acceleration_faulty(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
                                 fix_x, fix_y, ra_e, rb, d[4], d[5], o[4], o[5], w[4], w[5], &ax4, &ay4, &fbx, &fby,
-                                &largest);
+                                &largest, NULL);
         } else {
-            acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1, &fbx,
-                         &fby, &largest);
-            if (stats)
+            if (stats) {
+                acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1,
+                             &fbx, &fby, &largest, life);
                 rb_accumulate_inline(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest,
-                                     omega + alpha * tau);
+                                     omega + alpha * tau, life[0], life[1] * stiffness_cbrt);
+            } else {
+                acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1,
+                             &fbx, &fby, &largest, NULL);
+            }
             vx2 = vx + hh * ax1; vy2 = vy + hh * ay1;
             acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                         fix_y, ra_m, rb, &ax2, &ay2, &fbx, &fby, &largest);
+                         fix_y, ra_m, rb, &ax2, &ay2, &fbx, &fby, &largest, NULL);
             vx3 = vx + hh * ax2; vy3 = vy + hh * ay2;
             acceleration(x + hh * vx2, y + hh * vy2, vx3, vy3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, b, fix_x,
-                         fix_y, ra_m, rb, &ax3, &ay3, &fbx, &fby, &largest);
+                         fix_y, ra_m, rb, &ax3, &ay3, &fbx, &fby, &largest, NULL);
             vx4 = vx + step * ax3; vy4 = vy + step * ay3;
             acceleration(x + step * vx3, y + step * vy3, vx4, vy4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass, b,
-                         fix_x, fix_y, ra_e, rb, &ax4, &ay4, &fbx, &fby, &largest);
+                         fix_x, fix_y, ra_e, rb, &ax4, &ay4, &fbx, &fby, &largest, NULL);
         }
         double sixth = step / 6.0;
         double x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4);

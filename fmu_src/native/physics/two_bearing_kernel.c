@@ -17,16 +17,19 @@ typedef struct {
     double x, y, vx, vy, tx, ty, wx, wy;
 } Stage;
 
-/* what _accelerations returns: the rates of the velocities, and each bearing's force and largest ball load */
+/* what _accelerations returns: the rates of the velocities, and each bearing's force and largest ball load; with
+ * the life's sums, each bearing's (rb_bearing_force_life) in life_a, life_b */
 typedef struct {
     double ax, ay, bx, by, fax, fay, la, fbx, fby, lb;
+    double life_a[2], life_b[2];
 } Rates;
 
 /* two_bearing._bearing: bearing i at the rotor's state q, its cage at (c, sn) and angle psi, the rotor at phi:
  * the force on the rotor (gx, gy: restoring force and damping at the station), the restoring force (fx, fy),
- * loaded balls and largest ball load */
+ * loaded balls and largest ball load; the life's sums into life unless it is NULL */
 ALWAYS_INLINE void station(const TbRotor *r, int i, const Stage *q, double c, double sn, double phi, double psi,
-                           double *gx, double *gy, double *fx, double *fy, int *n_loaded, double *max_load) {
+                           double *gx, double *gy, double *fx, double *fy, int *n_loaded, double *max_load,
+                           double *life) {
     const RbBearing *b = &r->bearing[i];
     double z = r->position[i];
     double xs = q->x + z * q->ty;
@@ -34,9 +37,9 @@ ALWAYS_INLINE void station(const TbRotor *r, int i, const Stage *q, double c, do
     if (b->fault.on) {
         double cd, sd, co, so, ci, si;
         rb_fault_angles(phi, psi, b, &cd, &sd, &co, &so, &ci, &si);
-        rb_fault_force(xs, ys, c, sn, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL);
+        rb_fault_force(xs, ys, c, sn, b, cd, sd, co, so, ci, si, fx, fy, n_loaded, max_load, NULL, life);
     } else {
-        rb_bearing_force(xs, ys, c, sn, b, fx, fy, n_loaded, max_load);
+        rb_bearing_force_life(xs, ys, c, sn, b, fx, fy, n_loaded, max_load, life);
     }
     double damping = b->damping;
     *gx = -(*fx + damping * (q->vx + z * q->wy));
@@ -47,7 +50,7 @@ ALWAYS_INLINE void station(const TbRotor *r, int i, const Stage *q, double c, do
  * (cpb, spb) and angles psi_a, psi_b, the unbalances' reactions at speed and alpha */
 ALWAYS_INLINE void accelerations(const Stage *q, double cphi, double sphi, double cpa, double spa, double cpb,
                                  double spb, double phi, double psi_a, double psi_b, double speed, double alpha,
-                                 const TbRotor *r, const double *loads, Rates *out) {
+                                 const TbRotor *r, const double *loads, int life, Rates *out) {
     double fix_x = loads[TB_FIX_X], fix_y = loads[TB_FIX_Y];
     /* _rotor_loads: kernel.unbalance_force of each unbalance, the couple's turned by its phase */
     double ua = r->static_unbalance * speed * speed, ub = -r->static_unbalance * alpha;
@@ -61,8 +64,10 @@ ALWAYS_INLINE void accelerations(const Stage *q, double cphi, double sphi, doubl
     double mry = ma * sphi + mb * cphi;
     double gax, gay, gbx, gby;
     int loaded;
-    station(r, 0, q, cpa, spa, phi, psi_a, &gax, &gay, &out->fax, &out->fay, &loaded, &out->la);
-    station(r, 1, q, cpb, spb, phi, psi_b, &gbx, &gby, &out->fbx, &out->fby, &loaded, &out->lb);
+    station(r, 0, q, cpa, spa, phi, psi_a, &gax, &gay, &out->fax, &out->fay, &loaded, &out->la,
+            life ? out->life_a : NULL);
+    station(r, 1, q, cpb, spb, phi, psi_b, &gbx, &gby, &out->fbx, &out->fby, &loaded, &out->lb,
+            life ? out->life_b : NULL);
     double zl = r->load_position, zu = r->unbalance_position, za = r->position[0], zb = r->position[1];
     double fx = fix_x + frx + gax + gbx;
     double fy = fix_y + fry + gay + gby;
@@ -119,6 +124,9 @@ int tb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
     double ratio_a = r->bearing[0].cage_ratio, ratio_b = r->bearing[1].cage_ratio;
     double limit = r->limit;
     int collect = stats_a != NULL;
+    /* K^(1/3) of each bearing: the life's sums */
+    double cbrt_a = collect ? pow(r->bearing[0].stiffness, 1.0 / 3.0) : 0.0;
+    double cbrt_b = collect ? pow(r->bearing[1].stiffness, 1.0 / 3.0) : 0.0;
     double xa_ref = q.x + za * q.ty, ya_ref = q.y - za * q.tx;
     double xb_ref = q.x + zb * q.ty, yb_ref = q.y - zb * q.tx;
     int64_t n_total = n_steps + (h_last > 0.0 ? 1 : 0);
@@ -169,25 +177,25 @@ int tb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
         Rates d1, d2, d3, d4;
         Stage q2, q3, q4;
         accelerations(&q, cphi, sphi, cpa, spa, cpb, spb, phi0 + a0, psi_a0 + ratio_a * a0, psi_b0 + ratio_b * a0,
-                      speed0, alpha, r, loads, &d1);
+                      speed0, alpha, r, loads, collect, &d1);
         if (collect) {
             rb_accumulate(stats_a, step, q.x + za * q.ty - xa_ref, q.y - za * q.tx - ya_ref, d1.ax + za * d1.by,
-                          d1.ay - za * d1.bx, d1.fax, d1.fay, d1.la, speed0);
+                          d1.ay - za * d1.bx, d1.fax, d1.fay, d1.la, speed0, d1.life_a[0], d1.life_a[1] * cbrt_a);
             rb_accumulate(stats_b, step, q.x + zb * q.ty - xb_ref, q.y - zb * q.tx - yb_ref, d1.ax + zb * d1.by,
-                          d1.ay - zb * d1.bx, d1.fbx, d1.fby, d1.lb, speed0);
+                          d1.ay - zb * d1.bx, d1.fbx, d1.fby, d1.lb, speed0, d1.life_b[0], d1.life_b[1] * cbrt_b);
         }
         /* stage 2 (t + h/2, after half a step of stage 1's rates) */
         stage_from(&q, hh, &q, &d1, &q2);
         accelerations(&q2, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am, psi_a0 + ratio_a * am,
-                      psi_b0 + ratio_b * am, speed_m, alpha, r, loads, &d2);
+                      psi_b0 + ratio_b * am, speed_m, alpha, r, loads, 0, &d2);
         /* stage 3 (t + h/2, after half a step of stage 2's rates) */
         stage_from(&q, hh, &q2, &d2, &q3);
         accelerations(&q3, cphi_m, sphi_m, cpa_m, spa_m, cpb_m, spb_m, phi0 + am, psi_a0 + ratio_a * am,
-                      psi_b0 + ratio_b * am, speed_m, alpha, r, loads, &d3);
+                      psi_b0 + ratio_b * am, speed_m, alpha, r, loads, 0, &d3);
         /* stage 4 (t + h, after a whole step of stage 3's rates) */
         stage_from(&q, step, &q3, &d3, &q4);
         accelerations(&q4, cphi_e, sphi_e, cpa_e, spa_e, cpb_e, spb_e, phi0 + ae, psi_a0 + ratio_a * ae,
-                      psi_b0 + ratio_b * ae, speed_e, alpha, r, loads, &d4);
+                      psi_b0 + ratio_b * ae, speed_e, alpha, r, loads, 0, &d4);
         double sixth = step / 6.0;
         Stage next;
         next.x = q.x + sixth * (q.vx + 2.0 * (q2.vx + q3.vx) + q4.vx);
@@ -224,7 +232,7 @@ void tb_write_record(const double *s, double speed, double alpha, const TbRotor 
     double phi = s[8], psi[2] = {s[9], s[10]};
     Rates d;
     accelerations(&q, cos(phi), sin(phi), cos(psi[0]), sin(psi[0]), cos(psi[1]), sin(psi[1]), phi, psi[0], psi[1],
-                  speed, alpha, r, loads, &d);
+                  speed, alpha, r, loads, 0, &d);
     for (int j = 0; j < 9; j++) row[j] = s[j];
     row[9] = d.ax;
     row[10] = d.ay;
@@ -232,7 +240,7 @@ void tb_write_record(const double *s, double speed, double alpha, const TbRotor 
         double *at = row + TB_ROTOR_COLUMNS + i * TB_BEARING_COLUMNS;
         double z = r->position[i], gx, gy, fx, fy, max_load;
         int n_loaded;
-        station(r, i, &q, cos(psi[i]), sin(psi[i]), phi, psi[i], &gx, &gy, &fx, &fy, &n_loaded, &max_load);
+        station(r, i, &q, cos(psi[i]), sin(psi[i]), phi, psi[i], &gx, &gy, &fx, &fy, &n_loaded, &max_load, NULL);
         at[TB_B_X] = s[0] + z * s[5];
         at[TB_B_Y] = s[1] - z * s[4];
         at[TB_B_FORCE_X] = fx;
@@ -255,7 +263,7 @@ void tb_station_ball_loads(const double *s, const TbRotor *r, int i, double *loa
         double cd, sd, co, so, ci, si, fx, fy, largest;
         int loaded;
         rb_fault_angles(s[8], psi, b, &cd, &sd, &co, &so, &ci, &si);
-        rb_fault_force(xs, ys, c, sn, b, cd, sd, co, so, ci, si, &fx, &fy, &loaded, &largest, loads);
+        rb_fault_force(xs, ys, c, sn, b, cd, sd, co, so, ci, si, &fx, &fy, &loaded, &largest, loads, NULL);
     } else {
         rb_ball_loads(xs, ys, c, sn, b, loads);
     }
