@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from .._jit import njit
+from .life import equivalent_dynamic_load
 
 #: the fault array's layout (built by rotorbearing.bearing.faults.fault_array; empty: no fault)
 (F_KIND, F_DEPTH, F_HALF_WIDTH, F_COS_HALF, F_ANGLE, F_SPIN, F_OUTER_AMP, F_OUTER_ORDER, F_INNER_AMP,
@@ -197,11 +198,13 @@ def reset_stats(stats):
 
 
 @njit
-def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage, outer_damage):
+def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage, outer_damage, axial, axial_factor):
     """One sample (weight w: its solver step) into the interval statistics; ``inner_damage`` and
     ``outer_damage`` are the balls' sum Q^3 and sum Q^(10/3) [N^3, N^(10/3)], each ball's term scaled by its
     contact's capacity relative to the contact angle 0 (1 in the radial contact): the reference life's
-    damage of the rotating and the stationary race per revolution (interval_outputs.py)."""
+    damage of the rotating and the stationary race per revolution (interval_outputs.py). ``axial``: the
+    balls' axial force [N] (0 in the radial contact), which enters the basic life's load by ISO 281's
+    P = X F_r + Y F_a (life.equivalent_dynamic_load, ``axial_factor`` f_0 / C_0 [1/N])."""
     stats[ST_WEIGHT] += w
     stats[ST_X] += w * dx
     stats[ST_Y] += w * dy
@@ -221,7 +224,7 @@ def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage
         stats[ST_Y_MAX] = dy
     if max_load > stats[ST_LOAD_PEAK]:
         stats[ST_LOAD_PEAK] = max_load
-    # the radial load carried (friction's load term goes as Fr^1.5, life as Fr^3 per revolution,
+    # the radial load carried (friction's load term goes as Fr^1.5, life as P^3 per revolution,
     # the minimum-load check takes its mean)
     fr2 = fbx * fbx + fby * fby
     fr = math.sqrt(fr2)
@@ -229,7 +232,11 @@ def accumulate(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage
     revs = w * abs(speed)
     stats[ST_FR15] += w * fr15
     stats[ST_FR15_SPEED] += revs * fr15
-    stats[ST_FR3_SPEED] += revs * fr2 * fr
+    if axial == 0.0:
+        stats[ST_FR3_SPEED] += revs * fr2 * fr
+    else:
+        p = equivalent_dynamic_load(fr, axial, axial_factor)
+        stats[ST_FR3_SPEED] += revs * p * p * p
     stats[ST_SPEED] += revs
     stats[ST_FR] += w * fr
     stats[ST_INNER_DAMAGE] += revs * inner_damage

@@ -38,6 +38,49 @@ def life_from_history(dynamic_load_rating: float, cube_load_revolutions: float, 
     return rating_life_hours(dynamic_load_rating, equivalent, mean_rpm)
 
 
+# -- the equivalent dynamic load P = X F_r + Y F_a, ISO 281:2007 section 6.2 ----------------
+#: ISO 281:2007 Table 3, single-row radial deep-groove ball bearings, normal clearance: f_0 F_a / C_0, and
+#: e and Y there; X = 0.56 where F_a / F_r > e
+XY_RATIOS = (0.172, 0.345, 0.689, 1.03, 1.38, 2.07, 3.45, 5.17, 6.89)
+XY_E = (0.19, 0.22, 0.26, 0.28, 0.30, 0.34, 0.38, 0.42, 0.44)
+XY_Y = (2.30, 1.99, 1.71, 1.55, 1.45, 1.31, 1.15, 1.04, 1.00)
+X_AXIAL = 0.56
+
+
+@njit
+def _xy_value(values, ratio):
+    """Table 3's column ``values`` at f_0 F_a / C_0 = ``ratio`` (within the table), linearly interpolated."""
+    last = len(XY_RATIOS) - 2
+    for i in range(last + 1):
+        if ratio <= XY_RATIOS[i + 1] or i == last:
+            x0, x1 = XY_RATIOS[i], XY_RATIOS[i + 1]
+            return values[i] + (values[i + 1] - values[i]) * (ratio - x0) / (x1 - x0)
+    return values[last + 1]
+
+
+@njit
+def equivalent_factors(radial: float, axial: float, axial_factor: float) -> tuple[float, float]:
+    """ISO 281's (X, Y) of a radial and an axial load [N]: (1, 0) while F_a / F_r <= e; e and Y interpolated in
+    f_0 F_a / C_0 = ``axial_factor`` F_a (``axial_factor`` = f_0 / C_0 [1/N]), held at the table's ends."""
+    radial, axial = abs(radial), abs(axial)
+    if axial == 0.0:
+        return 1.0, 0.0
+    ratio = axial_factor * axial
+    ratio = XY_RATIOS[0] if ratio < XY_RATIOS[0] else (XY_RATIOS[-1] if ratio > XY_RATIOS[-1] else ratio)
+    if radial > 0.0 and axial / radial <= _xy_value(XY_E, ratio):
+        return 1.0, 0.0
+    return X_AXIAL, _xy_value(XY_Y, ratio)
+
+
+@njit
+def equivalent_dynamic_load(radial: float, axial: float, axial_factor: float) -> float:
+    """ISO 281's P = X F_r + Y F_a [N] (``equivalent_factors``); F_r itself without an axial load."""
+    x, y = equivalent_factors(radial, axial, axial_factor)
+    if y == 0.0:
+        return abs(radial)
+    return x * abs(radial) + y * abs(axial)
+
+
 # -- the modified rating life, ISO 281:2007 section 9.3 -----------------------------
 #: kappa is limited to [KAPPA_MIN, KAPPA_MAX]: above 4 the film gains no life; below 0.1 the
 #: standard's method does not apply, and the life is that of kappa = 0.1 (the most pessimistic)

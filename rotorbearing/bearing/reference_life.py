@@ -24,14 +24,8 @@ import math
 
 import numpy as np
 
-from .life import RACES_EXPONENT
-from .ratings import table_value
+from .life import RACES_EXPONENT, equivalent_dynamic_load, equivalent_factors
 
-#: ISO 281:2007 Table 3, single-row radial deep-groove ball bearings, normal clearance:
-#: (f_0 F_a / C_0, e, Y), X = 0.56 where F_a / F_r > e
-XY_TABLE = ((0.172, 0.19, 2.30), (0.345, 0.22, 1.99), (0.689, 0.26, 1.71), (1.03, 0.28, 1.55),
-            (1.38, 0.30, 1.45), (2.07, 0.34, 1.31), (3.45, 0.38, 1.15), (5.17, 0.42, 1.04), (6.89, 0.44, 1.00))
-X_AXIAL = 0.56
 #: the largest axial load of a light-series deep-groove ball bearing (60, 62 series), over C_0
 #: (bearing catalogues, e.g. SKF's: 0.25 C_0 for small and light bearings, 0.5 C_0 otherwise)
 AXIAL_LIMIT = 0.25
@@ -40,17 +34,10 @@ ROTATING, STATIONARY, RACES = 3.0, 10.0 / 3.0, RACES_EXPONENT
 
 
 def equivalent_load(radial: float, axial: float, static_rating: float, f0: float) -> tuple[float, float, float]:
-    """(P, X, Y) of ISO 281 [N]: P = X F_r + Y F_a, X = 1 and Y = 0 while F_a / F_r <= e; e and Y
-    interpolated in f_0 F_a / C_0 (held at the table's ends)."""
-    radial, axial = abs(radial), abs(axial)
-    if axial == 0.0:
-        return radial, 1.0, 0.0
-    ratio = min(max(f0 * axial / static_rating, XY_TABLE[0][0]), XY_TABLE[-1][0])
-    e = table_value([(r, e) for r, e, _ in XY_TABLE], ratio)
-    if radial > 0.0 and axial / radial <= e:
-        return radial, 1.0, 0.0
-    y = table_value([(r, y) for r, _, y in XY_TABLE], ratio)
-    return X_AXIAL * radial + y * axial, X_AXIAL, y
+    """(P, X, Y) of ISO 281 [N]: P = X F_r + Y F_a (life.equivalent_factors, the FMUs' own)."""
+    axial_factor = f0 / static_rating
+    x, y = equivalent_factors(radial, axial, axial_factor)
+    return equivalent_dynamic_load(radial, axial, axial_factor), x, y
 
 
 def static_factor(static_rating: float, n_balls: int, ball_diameter: float) -> float:

@@ -82,8 +82,9 @@ INTERVAL_OUTPUTS = {
                                "interval", ()),
     "power_loss": ("W", "friction power, mean of torque x speed over the last interval", ()),
     "energy_loss": ("J", "friction energy since the start", ()),
-    "l10_life": ("h", "ISO 281 basic rating life from the load history so far (cube mean per revolution) and the "
-                      "mean speed", ()),
+    "l10_life": ("h", "ISO 281 basic rating life from the load history so far (cube mean per revolution of the "
+                      "radial load, or of ISO 281's P = X Fr + Y Fa where the contact carries an axial force) and "
+                      "the mean speed", ()),
 }
 ENVELOPE_OUTPUTS = {
     "operating_clearance": ("m", "radial clearance gamma at the ring temperatures of the last step (negative: a "

@@ -93,7 +93,7 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
                                             packed[P_SPRING_STIFFNESS], fix_x, f_ext_y,
                                             packed[P_AXIAL_FORCE] + f_ext_z, rot_a, rot_b, packed[P_UNBALANCE],
                                             ball_cos, ball_sin, packed[P_LIMIT], stats,
-                                            c[interval.C_BALL_TO_PITCH])
+                                            c[interval.C_BALL_TO_PITCH], c[interval.C_AXIAL_FACTOR])
     else:
         status, done = kernel.advance(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha,
                                       packed[P_CAGE_RATIO], packed[P_MASS], packed[P_DAMPING], clearance,

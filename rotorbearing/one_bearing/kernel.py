@@ -239,7 +239,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 ball_cos, ball_sin, fault, cd, sd, co, so, ci, si, no_loads)
             if collect:
                 accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau,
-                           cubes1, thirds1 * stiffness_cbrt)
+                           cubes1, thirds1 * stiffness_cbrt, 0.0, 0.0)
             vx2 = vx + hh * ax1
             vy2 = vy + hh * ay1
             ax2, ay2, _, _, _, _, _ = _acceleration_and_force_faulty(
@@ -264,7 +264,7 @@ def advance(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clea
                 ball_cos, ball_sin)
             if collect:
                 accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau,
-                           cubes1, thirds1 * stiffness_cbrt)
+                           cubes1, thirds1 * stiffness_cbrt, 0.0, 0.0)
             vx2 = vx + hh * ax1
             vy2 = vy + hh * ay1
             ax2, ay2 = _acceleration(x + hh * vx, y + hh * vy, vx2, vy2, cpsi_m, spsi_m, cphi_m, sphi_m,

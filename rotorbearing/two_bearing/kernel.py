@@ -212,9 +212,9 @@ def advance(s, n_steps, h, h_last, omega, alpha, rotor, ba, bb, fault_a, fault_b
             no_loads)
         if collect:
             accumulate(stats_a, step, x + za * ty - xa_ref, y - za * tx - ya_ref, ax1 + za * by1, ay1 - za * bx1,
-                        fax, fay, la, speed0, cubes_a, thirds_a * cbrt_a)
+                        fax, fay, la, speed0, cubes_a, thirds_a * cbrt_a, 0.0, 0.0)
             accumulate(stats_b, step, x + zb * ty - xb_ref, y - zb * tx - yb_ref, ax1 + zb * by1, ay1 - zb * bx1,
-                        fbx, fby, lb, speed0, cubes_b, thirds_b * cbrt_b)
+                        fbx, fby, lb, speed0, cubes_b, thirds_b * cbrt_b, 0.0, 0.0)
         # stage 2 (t + h/2, after half a step of stage 1's rates)
         x2, y2, tx2, ty2 = x + hh * vx, y + hh * vy, tx + hh * wx, ty + hh * wy
         vx2, vy2, wx2, wy2 = vx + hh * ax1, vy + hh * ay1, wx + hh * bx1, wy + hh * by1

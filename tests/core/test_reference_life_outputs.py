@@ -41,6 +41,9 @@ def test_a_pure_axial_load_gives_the_calculators_reference_life(flavour, fmu_dir
         s.step(1e-3)
     assert s.get("bearing_force_z") == pytest.approx(axial, rel=1e-9)      # it stayed at the equilibrium
     assert s.get("l10r_life") == pytest.approx(report.l10r_h, rel=1e-9)
+    # the basic life takes ISO 281's P = X F_r + Y F_a, here Y F_a: the calculator's
+    assert report.equivalent_load > 1.5 * axial
+    assert s.get("l10_life") == pytest.approx(report.l10, rel=1e-9)
     # constant conditions: the modified life is a_ISO times it
     assert s.get("l10rm_life") == pytest.approx(s.get("life_modification_factor") * s.get("l10r_life"), rel=1e-12)
     # the test has teeth for the contact angle: capacities taken at the angle 0 would give another life
@@ -52,13 +55,16 @@ def test_a_pure_axial_load_gives_the_calculators_reference_life(flavour, fmu_dir
 
 
 def _recomputed_lives(samples, p, three_dimensional):
-    """(L10r, L10rm) [h] of the runs' samples: (x, y, z, cage angle, a_ISO of the interval), one per solver step
-    at a constant speed, from each sample's balls here again."""
+    """(L10r, L10rm, L10) [h] of the runs' samples: (x, y, z, cage angle, a_ISO of the interval, the balls' force
+    (x, y, z)), one per solver step at a constant speed, from each sample's balls here again."""
     g = BearingGeometry.of(p)
     c = float(rb.bearing.ratings.ratings_used(p)[0])
     ball_cos, ball_sin = contact.ball_tables(p.n_balls)
-    inner, outer, inner_mod, outer_mod = [], [], [], []
-    for x, y, z, psi, a_iso in samples:
+    c0 = float(rb.bearing.ratings.ratings_used(p)[1])
+    f0 = reference_life.static_factor(c0, p.n_balls, p.ball_diameter)
+    inner, outer, inner_mod, outer_mod, cubes = [], [], [], [], []
+    for x, y, z, psi, a_iso, fx, fy, fz in samples:
+        cubes.append(reference_life.equivalent_load(math.hypot(fx, fy), fz, c0, f0)[0] ** 3)
         loads, angles = np.zeros(p.n_balls), np.zeros(p.n_balls)
         if three_dimensional:
             ball_loads_3d(x, y, z, math.cos(psi), math.sin(psi), p.radial_clearance, p.contact_stiffness,
@@ -78,7 +84,8 @@ def _recomputed_lives(samples, p, three_dimensional):
     def life(d_i, d_e):
         l_i, l_e = 1.0 / np.mean(d_i), np.mean(d_e) ** -0.9
         return reference_life.hours((l_i ** (-10.0 / 9.0) + l_e ** (-10.0 / 9.0)) ** -0.9, p.omega * 30.0 / math.pi)
-    return life(inner, outer), life(inner_mod, outer_mod)
+    basic = reference_life.hours((c / np.mean(cubes) ** (1.0 / 3.0)) ** 3.0, p.omega * 30.0 / math.pi)
+    return life(inner, outer), life(inner_mod, outer_mod), basic
 
 
 @pytest.mark.parametrize("flavour", FLAVOURS)
@@ -95,11 +102,15 @@ def test_the_reference_life_is_the_samples_race_damages_averaged(flavour, three_
     samples = []
     for _ in range(1500):
         state = (s.get("x"), s.get("y"), s.get("z") if three_dimensional else 0.0, s.get("cage_angle"))
+        force = (s.get("bearing_force_x"), s.get("bearing_force_y"), s.get("bearing_force_z") if three_dimensional
+                 else 0.0)
         s.step(h)             # one solver step: its sample is the state it starts from
-        samples.append((*state, s.get("life_modification_factor")))
-    l10r, l10rm = _recomputed_lives(samples, p, three_dimensional)
+        samples.append((*state, s.get("life_modification_factor"), *force))
+    l10r, l10rm, l10 = _recomputed_lives(samples, p, three_dimensional)
     assert s.get("l10r_life") == pytest.approx(l10r, rel=1e-9)
     assert s.get("l10rm_life") == pytest.approx(l10rm, rel=1e-9)
+    # the basic life from P = X F_r + Y F_a of each sample (F_r alone in the radial contact)
+    assert s.get("l10_life") == pytest.approx(l10, rel=1e-9)
     # the loads did vary: the lives differ from those of the last sample alone
-    last_only, _ = _recomputed_lives(samples[-1:], p, three_dimensional)
+    last_only = _recomputed_lives(samples[-1:], p, three_dimensional)[0]
     assert abs(last_only / l10r - 1.0) > 1e-3

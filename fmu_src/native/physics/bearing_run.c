@@ -143,6 +143,9 @@ void rb_set_up_bearing(Instance *inst, const RbBearingRefs *r, RbBearing *b, RbB
     run->load_friction = rb_load_torque_coefficient(run->pitch_diameter, run->static_rating);
     run->damage_capacity = rb_damage_capacity(run->dynamic_rating);
     b->ball_to_pitch = P(ball_diameter) / dm;
+    /* reference_life.static_factor's f_0 = C_0 / (Z D^2), D in mm, over C_0 */
+    double d_mm = P(ball_diameter) * 1e3;
+    b->axial_factor = run->static_rating / (b->n_balls * d_mm * d_mm) / run->static_rating;
     double q_ci, q_ce;
     free_capacities(run->dynamic_rating, b->n_balls, P(ball_diameter), dm, P(groove_conformity), &q_ci, &q_ce);
     run->inner_capacity = b->n_balls * pow(q_ci, 3.0);

@@ -62,6 +62,36 @@ void rb_reset_stats(double *stats) {
 }
 
 void rb_accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx, double fby,
-                   double max_load, double speed, double inner_damage, double outer_damage) {
-    rb_accumulate_inline(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage, outer_damage);
+                   double max_load, double speed, double inner_damage, double outer_damage, double axial,
+                   double axial_factor) {
+    rb_accumulate_inline(stats, w, dx, dy, ax, ay, fbx, fby, max_load, speed, inner_damage, outer_damage, axial,
+                         axial_factor);
+}
+
+/* life.py's ISO 281:2007 Table 3 (f_0 F_a / C_0, e, Y; X = 0.56 past e), as life.equivalent_factors reads it */
+static const double XY_RATIOS[] = {0.172, 0.345, 0.689, 1.03, 1.38, 2.07, 3.45, 5.17, 6.89};
+static const double XY_E[] = {0.19, 0.22, 0.26, 0.28, 0.30, 0.34, 0.38, 0.42, 0.44};
+static const double XY_Y[] = {2.30, 1.99, 1.71, 1.55, 1.45, 1.31, 1.15, 1.04, 1.00};
+#define XY_ROWS 9
+#define X_AXIAL 0.56
+
+static double xy_value(const double *values, double ratio) {
+    int last = XY_ROWS - 2;
+    for (int i = 0; i <= last; i++) {
+        if (ratio <= XY_RATIOS[i + 1] || i == last) {
+            double x0 = XY_RATIOS[i], x1 = XY_RATIOS[i + 1];
+            return values[i] + (values[i + 1] - values[i]) * (ratio - x0) / (x1 - x0);
+        }
+    }
+    return values[last + 1];
+}
+
+double rb_equivalent_dynamic_load(double radial, double axial, double axial_factor) {
+    radial = fabs(radial);
+    axial = fabs(axial);
+    if (axial == 0.0) return radial;
+    double ratio = axial_factor * axial;
+    ratio = ratio < XY_RATIOS[0] ? XY_RATIOS[0] : (ratio > XY_RATIOS[XY_ROWS - 1] ? XY_RATIOS[XY_ROWS - 1] : ratio);
+    if (radial > 0.0 && axial / radial <= xy_value(XY_E, ratio)) return radial;
+    return X_AXIAL * radial + xy_value(XY_Y, ratio) * axial;
 }

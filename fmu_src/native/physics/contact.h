@@ -34,6 +34,7 @@ typedef struct {
     double groove_distance, lever;   /* the three-dimensional contact's (contact_3d.h): A and R_i [m] */
     int n_balls;
     double ball_to_pitch;            /* D / d_m: the reference life's capacity at a contact angle */
+    double axial_factor;             /* f_0 / C_0 [1/N]: ISO 281's P = X F_r + Y F_a (envelope.h) */
     double ball_cos[RB_MAX_BALLS], ball_sin[RB_MAX_BALLS];
     RbFault fault;
 } RbBearing;
@@ -70,7 +71,8 @@ void rb_reset_stats(double *stats);
 /* contact.accumulate: one sample (weight w, its solver step) into the interval statistics, with the reference
  * life's race damages (sum Q^3 and sum Q^(10/3), each ball's scaled by its capacity at its contact angle) */
 void rb_accumulate(double *stats, double w, double dx, double dy, double ax, double ay, double fbx, double fby,
-                   double max_load, double speed, double inner_damage, double outer_damage);
+                   double max_load, double speed, double inner_damage, double outer_damage, double axial,
+                   double axial_factor);
 
 /* -- the forms the RK4 loops inline ---------------------------------------------------------- */
 
@@ -164,9 +166,13 @@ RB_ALWAYS_INLINE void rb_fault_force_inline(double x, double y, double cpsi, dou
     }
 }
 
+/* life.equivalent_dynamic_load: ISO 281's P [N] of a radial and an axial load, axial_factor f_0 / C_0 [1/N] */
+double rb_equivalent_dynamic_load(double radial, double axial, double axial_factor);
+
 RB_ALWAYS_INLINE void rb_accumulate_inline(double *stats, double w, double dx, double dy, double ax, double ay,
                                            double fbx, double fby, double max_load, double speed,
-                                           double inner_damage, double outer_damage) {
+                                           double inner_damage, double outer_damage, double axial,
+                                           double axial_factor) {
     stats[RB_ST_WEIGHT] += w;
     stats[RB_ST_X] += w * dx;
     stats[RB_ST_Y] += w * dy;
@@ -187,7 +193,12 @@ RB_ALWAYS_INLINE void rb_accumulate_inline(double *stats, double w, double dx, d
     double revs = w * fabs(speed);
     stats[RB_ST_FR15] += w * fr15;
     stats[RB_ST_FR15_SPEED] += revs * fr15;
-    stats[RB_ST_FR3_SPEED] += revs * fr2 * fr;
+    if (axial == 0.0) {
+        stats[RB_ST_FR3_SPEED] += revs * fr2 * fr;
+    } else {
+        double p = rb_equivalent_dynamic_load(fr, axial, axial_factor);
+        stats[RB_ST_FR3_SPEED] += revs * p * p * p;
+    }
     stats[RB_ST_SPEED] += revs;
     stats[RB_ST_FR] += w * fr;
     stats[RB_ST_INNER_DAMAGE] += revs * inner_damage;

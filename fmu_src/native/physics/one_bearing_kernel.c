@@ -179,7 +179,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                 acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0],
                                     d[1], o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest, life);
                 rb_accumulate_inline(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest,
-                                     omega + alpha * tau, life[0], life[1] * stiffness_cbrt);
+                                     omega + alpha * tau, life[0], life[1] * stiffness_cbrt, 0.0, 0.0);
             } else {
                 acceleration_faulty(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, d[0],
                                     d[1], o[0], o[1], w[0], w[1], &ax1, &ay1, &fbx, &fby, &largest, NULL);
@@ -200,7 +200,7 @@ int rb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                 acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1,
                              &fbx, &fby, &largest, life);
                 rb_accumulate_inline(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest,
-                                     omega + alpha * tau, life[0], life[1] * stiffness_cbrt);
+                                     omega + alpha * tau, life[0], life[1] * stiffness_cbrt, 0.0, 0.0);
             } else {
                 acceleration(x, y, vx, vy, cpsi, spsi, cphi, sphi, inv_mass, b, fix_x, fix_y, ra, rb, &ax1, &ay1,
                              &fbx, &fby, &largest, NULL);

@@ -9,13 +9,13 @@ RB_ALWAYS_INLINE void acceleration_3d(double x, double y, double z, double vx, d
                                       double spsi, double cphi, double sphi, double inv_mass, const RbBearing *b,
                                       double spring_stiffness, double fix_x, double fix_y, double fix_z, double rot_a,
                                       double rot_b, double *ax, double *ay, double *az, double *fbx, double *fby,
-                                      double *largest, double *life) {
-    double fbz, mx, my;
+                                      double *largest, double *life, double *fbz) {
+    double mx, my;
     int loaded;
-    rb_bearing_force_3d_inline(x, y, z, cpsi, spsi, b, fbx, fby, &fbz, &mx, &my, &loaded, largest, life);
+    rb_bearing_force_3d_inline(x, y, z, cpsi, spsi, b, fbx, fby, fbz, &mx, &my, &loaded, largest, life);
     double fx = fix_x + rot_a * cphi - rot_b * sphi - b->damping * vx - *fbx;
     double fy = fix_y + rot_a * sphi + rot_b * cphi - b->damping * vy - *fby;
-    double fz = fix_z - spring_stiffness * z - b->damping * vz - fbz;
+    double fz = fix_z - spring_stiffness * z - b->damping * vz - *fbz;
     *ax = fx * inv_mass;
     *ay = fy * inv_mass;
     *az = fz * inv_mass;
@@ -54,28 +54,29 @@ int rb_advance_3d(double *s, int64_t n_steps, double h, double h_last, double om
         double cpsi = g.cpsi, spsi = g.spsi, cpsi_m = g.cpsi_m, spsi_m = g.spsi_m, cpsi_e = g.cpsi_e, spsi_e = g.spsi_e;
         double cphi = g.cphi, sphi = g.sphi, cphi_m = g.cphi_m, sphi_m = g.sphi_m, cphi_e = g.cphi_e, sphi_e = g.sphi_e;
         double ra = g.ra, ra_m = g.ra_m, ra_e = g.ra_e;
-        double ax1, ay1, az1, ax2, ay2, az2, ax3, ay3, az3, ax4, ay4, az4, fbx, fby, largest;
+        double ax1, ay1, az1, ax2, ay2, az2, ax3, ay3, az3, ax4, ay4, az4, fbx, fby, fbz, largest;
         /* two inlined forms, with and without the life's sums: no test in the contact's loop */
         if (stats) {
             acceleration_3d(x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, b, spring_stiffness, fix_x, fix_y,
-                            fix_z, ra, rb, &ax1, &ay1, &az1, &fbx, &fby, &largest, life);
+                            fix_z, ra, rb, &ax1, &ay1, &az1, &fbx, &fby, &largest, life, &fbz);
             rb_accumulate_inline(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx, fby, largest, omega + alpha * tau,
-                                 life[0], life[1] * stiffness_cbrt);
+                                 life[0], life[1] * stiffness_cbrt, fbz, b->axial_factor);
         } else {
             acceleration_3d(x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, b, spring_stiffness, fix_x, fix_y,
-                            fix_z, ra, rb, &ax1, &ay1, &az1, &fbx, &fby, &largest, NULL);
+                            fix_z, ra, rb, &ax1, &ay1, &az1, &fbx, &fby, &largest, NULL, &fbz);
         }
         double vx2 = vx + hh * ax1, vy2 = vy + hh * ay1, vz2 = vz + hh * az1;
         acceleration_3d(x + hh * vx, y + hh * vy, z + hh * vz, vx2, vy2, vz2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass,
-                        b, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb, &ax2, &ay2, &az2, &fbx, &fby, &largest, NULL);
+                        b, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb, &ax2, &ay2, &az2, &fbx, &fby, &largest, NULL,
+                        &fbz);
         double vx3 = vx + hh * ax2, vy3 = vy + hh * ay2, vz3 = vz + hh * az2;
         acceleration_3d(x + hh * vx2, y + hh * vy2, z + hh * vz2, vx3, vy3, vz3, cpsi_m, spsi_m, cphi_m, sphi_m,
                         inv_mass, b, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb, &ax3, &ay3, &az3, &fbx, &fby,
-                        &largest, NULL);
+                        &largest, NULL, &fbz);
         double vx4 = vx + step * ax3, vy4 = vy + step * ay3, vz4 = vz + step * az3;
         acceleration_3d(x + step * vx3, y + step * vy3, z + step * vz3, vx4, vy4, vz4, cpsi_e, spsi_e, cphi_e, sphi_e,
                         inv_mass, b, spring_stiffness, fix_x, fix_y, fix_z, ra_e, rb, &ax4, &ay4, &az4, &fbx, &fby,
-                        &largest, NULL);
+                        &largest, NULL, &fbz);
         double sixth = step / 6.0;
         double x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4);
         double y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4);
@@ -111,11 +112,11 @@ void rb_record_3d(const double *s, double omega, double alpha, const RbBearing *
                   double *row) {
     double cpsi = cos(s[5]), spsi = sin(s[5]), cphi = cos(s[4]), sphi = sin(s[4]);
     double ra = rot_a + b->unbalance * omega * omega, rb = rot_b + -b->unbalance * alpha;
-    double fx, fy, fz, mx, my, largest, ax, ay, az, fbx, fby, largest_again;
+    double fx, fy, fz, mx, my, largest, ax, ay, az, fbx, fby, largest_again, fz_again;
     int loaded;
     rb_bearing_force_3d_inline(s[0], s[1], s[6], cpsi, spsi, b, &fx, &fy, &fz, &mx, &my, &loaded, &largest, NULL);
     acceleration_3d(s[0], s[1], s[6], s[2], s[3], s[7], cpsi, spsi, cphi, sphi, 1.0 / b->mass, b, spring_stiffness,
-                    fix_x, fix_y, fix_z, ra, rb, &ax, &ay, &az, &fbx, &fby, &largest_again, NULL);
+                    fix_x, fix_y, fix_z, ra, rb, &ax, &ay, &az, &fbx, &fby, &largest_again, NULL, &fz_again);
     rb_ball_loads_3d(s[0], s[1], s[6], cpsi, spsi, b, loads, angles);
     double low, high;
     rb_contact_angle_range(b->n_balls, loads, angles, &low, &high);

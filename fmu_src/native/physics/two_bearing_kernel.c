@@ -180,9 +180,11 @@ int tb_advance(double *s, int64_t n_steps, double h, double h_last, double omega
                       speed0, alpha, r, loads, collect, &d1);
         if (collect) {
             rb_accumulate(stats_a, step, q.x + za * q.ty - xa_ref, q.y - za * q.tx - ya_ref, d1.ax + za * d1.by,
-                          d1.ay - za * d1.bx, d1.fax, d1.fay, d1.la, speed0, d1.life_a[0], d1.life_a[1] * cbrt_a);
+                          d1.ay - za * d1.bx, d1.fax, d1.fay, d1.la, speed0, d1.life_a[0], d1.life_a[1] * cbrt_a, 0.0,
+                          0.0);
             rb_accumulate(stats_b, step, q.x + zb * q.ty - xb_ref, q.y - zb * q.tx - yb_ref, d1.ax + zb * d1.by,
-                          d1.ay - zb * d1.bx, d1.fbx, d1.fby, d1.lb, speed0, d1.life_b[0], d1.life_b[1] * cbrt_b);
+                          d1.ay - zb * d1.bx, d1.fbx, d1.fby, d1.lb, speed0, d1.life_b[0], d1.life_b[1] * cbrt_b, 0.0,
+                          0.0);
         }
         /* stage 2 (t + h/2, after half a step of stage 1's rates) */
         stage_from(&q, hh, &q, &d1, &q2);
