@@ -96,10 +96,11 @@ class BearingConstants:
 #: RunTotals.values' layout: energy [J], sum Fr^3 dphi [N^3 rad], sum dphi [rad], duration [s], sum over
 #: intervals of sum Fr^3 dphi / a_ISO [N^3 rad], 1 once the minimum-load warning was given; the reference
 #: life's race damages (contact.ST_INNER_DAMAGE, ST_OUTER_DAMAGE summed over the run [N^3 rad, N^(10/3) rad]),
-#: and the same over each interval's a_ISO (the inner race's) and a_ISO^(10/9) (the outer's)
+#: the same over each interval's a_ISO (the inner race's) and a_ISO^(10/9) (the outer's); 1 once the axial-load
+#: warning was given
 (T_ENERGY, T_CUBE_LOAD_REVOLUTIONS, T_REVOLUTIONS, T_DURATION, T_MODIFIED_DAMAGE, T_WARNED_MINIMUM_LOAD,
- T_INNER_DAMAGE, T_OUTER_DAMAGE, T_MODIFIED_INNER_DAMAGE, T_MODIFIED_OUTER_DAMAGE) = range(10)
-T_SIZE = 10
+ T_INNER_DAMAGE, T_OUTER_DAMAGE, T_MODIFIED_INNER_DAMAGE, T_MODIFIED_OUTER_DAMAGE, T_WARNED_AXIAL_LOAD) = range(11)
+T_SIZE = 11
 
 
 class RunTotals:
@@ -228,6 +229,28 @@ def minimum_load_warning_due(ratio, stats, totals, c):
         totals[T_WARNED_MINIMUM_LOAD] = 1.0
         return True
     return False
+
+
+@njit
+def axial_load_warning_due(axial_force, stats, totals, c):
+    """Whether the run's one axial-load warning is due after this interval (and it is then marked given): the
+    balls' axial force [N] at its end beyond reference_life.AXIAL_LIMIT C_0, on an interval that began after the
+    start transient settled (as ``minimum_load_warning_due``)."""
+    began = totals[T_DURATION] - stats[contact.ST_WEIGHT]
+    if (abs(axial_force) > reference_life.AXIAL_LIMIT * c[C_STATIC_LOAD_RATING] and totals[T_WARNED_AXIAL_LOAD] == 0.0
+            and began >= c[C_SETTLING_TIME]):
+        totals[T_WARNED_AXIAL_LOAD] = 1.0
+        return True
+    return False
+
+
+def axial_load_warning(axial_force: float, static_rating: float) -> str:
+    """The FMU's one warning when the balls' axial force first passes the light series' limit."""
+    limit = reference_life.AXIAL_LIMIT * static_rating
+    return (f"bearing_force_z = {axial_force:.4g} N: the axial load is above {reference_life.AXIAL_LIMIT:g} C0 = "
+            f"{limit:.4g} N, the limit of a light-series deep-groove ball bearing such as the 6002; the balls ride "
+            f"up the groove's shoulder, where the contact and the lives lose their meaning (this warning is given "
+            f"once per run)")
 
 
 def minimum_load_warning(ratio: float) -> str:

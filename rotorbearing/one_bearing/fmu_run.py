@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import operator
 
-from ..bearing.interval_outputs import settling_time
+from ..bearing.interval_outputs import axial_load_warning, settling_time
 from ..bearing.run import CONDITIONS, BearingRun
 from ..stepping import restored_floats, restored_step_count
 from . import fmu_step
@@ -25,6 +25,7 @@ INTERVAL_OUTPUTS = OUTPUTS[len(fmu_step.STATE_OUTPUTS):]
 #: what ``saved`` holds
 SAVED = ("state", "solver_steps", "extra_time", "speed", "totals", "clearance", "viscosity", "inputs")
 _RATIO_AT = fmu_step.W_OUTPUTS + OUTPUTS.index("minimum_load_ratio")
+_AXIAL_FORCE_AT = fmu_step.W_OUTPUTS + OUTPUTS.index("bearing_force_z")
 #: the FMU's parameters (the speed, a field of the parameters, is an input)
 _PARAMETERS = tuple(name for name in field_names() if name not in INPUTS)
 
@@ -96,7 +97,12 @@ class RotorBearingRun:
         self.inputs = inputs
         warn = self.model.advance_with_outputs(duration, *inputs, self.bearing.viscosity, self._packed, self.work)
         self.speed = inputs[0] + inputs[1] * duration
-        return [BearingRun.warning(self.work.item(_RATIO_AT))] if warn else ()
+        messages = []
+        if warn & fmu_step.WARN_MINIMUM_LOAD:
+            messages.append(BearingRun.warning(self.work.item(_RATIO_AT)))
+        if warn & fmu_step.WARN_AXIAL_LOAD:
+            messages.append(axial_load_warning(self.work.item(_AXIAL_FORCE_AT), self.bearing.constants.static_load_rating))
+        return messages
 
     def saved(self) -> dict:
         """The run as the FMU's state holds it (numbers and lists: JSON)."""

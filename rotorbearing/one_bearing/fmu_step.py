@@ -18,6 +18,7 @@ from .. import stepping
 from .._jit import njit
 from ..bearing import contact, interval_outputs as interval
 from ..bearing.kinematics import ball_passage_frequency, cage_ratio
+from ..bearing.limits import MAX_BALLS
 from . import kernel, kernel_3d
 
 #: the outputs at the communication point (a kernel record, then f_vc), then the interval's, then the
@@ -27,6 +28,9 @@ AXIAL_OUTPUTS = kernel_3d.AXIAL_COLUMNS
 OUTPUTS = STATE_OUTPUTS + interval.OUTPUTS + interval.ENVELOPE_OUTPUTS + AXIAL_OUTPUTS
 _INTERVAL_AT = len(STATE_OUTPUTS)
 _AXIAL_AT = len(OUTPUTS) - len(AXIAL_OUTPUTS)
+_AXIAL_FORCE_AT = _AXIAL_AT + AXIAL_OUTPUTS.index("bearing_force_z")
+#: ``step``'s warnings, added
+WARN_MINIMUM_LOAD, WARN_AXIAL_LOAD = 1, 2
 _RECORD_SIZE = len(kernel.RECORD_COLUMNS)
 
 #: ``pack``'s layout: the model's constants, the bearing's (interval.C_*), the ball tables (cos, sin)
@@ -38,7 +42,10 @@ P_BALLS = P_BEARING + interval.C_SIZE
 #: the work array's layout: kernel statistics, the run's totals (interval.T_*), OUTPUTS
 W_TOTALS = contact.STATS_SIZE
 W_OUTPUTS = W_TOTALS + interval.T_SIZE
-W_SIZE = W_OUTPUTS + len(OUTPUTS)
+#: and after them room for the three-dimensional outputs' row and each ball's load and angle: no
+#: allocation per doStep
+W_SCRATCH = W_OUTPUTS + len(OUTPUTS)
+W_SIZE = W_SCRATCH + len(kernel_3d.RECORD_COLUMNS_3D) + 2 * MAX_BALLS
 
 _passage = njit(ball_passage_frequency)
 
@@ -64,7 +71,7 @@ def totals_of(work: np.ndarray) -> np.ndarray:
 
 def outputs_of(work: np.ndarray) -> np.ndarray:
     """OUTPUTS in ``work`` (a view)."""
-    return work[W_OUTPUTS:]
+    return work[W_OUTPUTS:W_SCRATCH]
 
 
 @njit
@@ -72,15 +79,15 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
          f_ext_z, clearance, viscosity):
     """Advance ``s`` over the communication step ``duration`` [s] (n_steps solver steps, then
     h_last; see kernel.advance) and write OUTPUTS into ``work``; the interval's outputs hold
-    when it had no solver step.  Returns (status, steps done, the minimum-load warning is due
-    now); on a fault the outputs are left as they were."""
+    when it had no solver step.  Returns (status, steps done, the warnings due now: WARN_MINIMUM_LOAD
+    and WARN_AXIAL_LOAD added); on a fault the outputs are left as they were."""
     n = int(packed[P_N_BALLS])
     ball_cos = packed[P_BALLS:P_BALLS + n]
     ball_sin = packed[P_BALLS + n:P_BALLS + 2 * n]
     c = packed[P_BEARING:P_BALLS]
     stats = work[:W_TOTALS]
     totals = work[W_TOTALS:W_OUTPUTS]
-    out = work[W_OUTPUTS:]
+    out = work[W_OUTPUTS:W_SCRATCH]
     x_ref, y_ref = s[0], s[1]
     fix_x = packed[P_RADIAL_LOAD] + f_ext_x
     rot_a = f_rot * math.cos(f_rot_phase)
@@ -100,29 +107,34 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
                                       packed[P_STIFFNESS], fix_x, f_ext_y, rot_a, rot_b, packed[P_UNBALANCE],
                                       ball_cos, ball_sin, packed[P_LIMIT], stats, fault)
     if status != stepping.OK:
-        return status, done, False
+        return status, done, 0
     interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, _INTERVAL_AT)
     interval.write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out,
                             _INTERVAL_AT + interval.ENVELOPE_AT)
-    write_state_outputs(s, fault, packed, out, omega + alpha * duration, alpha, f_ext_x, f_ext_y, f_rot,
-                        f_rot_phase, f_ext_z, clearance)
-    warn = interval.minimum_load_warning_due(out[_INTERVAL_AT + interval.ENVELOPE_AT + 5], stats, totals, c)
+    write_state_outputs(s, fault, packed, out, work[W_SCRATCH:], omega + alpha * duration, alpha, f_ext_x, f_ext_y,
+                        f_rot, f_rot_phase, f_ext_z, clearance)
+    warn = WARN_MINIMUM_LOAD if interval.minimum_load_warning_due(out[_INTERVAL_AT + interval.ENVELOPE_AT + 5],
+                                                                  stats, totals, c) else 0
+    if packed[P_CONTACT_MODEL] == 1.0 and interval.axial_load_warning_due(out[_AXIAL_FORCE_AT], stats, totals, c):
+        warn += WARN_AXIAL_LOAD
     return status, done, warn
 
 
 @njit
-def write_state_outputs(s, fault, packed, out, speed, alpha, f_ext_x, f_ext_y, f_rot, f_rot_phase, f_ext_z,
+def write_state_outputs(s, fault, packed, out, scratch, speed, alpha, f_ext_x, f_ext_y, f_rot, f_rot_phase, f_ext_z,
                         clearance):
-    """STATE_OUTPUTS and AXIAL_OUTPUTS at state ``s``, the forces of the inputs at ``speed``, into ``out``."""
+    """STATE_OUTPUTS and AXIAL_OUTPUTS at state ``s``, the forces of the inputs at ``speed``, into ``out``
+    (``scratch``: work room, W_SCRATCH on)."""
     n = int(packed[P_N_BALLS])
     if packed[P_CONTACT_MODEL] == 1.0:
-        row = np.empty(len(kernel_3d.RECORD_COLUMNS_3D))
+        size = len(kernel_3d.RECORD_COLUMNS_3D)
+        row = scratch[:size]
         kernel_3d.write_record_3d(s, speed, alpha, packed[P_MASS], packed[P_DAMPING], clearance, packed[P_STIFFNESS],
                                   packed[P_GROOVE_DISTANCE], packed[P_LEVER], packed[P_SPRING_STIFFNESS],
                                   packed[P_RADIAL_LOAD] + f_ext_x, f_ext_y, packed[P_AXIAL_FORCE] + f_ext_z,
                                   f_rot * math.cos(f_rot_phase), f_rot * math.sin(f_rot_phase), packed[P_UNBALANCE],
-                                  packed[P_BALLS:P_BALLS + n], packed[P_BALLS + n:P_BALLS + 2 * n], np.empty(n),
-                                  np.empty(n), row)
+                                  packed[P_BALLS:P_BALLS + n], packed[P_BALLS + n:P_BALLS + 2 * n],
+                                  scratch[size:size + n], scratch[size + n:size + 2 * n], row)
         out[:_RECORD_SIZE] = row[:_RECORD_SIZE]
         out[_AXIAL_AT:] = row[_RECORD_SIZE:]
         out[_INTERVAL_AT - 1] = _passage(speed, packed[P_N_BALLS], packed[P_CAGE_RATIO])
@@ -138,8 +150,8 @@ def state_outputs(s, fault, packed, work, speed, inputs, clearance) -> dict:
     """STATE_OUTPUTS at state ``s``, the forces of ``inputs`` (model.Inputs) at ``speed``, into
     ``work`` and as a dict (n_loaded_balls an int), for the adapter's use outside the steps."""
     out = outputs_of(work)
-    write_state_outputs(s, fault, packed, out, speed, inputs.alpha, inputs.F_ext_x, inputs.F_ext_y, inputs.F_rot,
-                        inputs.F_rot_phase, inputs.F_ext_z, clearance)
+    write_state_outputs(s, fault, packed, out, work[W_SCRATCH:], speed, inputs.alpha, inputs.F_ext_x, inputs.F_ext_y,
+                        inputs.F_rot, inputs.F_rot_phase, inputs.F_ext_z, clearance)
     values = dict(zip(STATE_OUTPUTS, out[:_INTERVAL_AT].tolist()))
     values.update(zip(AXIAL_OUTPUTS, out[_AXIAL_AT:].tolist()))
     values["n_loaded_balls"] = int(values["n_loaded_balls"])

@@ -114,3 +114,25 @@ def test_the_reference_life_is_the_samples_race_damages_averaged(flavour, three_
     # the loads did vary: the lives differ from those of the last sample alone
     last_only = _recomputed_lives(samples[-1:], p, three_dimensional)[0]
     assert abs(last_only / l10r - 1.0) > 1e-3
+
+
+@pytest.mark.parametrize("flavour", FLAVOURS)
+def test_an_axial_load_past_a_quarter_of_c0_is_warned_once(flavour, fmu_dir):
+    # ISO 281's light series carry at most 0.25 C0 axially (catalogues): past it the balls ride the shoulder
+    p = rb.RotorBearingParameters(contact_model=1)
+    c0 = rb.bearing.ratings.ratings_used(p)[1]
+    limit = 0.25 * c0
+    for axial, warned in ((1.1 * limit, True), (0.9 * limit, False)):
+        # from rest the ring overshoots its axial play by more than the default limit's 0.1 mm
+        s = Stepper(_path(fmu_dir, flavour), {"contact_model": 1, "axial_load": axial, "displacement_limit": 1e-3})
+        for _ in range(20):
+            s.step(1e-2)
+        found = [m for m in s.messages if "bearing_force_z" in m]
+        assert s.get("bearing_force_z") == pytest.approx(axial, rel=1e-6)       # the balls carry it, settled
+        if warned:
+            assert len(found) == 1 and "shoulder" in found[0] and f"{limit:.4g} N" in found[0]
+            # given once the start transient settled, five time constants: its swing (at most the load, from a
+            # step onto the balls) is down to e^-5 = 0.7 %, and the balls carry the load itself
+            assert float(found[0].split("bearing_force_z = ")[1].split(" N")[0]) == pytest.approx(axial, rel=0.01)
+        else:
+            assert not found

@@ -206,6 +206,7 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     rb_interval_outputs(inst, &BEARING, &m->run, x_ref, y_ref, V(omega), V(alpha), h);
     update_outputs(inst, rot_a, rot_b);
     rb_warn_minimum_load(inst, &BEARING, &m->run, "");
+    if (m->three_dimensional) rb_warn_axial_load(inst, &m->run, V(bearing_force_z));
     return 0;
 }
 

@@ -205,7 +205,7 @@ int rb_restored_progress(const double *state, int n, double limit, int64_t solve
 int rb_restored_totals(const RbBearingRun *run, char *msg, size_t size) {
     double totals[] = {run->energy, run->cube_load_revolutions, run->revolutions, run->duration, run->modified_damage,
                        run->warned_minimum_load, run->inner_damage, run->outer_damage, run->modified_inner_damage,
-                       run->modified_outer_damage};
+                       run->modified_outer_damage, run->warned_axial_load};
     for (size_t i = 0; i < sizeof totals / sizeof totals[0]; i++) {
         if (!(totals[i] >= 0.0 && isfinite(totals[i]))) {
             snprintf(msg, size, "the state's totals are not valid");

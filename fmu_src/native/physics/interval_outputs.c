@@ -163,3 +163,17 @@ void rb_warn_minimum_load(Instance *inst, const RbBearingRefs *r, RbBearingRun *
     inst->log(inst, STATUS_WARNING, "logStatusWarning", message);
 }
 
+
+void rb_warn_axial_load(Instance *inst, RbBearingRun *run, double axial_force) {
+    double limit = RB_AXIAL_LIMIT * run->static_rating;
+    double began = run->duration - run->stats[RB_ST_WEIGHT];
+    if (!(fabs(axial_force) > limit) || run->warned_axial_load != 0.0 || !(began >= run->settling_time)) return;
+    run->warned_axial_load = 1.0;
+    if (!inst->log || !inst->logging_on) return;
+    char message[MESSAGE_SIZE];
+    snprintf(message, sizeof message, "bearing_force_z = %.4g N: the axial load is above %g C0 = %.4g N, the limit of "
+             "a light-series deep-groove ball bearing such as the 6002; the balls ride up the groove's shoulder, where "
+             "the contact and the lives lose their meaning (this warning is given once per run)", axial_force,
+             RB_AXIAL_LIMIT, limit);
+    inst->log(inst, STATUS_WARNING, "logStatusWarning", message);
+}

@@ -22,4 +22,8 @@ void rb_interval_outputs(struct Instance *inst, const RbBearingRefs *r, RbBearin
 /* interval.minimum_load_warning, once per run: logged with the prefix before the message */
 void rb_warn_minimum_load(struct Instance *inst, const RbBearingRefs *r, RbBearingRun *run, const char *prefix);
 
+/* interval.axial_load_warning_due and axial_load_warning, once per run: the balls' axial force [N] at the
+ * interval's end beyond RB_AXIAL_LIMIT C_0 */
+void rb_warn_axial_load(struct Instance *inst, RbBearingRun *run, double axial_force);
+
 #endif
