@@ -11,7 +11,8 @@ import dataclasses
 import math
 from xml.etree import ElementTree as ET
 
-from rotorbearing.bearing import interval_outputs, parameters as bearing_parameters, reference_life, run as bearing_run
+from rotorbearing.bearing import (contact_3d, interval_outputs, parameters as bearing_parameters, reference_life,
+                                  run as bearing_run)
 from rotorbearing.interface import registry
 from rotorbearing.interface.references import INDEPENDENT
 from rotorbearing.interface.variables import CALCULATED_PARAMETER, OUTPUT, PARAMETER, UNITS
@@ -346,6 +347,9 @@ def c_bearing_config() -> str:
         f"#define RB_RADIAL_INTEGRAL {reference_life.RADIAL_INTEGRAL!r}",
         f"#define RB_ROTATING_INTEGRAL {reference_life.ROTATING_INTEGRAL!r}",
         f"#define RB_STATIONARY_INTEGRAL {reference_life.STATIONARY_INTEGRAL!r}",
+        "/* contact_3d's series of the capacity weights: degree, reach (g_0 e / (1 - g_0)) */",
+        f"#define RB_WEIGHT_SERIES_DEGREE {contact_3d.WEIGHT_SERIES_DEGREE!r}",
+        f"#define RB_WEIGHT_SERIES_REACH {contact_3d.WEIGHT_SERIES_REACH!r}",
         "/* reference_life.AXIAL_LIMIT: the largest axial load of a light-series bearing, over C_0 */",
         f"#define RB_AXIAL_LIMIT {reference_life.AXIAL_LIMIT!r}", "",
         "/* interval.OUTPUTS, then interval.ENVELOPE_OUTPUTS */",

@@ -17,6 +17,8 @@ inlined into the RK4 stages (``inline="always"``).
 """
 import math
 
+import numpy as np
+
 from .._jit import njit
 
 
@@ -26,13 +28,61 @@ from .._jit import njit
 INNER_EXPONENT, OUTER_EXPONENT, OUTER_ROOT_EXPONENT = 3.0 * 1.39, (10.0 / 3.0) * 1.39, (10.0 / 3.0) * (1.0 / 3.0)
 
 
+#: each ball's capacity weights as series in e = 1 - cos(alpha) (``life_weights``), of this degree, used while
+#: g_0 e / (1 - g_0) <= WEIGHT_SERIES_REACH: a truncation below 1e-13 (the first term left out is 5e-14 at the
+#: reach, alpha = 40 degrees for the 6002); past it exp and log, exactly
+WEIGHT_SERIES_DEGREE = 12
+WEIGHT_SERIES_REACH = 0.06
+#: life_weights' layout: g_0, the series' reach in e, the inner race's coefficients, the outer race's
+W_G0, W_REACH, W_INNER = 0, 1, 2
+W_OUTER = W_INNER + WEIGHT_SERIES_DEGREE + 1
+W_SIZE = W_OUTER + WEIGHT_SERIES_DEGREE + 1
+
+
+def _binomial(power: float, scale: float) -> list[float]:
+    """The coefficients of (1 + scale e)^power in e up to WEIGHT_SERIES_DEGREE."""
+    terms = [1.0]
+    for k in range(1, WEIGHT_SERIES_DEGREE + 1):
+        terms.append(terms[k - 1] * ((power - (k - 1)) / k) * scale)
+    return terms
+
+
+def life_weights(ball_to_pitch: float) -> np.ndarray:
+    """The constants of ``bearing_force_3d_life``'s weights for D/d_m = g_0 (layout W_*), in the arithmetic
+    bearing_run.c repeats: with g = g_0 (1 - e), a = g_0/(1 - g_0), b = g_0/(1 + g_0),
+    w_i = (1 + a e)^-4.17 (1 - b e) and w_e = (1 - b e)^-4.63 (1 + a e)^(10/9)."""
+    g0 = ball_to_pitch
+    a = g0 / (1.0 - g0)
+    b = g0 / (1.0 + g0)
+    inner = _binomial(-INNER_EXPONENT, a)
+    inner_weight = [inner[0]] + [inner[k] - b * inner[k - 1] for k in range(1, WEIGHT_SERIES_DEGREE + 1)]
+    shrink, grow = _binomial(-OUTER_EXPONENT, -b), _binomial(OUTER_ROOT_EXPONENT, a)
+    outer_weight = []
+    for k in range(WEIGHT_SERIES_DEGREE + 1):
+        total = 0.0
+        for m in range(k + 1):
+            total += shrink[m] * grow[k - m]
+        outer_weight.append(total)
+    return np.array([g0, WEIGHT_SERIES_REACH / a, *inner_weight, *outer_weight])
+
+
+@njit(inline="always")
+def _series(weights, at, e):
+    """The weight series starting at weights[at] at e (Horner)."""
+    value = weights[at + WEIGHT_SERIES_DEGREE]
+    for k in range(WEIGHT_SERIES_DEGREE - 1, -1, -1):
+        value = value * e + weights[at + k]
+    return value
+
+
 @njit(inline="always")
 def bearing_force_3d_life(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin,
-                          ball_to_pitch, life):
+                          weights, life):
     """``bearing_force_3d``, and with ``life`` the reference life's sums of the balls' loads
     (contact.accumulate): sum Q^3 w_i [N^3] and sum Q^3 delta^0.5 w_e [N^3 m^0.5] (K^(1/3) times it is
-    sum Q^(10/3) w_e), w the ball's (Q_c(0) / Q_c(alpha))^e at its contact angle, ``ball_to_pitch`` D/d_m:
-    w_i = ((1 - g_0)/(1 - g))^4.17 (1 + g)/(1 + g_0), w_e = ((1 + g_0)/(1 + g))^4.63 ((1 - g)/(1 - g_0))^(10/9);
+    sum Q^(10/3) w_e), w the ball's (Q_c(0) / Q_c(alpha))^e at its contact angle:
+    w_i = ((1 - g_0)/(1 - g))^4.17 (1 + g)/(1 + g_0), w_e = ((1 + g_0)/(1 + g))^4.63 ((1 - g)/(1 - g_0))^(10/9),
+    g = g_0 cos(alpha), from the series of ``weights`` (``life_weights``) within their reach, else exactly;
     without ``life`` both 0."""
     u = x * cpsi + y * spsi
     v = y * cpsi - x * spsi
@@ -49,9 +99,6 @@ def bearing_force_3d_life(x, y, z, cpsi, spsi, clearance, stiffness, groove_dist
     max_load = 0.0
     cubes = 0.0
     thirds = 0.0
-    # log(1 -+ g) at alpha = 0; each ball's weights as one exp of logs: two logs and two exps a ball
-    inner_free = math.log(1.0 - ball_to_pitch) if life else 0.0
-    outer_free = math.log(1.0 + ball_to_pitch) if life else 0.0
     for j in range(ball_cos.size):
         radial = centred + u * ball_cos[j] + v * ball_sin[j]
         squared = radial * radial + zz
@@ -75,12 +122,21 @@ def bearing_force_3d_life(x, y, z, cpsi, spsi, clearance, stiffness, groove_dist
             if load > max_load:
                 max_load = load
             if life:
-                g = ball_to_pitch * (radial / distance)
-                inner = inner_free - math.log(1.0 - g)        # log((1 - g_0) / (1 - g)): below 0 as alpha grows
-                outer = outer_free - math.log(1.0 + g)        # log((1 + g_0) / (1 + g))
+                cosine = radial / distance
+                e = 1.0 - cosine
+                if e <= weights[W_REACH]:
+                    inner_weight = _series(weights, W_INNER, e)
+                    outer_weight = _series(weights, W_OUTER, e)
+                else:
+                    g0 = weights[W_G0]
+                    g = g0 * cosine
+                    inner = math.log(1.0 - g0) - math.log(1.0 - g)     # log((1 - g_0) / (1 - g))
+                    outer = math.log(1.0 + g0) - math.log(1.0 + g)     # log((1 + g_0) / (1 + g))
+                    inner_weight = math.exp(INNER_EXPONENT * inner - outer)
+                    outer_weight = math.exp(OUTER_EXPONENT * outer - OUTER_ROOT_EXPONENT * inner)
                 cube = load * load * load
-                cubes += cube * math.exp(INNER_EXPONENT * inner - outer)
-                thirds += cube * root * math.exp(OUTER_EXPONENT * outer - OUTER_ROOT_EXPONENT * inner)
+                cubes += cube * inner_weight
+                thirds += cube * root * outer_weight
     # the sums over theta_j = beta_j + psi from those over beta_j: one rotation
     return (fu * cpsi - fv * spsi, fu * spsi + fv * cpsi, fz, lever * (mu * spsi + mv * cpsi),
             -lever * (mu * cpsi - mv * spsi), n_loaded, max_load, cubes, thirds)
@@ -92,7 +148,7 @@ def bearing_force_3d(x, y, z, cpsi, spsi, clearance, stiffness, groove_distance,
     (Fx, Fy, Fz [N], Mx, My [N.m], loaded balls, largest ball load [N]); (cpsi, spsi) of the cage
     angle, ``groove_distance`` A [m], ``lever`` R_i [m]."""
     fx, fy, fz, mx, my, n_loaded, max_load, _, _ = bearing_force_3d_life(
-        x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin, 0.0, False)
+        x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin, ball_cos[:0], False)
     return fx, fy, fz, mx, my, n_loaded, max_load
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import stepping
 from .._jit import njit
-from ..bearing import contact, interval_outputs as interval
+from ..bearing import contact, contact_3d, interval_outputs as interval
 from ..bearing.kinematics import ball_passage_frequency, cage_ratio
 from ..bearing.limits import MAX_BALLS
 from . import kernel, kernel_3d
@@ -33,7 +33,8 @@ _AXIAL_FORCE_AT = _AXIAL_AT + AXIAL_OUTPUTS.index("bearing_force_z")
 WARN_MINIMUM_LOAD, WARN_AXIAL_LOAD = 1, 2
 _RECORD_SIZE = len(kernel.RECORD_COLUMNS)
 
-#: ``pack``'s layout: the model's constants, the bearing's (interval.C_*), the ball tables (cos, sin)
+#: ``pack``'s layout: the model's constants, the bearing's (interval.C_*), the ball tables (cos, sin), the
+#: life's weights (contact_3d.life_weights)
 (P_SOLVER_STEP, P_CAGE_RATIO, P_MASS, P_DAMPING, P_STIFFNESS, P_RADIAL_LOAD, P_UNBALANCE, P_LIMIT,
  P_N_BALLS, P_CONTACT_MODEL, P_GROOVE_DISTANCE, P_LEVER, P_SPRING_STIFFNESS, P_AXIAL_FORCE) = range(14)
 P_BEARING = 14
@@ -57,7 +58,8 @@ def pack(p, constants: interval.BearingConstants, axial: tuple) -> np.ndarray:
     model = (p.solver_step, cage_ratio(p.inner_race_radius, p.outer_race_radius), p.rotor_mass, p.damping,
              p.contact_stiffness, p.radial_load, p.unbalance, p.displacement_limit, float(p.n_balls),
              float(p.contact_model), *axial, p.axial_load + p.axial_preload)
-    return np.concatenate((np.array(model), constants.as_array(), ball_cos, ball_sin))
+    weights = contact_3d.life_weights(constants.ball_to_pitch)
+    return np.concatenate((np.array(model), constants.as_array(), ball_cos, ball_sin, weights))
 
 
 def new_work() -> np.ndarray:
@@ -100,7 +102,8 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
                                             packed[P_SPRING_STIFFNESS], fix_x, f_ext_y,
                                             packed[P_AXIAL_FORCE] + f_ext_z, rot_a, rot_b, packed[P_UNBALANCE],
                                             ball_cos, ball_sin, packed[P_LIMIT], stats,
-                                            c[interval.C_BALL_TO_PITCH], c[interval.C_AXIAL_FACTOR])
+                                            packed[P_BALLS + 2 * n:P_BALLS + 2 * n + contact_3d.W_SIZE],
+                                            c[interval.C_AXIAL_FACTOR])
     else:
         status, done = kernel.advance(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha,
                                       packed[P_CAGE_RATIO], packed[P_MASS], packed[P_DAMPING], clearance,

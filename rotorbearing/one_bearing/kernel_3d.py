@@ -31,12 +31,12 @@ RECORD_COLUMNS_3D = RECORD_COLUMNS + AXIAL_COLUMNS
 @njit(inline="always")
 def _acceleration_3d(x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness,
                      groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a, rot_b, ball_cos, ball_sin,
-                     ball_to_pitch, life):
+                     weights, life):
     """The rotor's acceleration (ax, ay, az) and the bearing's force and largest ball load it contains
     (Fx, Fy, Fz, largest): eqs. 11 with the axial equation beside them; with ``life`` the reference
     life's sums of bearing_force_3d_life too (else 0)."""
     fbx, fby, fbz, _, _, _, max_load, cubes, thirds = bearing_force_3d_life(
-        x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin, ball_to_pitch, life)
+        x, y, z, cpsi, spsi, clearance, stiffness, groove_distance, lever, ball_cos, ball_sin, weights, life)
     fx = fix_x + rot_a * cphi - rot_b * sphi - damping * vx - fbx
     fy = fix_y + rot_a * sphi + rot_b * cphi - damping * vy - fby
     fz = fix_z - spring_stiffness * z - damping * vz - fbz
@@ -46,11 +46,12 @@ def _acceleration_3d(x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, damp
 @njit
 def advance_3d(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, clearance, stiffness, groove_distance,
                lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a, rot_b, unbalance, ball_cos, ball_sin, limit,
-               stats, ball_to_pitch, axial_factor):
+               stats, weights, axial_factor):
     """kernel.advance for the state of eight: advance ``s`` in place by n_steps RK4 steps of h, then
     one of h_last (if > 0), the forces held, the speed omega + alpha*tau; ``stats`` as there (the
-    radial samples, the reference life's at each ball's contact angle, ``ball_to_pitch`` D/d_m, the basic
-    life's load with the axial force, ``axial_factor`` f_0 / C_0 [1/N]), empty to collect nothing.  Returns (status, steps done); on a fault (non-finite
+    radial samples, the reference life's at each ball's contact angle with ``weights``
+    (contact_3d.life_weights), the basic life's load with the axial force, ``axial_factor`` f_0 / C_0 [1/N]),
+    empty to collect nothing.  Returns (status, steps done); on a fault (non-finite
     state, or |x|, |y| or |z| beyond ``limit``) ``s`` holds the last good state."""
     x, y, vx, vy, phi0, psi0, z, vz = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]
     collect = stats.size > 0
@@ -79,7 +80,7 @@ def advance_3d(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, c
                               unbalance, rot_a, ra0, c_half_psi, s_half_psi, c_half_phi, s_half_phi)
         ax1, ay1, az1, fbx1, fby1, fbz1, load1, cubes1, thirds1 = _acceleration_3d(
             x, y, z, vx, vy, vz, cpsi, spsi, cphi, sphi, inv_mass, damping, clearance, stiffness, groove_distance,
-            lever, spring_stiffness, fix_x, fix_y, fix_z, ra, rb, ball_cos, ball_sin, ball_to_pitch, collect)
+            lever, spring_stiffness, fix_x, fix_y, fix_z, ra, rb, ball_cos, ball_sin, weights, collect)
         if collect:
             accumulate(stats, step, x - x_ref, y - y_ref, ax1, ay1, fbx1, fby1, load1, omega + alpha * tau, cubes1,
                        thirds1 * stiffness_cbrt, fbz1, axial_factor)
@@ -89,21 +90,21 @@ def advance_3d(s, n_steps, h, h_last, omega, alpha, cage_ratio, mass, damping, c
         ax2, ay2, az2, _, _, _, _, _, _ = _acceleration_3d(
             x + hh * vx, y + hh * vy, z + hh * vz, vx2, vy2, vz2, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass, damping,
             clearance, stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb, ball_cos,
-            ball_sin, 0.0, False)
+            ball_sin, weights, False)
         vx3 = vx + hh * ax2
         vy3 = vy + hh * ay2
         vz3 = vz + hh * az2
         ax3, ay3, az3, _, _, _, _, _, _ = _acceleration_3d(
             x + hh * vx2, y + hh * vy2, z + hh * vz2, vx3, vy3, vz3, cpsi_m, spsi_m, cphi_m, sphi_m, inv_mass,
             damping, clearance, stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, ra_m, rb,
-            ball_cos, ball_sin, 0.0, False)
+            ball_cos, ball_sin, weights, False)
         vx4 = vx + step * ax3
         vy4 = vy + step * ay3
         vz4 = vz + step * az3
         ax4, ay4, az4, _, _, _, _, _, _ = _acceleration_3d(
             x + step * vx3, y + step * vy3, z + step * vz3, vx4, vy4, vz4, cpsi_e, spsi_e, cphi_e, sphi_e, inv_mass,
             damping, clearance, stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, ra_e, rb,
-            ball_cos, ball_sin, 0.0, False)
+            ball_cos, ball_sin, weights, False)
         sixth = step / 6.0
         x_new = x + sixth * (vx + 2.0 * (vx2 + vx3) + vx4)
         y_new = y + sixth * (vy + 2.0 * (vy2 + vy3) + vy4)
@@ -143,7 +144,7 @@ def write_record_3d(s, omega, alpha, mass, damping, clearance, stiffness, groove
     ax, ay, az, _, _, _, _, _, _ = _acceleration_3d(s[0], s[1], s[6], s[2], s[3], s[7], cpsi, spsi, cphi, sphi,
                                                  1.0 / mass, damping, clearance, stiffness, groove_distance, lever,
                                                  spring_stiffness, fix_x, fix_y, fix_z, rot_a + ua, rot_b + ub,
-                                                 ball_cos, ball_sin, 0.0, False)
+                                                 ball_cos, ball_sin, ball_cos[:0], False)
     ball_loads_3d(s[0], s[1], s[6], cpsi, spsi, clearance, stiffness, groove_distance, ball_cos, ball_sin, loads,
                   angles)
     low, high = contact_angle_range(loads, angles)
@@ -175,7 +176,7 @@ def integrate_3d(s, n_records, steps_per_record, h, omega, cage_ratio, mass, dam
     for i in range(n_records):
         status, _ = advance_3d(s, steps_per_record, h, 0.0, omega, 0.0, cage_ratio, mass, damping, clearance,
                                stiffness, groove_distance, lever, spring_stiffness, fix_x, fix_y, fix_z, rot_a,
-                               rot_b, unbalance, ball_cos, ball_sin, limit, no_stats, 0.0, 0.0)
+                               rot_b, unbalance, ball_cos, ball_sin, limit, no_stats, no_stats, 0.0)
         if status != OK:
             return status, i
         write_record_3d(s, omega, 0.0, mass, damping, clearance, stiffness, groove_distance, lever,

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import stepping
-from ..bearing import contact, ratings, reference_life
+from ..bearing import contact, contact_3d, ratings, reference_life
 from ..bearing.faults import fault_array
 from ..bearing.kinematics import cage_ratio, varying_compliance_frequency
 from ..bearing.quasi_static import BearingGeometry
@@ -50,8 +50,8 @@ class RotorBearingModel(SteppedModel):
         start = [p.x_start, p.y_start, p.vx_start, p.vy_start, 0.0, 0.0]
         self.state = np.array(start + [p.z_start, p.vz_start] if self.three_dimensional else start)
         self._axial = axial_constants(p) if self.three_dimensional else (0.0, 0.0, 0.0)
-        # the lives': D/d_m of the capacities, f_0/C_0 of ISO 281's P
-        self._ball_to_pitch = p.ball_diameter / (p.inner_race_radius + p.outer_race_radius)
+        # the lives': the capacities' weights at a contact angle, f_0/C_0 of ISO 281's P
+        self._life_weights = contact_3d.life_weights(p.ball_diameter / (p.inner_race_radius + p.outer_race_radius))
         c0 = ratings.ratings_used(p)[1]
         self._axial_factor = reference_life.static_factor(c0, p.n_balls, p.ball_diameter) / c0
         # the kernel's constant arguments, packed once (this is on every doStep's path)
@@ -97,7 +97,7 @@ class RotorBearingModel(SteppedModel):
                                                 inputs.alpha, self._cage_ratio, *self._bearing, *self._axial, fix_x,
                                                 fix_y, self.axial_force(inputs), rot_a, rot_b, p.unbalance,
                                                 self._ball_cos, self._ball_sin, p.displacement_limit, stats,
-                                                self._ball_to_pitch, self._axial_factor)
+                                                self._life_weights, self._axial_factor)
         else:
             status, done = kernel.advance(self.state, n_steps, p.solver_step, h_last, inputs.omega, inputs.alpha,
                                           self._cage_ratio, *self._bearing, *self._forces(inputs), *self._tables,

@@ -136,3 +136,43 @@ def test_an_axial_load_past_a_quarter_of_c0_is_warned_once(flavour, fmu_dir):
             assert float(found[0].split("bearing_force_z = ")[1].split(" N")[0]) == pytest.approx(axial, rel=0.01)
         else:
             assert not found
+
+
+@pytest.mark.parametrize("axial_mm", (0.0, 0.05, 0.12, 0.2))
+def test_the_contacts_life_sums_are_the_capacities_at_each_balls_angle(axial_mm):
+    # the kernel's weights (a series in 1 - cos(alpha) up to 40 degrees, exp and log past it) against the
+    # reference life's capacities at each ball's angle; contact angles from 0 to about 50 degrees across the cases
+    # (the rings far beyond any real load at 0.2 mm: the arithmetic, not the bearing, is checked there)
+    from rotorbearing.bearing.contact_3d import bearing_force_3d_life, life_weights
+    p = rb.RotorBearingParameters(contact_model=1)
+    g = BearingGeometry.of(p)
+    c = float(rb.bearing.ratings.ratings_used(p)[0])
+    ball_cos, ball_sin = contact.ball_tables(p.n_balls)
+    weights = life_weights(p.ball_diameter / g.pitch_diameter)
+    rng = np.random.default_rng(7)
+    angles_seen = []
+    for _ in range(40):
+        x, y = rng.uniform(-4e-6, 4e-6, 2)
+        z = axial_mm * 1e-3 * rng.uniform(0.9, 1.1)
+        psi = rng.uniform(0.0, 2.0 * math.pi)
+        *_, cubes, thirds = bearing_force_3d_life(x, y, z, math.cos(psi), math.sin(psi), p.radial_clearance,
+                                                  p.contact_stiffness, g.groove_distance, g.centre_radius, ball_cos,
+                                                  ball_sin, weights, True)
+        loads, angles = np.zeros(p.n_balls), np.zeros(p.n_balls)
+        ball_loads_3d(x, y, z, math.cos(psi), math.sin(psi), p.radial_clearance, p.contact_stiffness,
+                      g.groove_distance, ball_cos, ball_sin, loads, angles)
+        capacities = reference_life.contact_capacities(c, p.n_balls, p.ball_diameter, g.pitch_diameter,
+                                                       p.groove_conformity, angles)
+        free = reference_life.contact_capacities(c, p.n_balls, p.ball_diameter, g.pitch_diameter,
+                                                 p.groove_conformity, np.zeros(p.n_balls))
+        expected_inner = np.sum(loads ** 3 * (free[0] / capacities[0]) ** 3)
+        expected_outer = np.sum(loads ** (10.0 / 3.0) * (free[1] / capacities[1]) ** (10.0 / 3.0))
+        if expected_inner == 0.0:
+            continue
+        angles_seen.extend(angles[loads > 0.0])
+        assert cubes == pytest.approx(expected_inner, rel=1e-12)
+        assert p.contact_stiffness ** (1.0 / 3.0) * thirds == pytest.approx(expected_outer, rel=1e-12)
+    if axial_mm == 0.2:           # beyond the series' reach: the exact branch ran
+        assert max(angles_seen) > math.radians(45.0)
+    if axial_mm == 0.05:          # within it
+        assert math.radians(10.0) < min(angles_seen) and max(angles_seen) < math.radians(40.0)

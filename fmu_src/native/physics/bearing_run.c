@@ -101,6 +101,33 @@ static double capacity_shape(double conformity, double gamma, double sign) {
            pow(1.0 + sign * gamma, 1.0 / 3.0);
 }
 
+/* the series' length is contact_3d's (bearing_config.h, written from it) */
+typedef char rb_weight_terms_match[(RB_WEIGHT_SERIES_DEGREE + 1 == RB_LIFE_WEIGHT_TERMS) ? 1 : -1];
+
+/* contact_3d._binomial: the coefficients of (1 + scale e)^power up to e^(RB_LIFE_WEIGHT_TERMS - 1) */
+static void binomial(double power, double scale, double *terms) {
+    terms[0] = 1.0;
+    for (int k = 1; k < RB_LIFE_WEIGHT_TERMS; k++) terms[k] = terms[k - 1] * ((power - (k - 1)) / k) * scale;
+}
+
+/* contact_3d.life_weights, operation for operation */
+static void life_weights(double g0, double *w) {
+    double a = g0 / (1.0 - g0), b = g0 / (1.0 + g0);
+    double inner[RB_LIFE_WEIGHT_TERMS], shrink[RB_LIFE_WEIGHT_TERMS], grow[RB_LIFE_WEIGHT_TERMS];
+    binomial(-RB_INNER_EXPONENT, a, inner);
+    binomial(-RB_OUTER_EXPONENT, -b, shrink);
+    binomial(RB_OUTER_ROOT_EXPONENT, a, grow);
+    w[0] = g0;
+    w[1] = RB_WEIGHT_SERIES_REACH / a;
+    w[2] = inner[0];
+    for (int k = 1; k < RB_LIFE_WEIGHT_TERMS; k++) w[2 + k] = inner[k] - b * inner[k - 1];
+    for (int k = 0; k < RB_LIFE_WEIGHT_TERMS; k++) {
+        double total = 0.0;
+        for (int m = 0; m <= k; m++) total += shrink[m] * grow[k - m];
+        w[2 + RB_LIFE_WEIGHT_TERMS + k] = total;
+    }
+}
+
 /* reference_life.free_capacities: (Q_ci, Q_ce) [N] at the contact angle 0, scaled to the rating C [N]; the
  * rating's load distribution's integrals RB_*_INTEGRAL from bearing_config.h */
 static void free_capacities(double dynamic_rating, int n_balls, double ball_diameter, double pitch_diameter,
@@ -143,6 +170,7 @@ void rb_set_up_bearing(Instance *inst, const RbBearingRefs *r, RbBearing *b, RbB
     run->load_friction = rb_load_torque_coefficient(run->pitch_diameter, run->static_rating);
     run->damage_capacity = rb_damage_capacity(run->dynamic_rating);
     b->ball_to_pitch = P(ball_diameter) / dm;
+    life_weights(b->ball_to_pitch, b->life_weights);
     /* reference_life.static_factor's f_0 = C_0 / (Z D^2), D in mm, over C_0 */
     double d_mm = P(ball_diameter) * 1e3;
     b->axial_factor = run->static_rating / (b->n_balls * d_mm * d_mm) / run->static_rating;

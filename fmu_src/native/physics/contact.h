@@ -12,6 +12,12 @@
 #include "units.h"
 
 #define RB_MAX_BALLS 100
+/* contact_3d's exponents of a contact's capacity, raised to each race's life exponent (the life's weights) */
+#define RB_INNER_EXPONENT (3.0 * 1.39)
+#define RB_OUTER_EXPONENT ((10.0 / 3.0) * 1.39)
+#define RB_OUTER_ROOT_EXPONENT ((10.0 / 3.0) * (1.0 / 3.0))
+/* terms of contact_3d's weight series (WEIGHT_SERIES_DEGREE + 1; bearing_config.h's RB_WEIGHT_SERIES_DEGREE) */
+#define RB_LIFE_WEIGHT_TERMS 13
 #define RB_HALF_PI (0.5 * RB_PI)
 
 #if defined(__GNUC__)
@@ -37,6 +43,8 @@ typedef struct {
     double axial_factor;             /* f_0 / C_0 [1/N]: ISO 281's P = X F_r + Y F_a (envelope.h) */
     double ball_cos[RB_MAX_BALLS], ball_sin[RB_MAX_BALLS];
     RbFault fault;
+    /* contact_3d.life_weights: g_0, the series' reach, the inner and the outer race's coefficients */
+    double life_weights[2 + 2 * (RB_LIFE_WEIGHT_TERMS)];
 } RbBearing;
 
 void rb_ball_tables(int n_balls, double *ball_cos, double *ball_sin);

@@ -10,13 +10,16 @@
 
 #include "contact.h"
 
-/* contact_3d's exponents of a contact's capacity, raised to each race's life exponent */
-#define RB_INNER_EXPONENT (3.0 * 1.39)
-#define RB_OUTER_EXPONENT ((10.0 / 3.0) * 1.39)
-#define RB_OUTER_ROOT_EXPONENT ((10.0 / 3.0) * (1.0 / 3.0))
+
+/* contact_3d._series: the weight series from w[at] at e (Horner) */
+RB_ALWAYS_INLINE double rb_weight_series(const double *w, int at, double e) {
+    double value = w[at + RB_LIFE_WEIGHT_TERMS - 1];
+    for (int k = RB_LIFE_WEIGHT_TERMS - 2; k >= 0; k--) value = value * e + w[at + k];
+    return value;
+}
 
 /* contact_3d.bearing_force_3d: (Fx, Fy, Fz) [N], (Mx, My) [N.m] with lever R_i, loaded balls, largest load; with
- * life (not NULL) contact_3d.bearing_force_3d_life's sums at each ball's contact angle (b->ball_to_pitch D/d_m) */
+ * life (not NULL) contact_3d.bearing_force_3d_life's sums at each ball's contact angle (b->life_weights) */
 RB_ALWAYS_INLINE void rb_bearing_force_3d_inline(double x, double y, double z, double cpsi, double spsi,
                                                  const RbBearing *b, double *fx, double *fy, double *fz, double *mx,
                                                  double *my, int *n_loaded, double *max_load, double *life) {
@@ -27,8 +30,7 @@ RB_ALWAYS_INLINE void rb_bearing_force_3d_inline(double x, double y, double z, d
     /* a ball whose centres are closer than A (1e-12 spare over A^2's rounding) is out of contact: no sqrt */
     double reach = b->groove_distance * b->groove_distance * (1.0 - 1e-12);
     double fu = 0.0, fv = 0.0, fa = 0.0, mu = 0.0, mv = 0.0, largest = 0.0, cubes = 0.0, thirds = 0.0;
-    /* log(1 -+ g) at alpha = 0; each ball's weights as one exp of logs */
-    double inner_free = life ? log(1.0 - b->ball_to_pitch) : 0.0, outer_free = life ? log(1.0 + b->ball_to_pitch) : 0.0;
+    const double *w = b->life_weights;
     int loaded = 0;
     for (int j = 0; j < b->n_balls; j++) {
         double radial = centred + u * b->ball_cos[j] + v * b->ball_sin[j];
@@ -50,12 +52,21 @@ RB_ALWAYS_INLINE void rb_bearing_force_3d_inline(double x, double y, double z, d
             loaded += 1;
             if (load > largest) largest = load;
             if (life) {
-                double g = b->ball_to_pitch * (radial / distance);
-                double inner = inner_free - log(1.0 - g);
-                double outer = outer_free - log(1.0 + g);
+                double cosine = radial / distance;
+                double e = 1.0 - cosine, inner_weight, outer_weight;
+                if (e <= w[1]) {
+                    inner_weight = rb_weight_series(w, 2, e);
+                    outer_weight = rb_weight_series(w, 2 + RB_LIFE_WEIGHT_TERMS, e);
+                } else {
+                    double g0 = w[0], g = g0 * cosine;
+                    double inner = log(1.0 - g0) - log(1.0 - g);
+                    double outer = log(1.0 + g0) - log(1.0 + g);
+                    inner_weight = exp(RB_INNER_EXPONENT * inner - outer);
+                    outer_weight = exp(RB_OUTER_EXPONENT * outer - RB_OUTER_ROOT_EXPONENT * inner);
+                }
                 double cube = load * load * load;
-                cubes += cube * exp(RB_INNER_EXPONENT * inner - outer);
-                thirds += cube * root * exp(RB_OUTER_EXPONENT * outer - RB_OUTER_ROOT_EXPONENT * inner);
+                cubes += cube * inner_weight;
+                thirds += cube * root * outer_weight;
             }
         }
     }
