@@ -509,7 +509,7 @@ class RunSlave(GuardedSlave):
         run, values = self._run, self._values
         if run.set_conditions(run.read_conditions(values)):
             values.update(run.operating_point())
-        warnings = run.step(step_size, run.read_inputs(values))
+        warnings = run.step(step_size, run.read_inputs(values), values["accumulate_interval"] != 0)
         self._outputs_written()
         for message in warnings:
             self.log(message.replace("%", "%%"), Fmi2Status.warning)
@@ -538,6 +538,8 @@ def value_problem(var: Variable, value) -> str | None:
             return f"{var.name} = {value!r} is not allowed: must be an integer"
         if not INT32_RANGE[0] <= value <= INT32_RANGE[1]:
             return f"{var.name} = {value!r} is not allowed: must be a 32-bit integer"
+        if var.bounds is not None and not var.bounds[0] <= value <= var.bounds[1]:
+            return f"{var.name} = {value!r} is not allowed: must be an integer in [{var.bounds[0]}, {var.bounds[1]}]"
         return None
     if not (type(value) is float and value - value == 0.0):    # the fast path: a finite float
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):

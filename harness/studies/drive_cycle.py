@@ -196,6 +196,7 @@ def _table(result) -> dict[str, np.ndarray]:
     units = {"x_mean": "m", "y_mean": "m", "x_p2p": "m", "y_p2p": "m", "displacement_rms": "m",
              "acceleration_rms": "m_s2", "max_ball_load_peak": "n", "max_contact_pressure": "pa",
              "friction_torque": "nm", "power_loss": "w", "energy_loss": "j", "l10_life": "h",
+             "friction_torque_step": "nm",
              "operating_clearance": "m", "operating_viscosity": "m2_s", "film_thickness": "m", "lambda_ratio": "1",
              "viscosity_ratio": "1", "life_modification_factor": "1", "l10m_life": "h", "minimum_load_ratio": "1",
              "l10r_life": "h", "l10rm_life": "h"}

@@ -28,7 +28,7 @@ from .parameters import conformities
 
 #: the interval outputs, in the FMU's order
 OUTPUTS = ("x_mean", "y_mean", "x_p2p", "y_p2p", "displacement_rms", "acceleration_rms", "max_ball_load_peak",
-           "max_contact_pressure", "friction_torque", "power_loss", "energy_loss", "l10_life")
+           "max_contact_pressure", "friction_torque", "power_loss", "energy_loss", "l10_life", "friction_torque_step")
 #: the operating envelope's interval outputs, after the others in the FMU
 ENVELOPE_OUTPUTS = ("film_thickness", "lambda_ratio", "viscosity_ratio", "life_modification_factor", "l10m_life",
                     "minimum_load_ratio", "l10r_life", "l10rm_life")
@@ -109,6 +109,15 @@ class BearingConstants:
  T_WARNED_FIT_LOST) = range(12)
 T_SIZE = 12
 
+#: the interval accumulator's layout (merge_interval): the statistics of the interval's steps (contact.ST_*)
+#: about the displacement its first step started from; that displacement (x, y) [m]; the viscous friction's
+#: torque [N.m] and power [W], means over the interval; its slowest speed [rad/s]; its duration [s]; its count of
+#: steps (0: no interval yet).  A container that steps a model at an inner step gathers its steps into its own
+#: interval with the model's accumulate_interval input.
+I_X_REF = contact.STATS_SIZE
+I_Y_REF, I_VISCOUS_TORQUE, I_VISCOUS_POWER, I_SLOWEST, I_DURATION, I_STEPS = range(I_X_REF + 1, I_X_REF + 7)
+I_SIZE = I_X_REF + 7
+
 
 class RunTotals:
     """Sums over the whole run: energy, and the load history of the rating lives (layout T_*), in
@@ -148,6 +157,7 @@ def write_initial(x, y, load, radial_load, omega, viscosity, c, out, at):
     out[at + 9] = 0.0
     out[at + 10] = 0.0
     out[at + 11] = life.UNLOADED_LIFE_H
+    out[at + 12] = 0.0
     e = at + ENVELOPE_AT
     film = _film(load, omega, viscosity, c)
     kappa = _kappa(viscosity, abs(omega), c[C_PITCH_DIAMETER])
@@ -168,41 +178,51 @@ def _film(load, omega, viscosity, c):
 
 
 @njit
-def write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out, at):
-    """The envelope's outputs of one interval into out[at:] (ENVELOPE_OUTPUTS), and the run's
-    modified-life damage updated; nothing when the interval had no solver step (see write_interval).
+def write_envelope(stats, interval, viscosity, c, totals, out, at):
+    """The envelope's outputs of the interval in ``interval`` (merge_interval's, this step's merged into it by
+    write_interval) into out[at:] (ENVELOPE_OUTPUTS), and the run's modified-life damage updated with this
+    step's ``stats`` and a_ISO; nothing when the step had no solver step (see write_interval).
 
     The film is the Hamrock–Dowson film at the interval's largest ball load and lowest speed,
     its smallest over the interval at constant speed and a lower bound on a ramp; kappa, a_ISO
     and the minimum load are at the interval's mean speed and its loads' means (cube mean per
-    revolution for the life, plain mean for the minimum load)."""
+    revolution for the life, plain mean for the minimum load).  The damage takes each step's own
+    a_ISO, so the lives do not depend on how steps are gathered into intervals."""
     w = stats[contact.ST_WEIGHT]
     if w == 0.0:
         return
-    end = omega + alpha * duration
-    slowest = 0.0 if omega * end <= 0.0 else min(abs(omega), abs(end))
-    film = _film(stats[contact.ST_LOAD_PEAK], slowest, viscosity, c)
-    mean_speed = stats[contact.ST_SPEED] / w
-    kappa = _kappa(viscosity, mean_speed, c[C_PITCH_DIAMETER])
-    equivalent = (stats[contact.ST_FR3_SPEED] / stats[contact.ST_SPEED]) ** (1.0 / 3.0) \
-        if stats[contact.ST_SPEED] > 0.0 else 0.0
-    a_iso = life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], equivalent)
+    kappa, a_iso = _kappa_and_life_factor(stats, viscosity, c)
     totals[T_MODIFIED_DAMAGE] += stats[contact.ST_FR3_SPEED] / a_iso
     # each race's damage over a_ISO to the power that makes a constant a_ISO multiply L10r (reference_life_from_history)
     totals[T_MODIFIED_INNER_DAMAGE] += stats[contact.ST_INNER_DAMAGE] / a_iso
     totals[T_MODIFIED_OUTER_DAMAGE] += stats[contact.ST_OUTER_DAMAGE] / a_iso ** life.RACES_EXPONENT
+    if interval[I_STEPS] > 1.0:      # the interval's own, over all its steps
+        kappa, a_iso = _kappa_and_life_factor(interval, viscosity, c)
+    film = _film(interval[contact.ST_LOAD_PEAK], interval[I_SLOWEST], viscosity, c)
     out[at] = film
     out[at + 1] = film / c[C_ROUGHNESS]
     out[at + 2] = kappa
     out[at + 3] = a_iso
     out[at + 4] = life.modified_life_from_history(c[C_DYNAMIC_LOAD_RATING], totals[T_MODIFIED_DAMAGE],
                                                   totals[T_DURATION])
-    out[at + 5] = _minimum_load_ratio(stats[contact.ST_FR] / w, mean_speed, viscosity, c[C_PITCH_DIAMETER])
+    mean_speed = interval[contact.ST_SPEED] / interval[contact.ST_WEIGHT]
+    out[at + 5] = _minimum_load_ratio(interval[contact.ST_FR] / interval[contact.ST_WEIGHT], mean_speed, viscosity,
+                                      c[C_PITCH_DIAMETER])
     out[at + 6] = life.reference_life_from_history(totals[T_INNER_DAMAGE], totals[T_OUTER_DAMAGE], totals[T_REVOLUTIONS],
                                                    totals[T_DURATION], c[C_INNER_CAPACITY], c[C_OUTER_CAPACITY])
     out[at + 7] = life.reference_life_from_history(totals[T_MODIFIED_INNER_DAMAGE], totals[T_MODIFIED_OUTER_DAMAGE],
                                                    totals[T_REVOLUTIONS], totals[T_DURATION], c[C_INNER_CAPACITY],
                                                    c[C_OUTER_CAPACITY])
+
+
+@njit
+def _kappa_and_life_factor(stats, viscosity, c):
+    """kappa and a_ISO of the statistics ``stats``: at their mean speed and cube mean load per revolution."""
+    mean_speed = stats[contact.ST_SPEED] / stats[contact.ST_WEIGHT]
+    kappa = _kappa(viscosity, mean_speed, c[C_PITCH_DIAMETER])
+    equivalent = (stats[contact.ST_FR3_SPEED] / stats[contact.ST_SPEED]) ** (1.0 / 3.0) \
+        if stats[contact.ST_SPEED] > 0.0 else 0.0
+    return kappa, life.life_modification_factor(kappa, c[C_CONTAMINATION], c[C_FATIGUE_LOAD_LIMIT], equivalent)
 
 
 @njit
@@ -268,20 +288,19 @@ def minimum_load_warning(ratio: float) -> str:
 
 
 @njit
-def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, at):
-    """The outputs of one interval from the kernel's sums into out[at:] (OUTPUTS), and the run's
-    totals updated.
+def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, interval, continues, out, at):
+    """One step's statistics from the kernel's sums: the run's totals updated, the step merged into
+    ``interval`` (a new interval unless ``continues``: merge_interval) and that interval's outputs
+    into out[at:] (OUTPUTS).  A step that starts an interval gives the outputs of its own.
 
-    An interval without a solver step (shorter than split_duration's 1e-9 of
-    one, e.g. the leftover a master's rounding makes) has no sample: it
-    changes nothing, and the outputs keep their last values."""
+    A step without a solver step (shorter than split_duration's 1e-9 of one, e.g. the leftover a
+    master's rounding makes) has no sample: it changes nothing, and the outputs keep their last
+    values (such a step that would start an interval ends the one before)."""
     w = stats[contact.ST_WEIGHT]
     if w == 0.0:
+        if not continues:
+            interval[I_STEPS] = 0.0
         return
-    mx, my = stats[contact.ST_X] / w, stats[contact.ST_Y] / w
-    var = _positive(stats[contact.ST_XX] / w - mx * mx) + _positive(stats[contact.ST_YY] / w - my * my)
-    mean_ax, mean_ay = stats[contact.ST_AX] / w, stats[contact.ST_AY] / w
-    var_a = _positive(stats[contact.ST_AXX] / w - mean_ax * mean_ax) + _positive(stats[contact.ST_AYY] / w - mean_ay * mean_ay)
     # the speed term follows the speed, omega + alpha*t over the interval: Simpson's rule (exact at constant speed)
     s0, s1, s2 = omega, omega + 0.5 * alpha * duration, omega + alpha * duration
     dm, f0 = c[C_PITCH_DIAMETER], c[C_F0]
@@ -298,20 +317,74 @@ def write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, to
     totals[T_DURATION] += w
     totals[T_INNER_DAMAGE] += stats[contact.ST_INNER_DAMAGE]
     totals[T_OUTER_DAMAGE] += stats[contact.ST_OUTER_DAMAGE]
-    peak = stats[contact.ST_LOAD_PEAK]
-    out[at] = x_ref + mx
-    out[at + 1] = y_ref + my
-    out[at + 2] = stats[contact.ST_X_MAX] - stats[contact.ST_X_MIN]
-    out[at + 3] = stats[contact.ST_Y_MAX] - stats[contact.ST_Y_MIN]
+    slowest = 0.0 if omega * s2 <= 0.0 else min(abs(omega), abs(s2))
+    merge_interval(interval, stats, x_ref, y_ref, m0, p0, slowest, duration, continues)
+    s = interval
+    w = s[contact.ST_WEIGHT]
+    mx, my = s[contact.ST_X] / w, s[contact.ST_Y] / w
+    var = _positive(s[contact.ST_XX] / w - mx * mx) + _positive(s[contact.ST_YY] / w - my * my)
+    mean_ax, mean_ay = s[contact.ST_AX] / w, s[contact.ST_AY] / w
+    var_a = _positive(s[contact.ST_AXX] / w - mean_ax * mean_ax) + _positive(s[contact.ST_AYY] / w - mean_ay * mean_ay)
+    peak = s[contact.ST_LOAD_PEAK]
+    out[at] = s[I_X_REF] + mx
+    out[at + 1] = s[I_Y_REF] + my
+    out[at + 2] = s[contact.ST_X_MAX] - s[contact.ST_X_MIN]
+    out[at + 3] = s[contact.ST_Y_MAX] - s[contact.ST_Y_MIN]
     out[at + 4] = math.sqrt(var)
     out[at + 5] = math.sqrt(var_a)
     out[at + 6] = peak
     out[at + 7] = c[C_PRESSURE] * peak ** (1.0 / 3.0)
-    out[at + 8] = torque
-    out[at + 9] = power
+    out[at + 8] = s[I_VISCOUS_TORQUE] + c[C_LOAD_FRICTION] * s[contact.ST_FR15] / w
+    out[at + 9] = s[I_VISCOUS_POWER] + c[C_LOAD_FRICTION] * s[contact.ST_FR15_SPEED] / w
     out[at + 10] = totals[T_ENERGY]
     out[at + 11] = life.life_from_history(c[C_DYNAMIC_LOAD_RATING], totals[T_CUBE_LOAD_REVOLUTIONS],
                                           totals[T_REVOLUTIONS], totals[T_DURATION])
+    out[at + 12] = torque     # the step's own: what a drive coupled at this step takes
+
+
+#: sums that merge by adding (merge_interval)
+_ADDED = (contact.ST_WEIGHT, contact.ST_AX, contact.ST_AY, contact.ST_AXX, contact.ST_AYY, contact.ST_FR15,
+          contact.ST_FR15_SPEED, contact.ST_FR3_SPEED, contact.ST_SPEED, contact.ST_FR, contact.ST_INNER_DAMAGE,
+          contact.ST_OUTER_DAMAGE)
+
+
+@njit
+def merge_interval(interval, stats, x_ref, y_ref, m0, p0, slowest, duration, continues):
+    """One step's statistics ``stats`` (about the displacement (x_ref, y_ref) it started from), its mean
+    viscous torque m0 [N.m] and power p0 [W], its slowest speed [rad/s] and ``duration`` [s] into the
+    interval accumulator ``interval`` (layout I_*): copied as they are when the step starts an interval
+    (not ``continues``, or no interval yet), else merged, the displacements' sums moved to the
+    interval's reference as a merge of two samples' moments does."""
+    if not continues or interval[I_STEPS] == 0.0:
+        for k in range(contact.STATS_SIZE):
+            interval[k] = stats[k]
+        interval[I_X_REF] = x_ref
+        interval[I_Y_REF] = y_ref
+        interval[I_VISCOUS_TORQUE] = m0
+        interval[I_VISCOUS_POWER] = p0
+        interval[I_SLOWEST] = slowest
+        interval[I_DURATION] = duration
+        interval[I_STEPS] = 1.0
+        return
+    sx, sy, w = x_ref - interval[I_X_REF], y_ref - interval[I_Y_REF], stats[contact.ST_WEIGHT]
+    interval[contact.ST_XX] += stats[contact.ST_XX] + 2.0 * sx * stats[contact.ST_X] + w * sx * sx
+    interval[contact.ST_YY] += stats[contact.ST_YY] + 2.0 * sy * stats[contact.ST_Y] + w * sy * sy
+    interval[contact.ST_X] += stats[contact.ST_X] + w * sx
+    interval[contact.ST_Y] += stats[contact.ST_Y] + w * sy
+    interval[contact.ST_X_MIN] = min(interval[contact.ST_X_MIN], stats[contact.ST_X_MIN] + sx)
+    interval[contact.ST_X_MAX] = max(interval[contact.ST_X_MAX], stats[contact.ST_X_MAX] + sx)
+    interval[contact.ST_Y_MIN] = min(interval[contact.ST_Y_MIN], stats[contact.ST_Y_MIN] + sy)
+    interval[contact.ST_Y_MAX] = max(interval[contact.ST_Y_MAX], stats[contact.ST_Y_MAX] + sy)
+    interval[contact.ST_LOAD_PEAK] = max(interval[contact.ST_LOAD_PEAK], stats[contact.ST_LOAD_PEAK])
+    for k in _ADDED:
+        interval[k] += stats[k]
+    before = interval[I_DURATION]
+    total = before + duration
+    interval[I_VISCOUS_TORQUE] = (interval[I_VISCOUS_TORQUE] * before + m0 * duration) / total
+    interval[I_VISCOUS_POWER] = (interval[I_VISCOUS_POWER] * before + p0 * duration) / total
+    interval[I_SLOWEST] = min(interval[I_SLOWEST], slowest)
+    interval[I_DURATION] = total
+    interval[I_STEPS] += 1.0
 
 
 @njit

@@ -14,9 +14,11 @@ import numpy as np
 
 from .clearance import clearance_holds, operating_clearance_and_fits
 from .fits import FitState, housing_fit_lost_temperature
-from .interval_outputs import T_WARNED_FIT_LOST, BearingConstants, RunTotals, initial_outputs, minimum_load_warning
+from .interval_outputs import I_SIZE, I_STEPS, T_WARNED_FIT_LOST, BearingConstants, RunTotals, initial_outputs, \
+    minimum_load_warning
 from .limits import TEMPERATURE_RANGE
 from .lubrication import operating_viscosity
+from ..stepping import restored_floats
 
 #: the envelope inputs, in the order ``set_conditions`` takes them
 CONDITIONS = ("inner_ring_temperature", "outer_ring_temperature", "oil_temperature", "viscosity_factor")
@@ -101,3 +103,13 @@ class BearingRun:
             raise ValueError("the state's operating clearance or viscosity is not valid")
         self.totals.restore(totals)
         self.clearance, self.viscosity = clearance, viscosity
+
+
+def restored_interval(values) -> list[float]:
+    """A saved interval accumulator (interval_outputs.I_*): I_SIZE finite floats, a whole count of steps of
+    no less than 0 (ValueError otherwise, as bearing_run.c's rb_restored_interval)."""
+    gathered = restored_floats(values, I_SIZE, "the state's interval statistics are not valid")
+    steps = gathered[I_STEPS]
+    if not (steps >= 0.0 and steps == int(steps)):
+        raise ValueError("the state's interval statistics are not valid")
+    return gathered

@@ -33,6 +33,14 @@ VISCOSITY = ("lubricant_viscosity", "viscosity_40", "viscosity_100", "oil_temper
 CONDITIONS = run.CONDITIONS
 
 
+#: the rotor models' input that gathers communication steps into one interval of the interval outputs
+ACCUMULATE_INTERVAL = Variable(
+    "accumulate_interval", INPUT, "", "0: the interval outputs cover this communication step (the default); 1: they "
+    "cover it and the steps before it back to the last one taken with 0, as one interval (a container that steps "
+    "the model at an inner step sets it to 0 on the first inner step of its own interval and 1 on the others); the "
+    "lives and the friction energy do not depend on it", 0, integer=True, bounds=(0, 1))
+
+
 def _labelled(prefix: str, text: str) -> str:
     return f"{prefix[:-1].replace('_', ' ')}: {text}" if prefix else text
 
@@ -92,6 +100,9 @@ INTERVAL_OUTPUTS = {
     "l10_life": ("h", "ISO 281 basic rating life from the load history so far (cube mean per revolution of the "
                       "radial load, or of ISO 281's P = X Fr + Y Fa where the contact carries an axial force) and "
                       "the mean speed", ()),
+    "friction_torque_step": ("N.m", "friction torque, mean over the last communication step alone, whatever "
+                                    "accumulate_interval (friction_torque when it is 0): the load a drive coupled at "
+                                    "this step takes", ()),
 }
 ENVELOPE_OUTPUTS = {
     "operating_clearance": ("m", "radial clearance gamma at the ring temperatures of the last step (negative: a "

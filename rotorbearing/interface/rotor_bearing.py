@@ -8,7 +8,7 @@ from __future__ import annotations
 from ..one_bearing import fmu_run, parameters as _parameters
 from ..one_bearing.parameters import ROTOR_LEVEL, RotorBearingParameters
 from . import references
-from .bearing import FORCE, ball_loads, bearing_variables
+from .bearing import ACCUMULATE_INTERVAL, FORCE, ball_loads, bearing_variables
 from .variables import ACCELERATION_BOUNDS, ANGLE_BOUNDS, FORCE_BOUNDS, INPUT, OUTPUT, SPEED_BOUNDS, Variable, \
     parameters_of
 
@@ -44,6 +44,7 @@ _TABLE = ROTOR_PARAMETERS + (
              bounds=ANGLE_BOUNDS),
     Variable("F_ext_z", INPUT, "N", "external axial force fixed in space, along +z (contact_model 1)", 0.0,
              bounds=FORCE_BOUNDS),
+    ACCUMULATE_INTERVAL,
     Variable("x", OUTPUT, "m", "rotor displacement along the radial load", initial_dependencies=("x_start",)),
     Variable("y", OUTPUT, "m", "rotor displacement across the radial load", initial_dependencies=("y_start",)),
     Variable("vx", OUTPUT, "m/s", "rotor velocity along the radial load", initial_dependencies=("vx_start",)),

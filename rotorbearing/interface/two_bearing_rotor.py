@@ -11,7 +11,7 @@ from ..two_bearing import fmu_run, parameters as _parameters
 from ..two_bearing.parameters import BEARING_FIELDS, BEARINGS, TwoBearingRotorParameters, default_bearing, \
     default_omega
 from . import references
-from .bearing import CONDITIONS, ball_loads, bearing_variables
+from .bearing import ACCUMULATE_INTERVAL, CONDITIONS, ball_loads, bearing_variables
 from .variables import ACCELERATION_BOUNDS, ANGLE_BOUNDS, FORCE_BOUNDS, INPUT, OUTPUT, SPEED_BOUNDS, Variable, \
     parameters_of
 
@@ -79,6 +79,9 @@ _ROTOR_OUTPUTS = {
                                "MotorLoad takes as bearing_torque)", ()),
     "power_loss": ("W", "both bearings' friction power over the last interval", ()),
     "energy_loss": ("J", "both bearings' friction energy since the start", ()),
+    "friction_torque_step": ("N.m", "both bearings' friction torque over the last communication step alone, "
+                                    "whatever accumulate_interval (friction_torque when it is 0): the load a drive "
+                                    "coupled at this step takes", ()),
 }
 
 _TABLE = ROTOR_PARAMETERS + (
@@ -99,6 +102,7 @@ _TABLE = ROTOR_PARAMETERS + (
              bounds=FORCE_BOUNDS),
     Variable("M_rot_phase", INPUT, "rad", "direction of M_rot relative to the rotor angle", 0.0,
              bounds=ANGLE_BOUNDS),
+    ACCUMULATE_INTERVAL,
 ) + tuple(Variable(name, OUTPUT, unit, text, initial_dependencies=deps)
           for name, (unit, text, deps) in _ROTOR_OUTPUTS.items()) + sum(
     (bearing_variables(f"{b}.", default_bearing(), _depends(b)) + _station(b) for b in BEARINGS), ())

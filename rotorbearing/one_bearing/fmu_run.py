@@ -11,7 +11,7 @@ import dataclasses
 import operator
 
 from ..bearing.interval_outputs import axial_load_warning, settling_time
-from ..bearing.run import CONDITIONS, BearingRun
+from ..bearing.run import CONDITIONS, BearingRun, restored_interval
 from ..stepping import restored_floats, restored_step_count
 from . import fmu_step
 from .model import RotorBearingInputs, RotorBearingModel, axial_constants
@@ -23,7 +23,7 @@ INPUTS = tuple(f.name for f in dataclasses.fields(RotorBearingInputs))
 OUTPUTS = fmu_step.OUTPUTS
 INTERVAL_OUTPUTS = OUTPUTS[len(fmu_step.STATE_OUTPUTS):]
 #: what ``saved`` holds
-SAVED = ("state", "solver_steps", "extra_time", "speed", "totals", "clearance", "viscosity", "inputs")
+SAVED = ("state", "solver_steps", "extra_time", "speed", "totals", "interval", "clearance", "viscosity", "inputs")
 _RATIO_AT = fmu_step.W_OUTPUTS + OUTPUTS.index("minimum_load_ratio")
 _AXIAL_FORCE_AT = fmu_step.W_OUTPUTS + OUTPUTS.index("bearing_force_z")
 #: the FMU's parameters (the speed, a field of the parameters, is an input)
@@ -91,11 +91,14 @@ class RotorBearingRun:
         """The bearing's operating clearance and viscosity, by the FMU's names."""
         return self.bearing.condition_outputs()
 
-    def step(self, duration: float, inputs: tuple) -> list[str]:
+    def step(self, duration: float, inputs: tuple, continues: bool = False) -> list[str]:
         """One communication step of ``duration`` [s] with ``inputs`` held (and the operating point
-        set last); the warnings it gives (DivergenceError if the run diverged)."""
+        set last), its interval outputs gathered with the steps before it when it ``continues`` their
+        interval (the accumulate_interval input); the warnings it gives (DivergenceError if the run
+        diverged)."""
         self.inputs = inputs
-        warn = self.model.advance_with_outputs(duration, *inputs, self.bearing.viscosity, self._packed, self.work)
+        warn = self.model.advance_with_outputs(duration, *inputs, self.bearing.viscosity, self._packed, self.work,
+                                               continues)
         self.speed = inputs[0] + inputs[1] * duration
         messages = []
         if warn & fmu_step.WARN_MINIMUM_LOAD:
@@ -112,7 +115,7 @@ class RotorBearingRun:
         model = self.model
         return {"state": [float(v) for v in model.state], "solver_steps": model.solver_steps,
                 "extra_time": model.extra_time, "speed": self.speed, "totals": self.bearing.totals.as_list(),
-                "clearance": model.clearance, "viscosity": self.bearing.viscosity, "inputs": list(self.inputs)}
+                "interval": fmu_step.interval_of(self.work).tolist(), "clearance": model.clearance, "viscosity": self.bearing.viscosity, "inputs": list(self.inputs)}
 
     def restore(self, data: dict, inputs: tuple) -> None:
         """Continue from ``saved``'s ``data`` (its held ``inputs`` checked by the adapter against the
@@ -132,6 +135,7 @@ class RotorBearingRun:
         clearance, viscosity = restored_floats([data["clearance"], data["viscosity"]], 2,
                                                "the state's operating clearance or viscosity is not valid")
         self.bearing.restore(totals, clearance, viscosity)
+        fmu_step.interval_of(self.work)[:] = restored_interval(data["interval"])
         model.state[:] = state
         model.solver_steps = solver_steps
         model.extra_time = extra_time

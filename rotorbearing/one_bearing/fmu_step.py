@@ -40,9 +40,11 @@ _RECORD_SIZE = len(kernel.RECORD_COLUMNS)
 P_BEARING = 14
 P_BALLS = P_BEARING + interval.C_SIZE
 
-#: the work array's layout: kernel statistics, the run's totals (interval.T_*), OUTPUTS
+#: the work array's layout: kernel statistics, the run's totals (interval.T_*), the interval accumulator
+#: (interval.I_*), OUTPUTS
 W_TOTALS = contact.STATS_SIZE
-W_OUTPUTS = W_TOTALS + interval.T_SIZE
+W_INTERVAL = W_TOTALS + interval.T_SIZE
+W_OUTPUTS = W_INTERVAL + interval.I_SIZE
 #: and after them room for the three-dimensional outputs' row and each ball's load and angle: no
 #: allocation per doStep
 W_SCRATCH = W_OUTPUTS + len(OUTPUTS)
@@ -68,7 +70,12 @@ def new_work() -> np.ndarray:
 
 def totals_of(work: np.ndarray) -> np.ndarray:
     """The run's totals in ``work`` (a view: the compiled step updates them in place)."""
-    return work[W_TOTALS:W_OUTPUTS]
+    return work[W_TOTALS:W_INTERVAL]
+
+
+def interval_of(work: np.ndarray) -> np.ndarray:
+    """The interval accumulator in ``work`` (a view)."""
+    return work[W_INTERVAL:W_OUTPUTS]
 
 
 def outputs_of(work: np.ndarray) -> np.ndarray:
@@ -78,17 +85,19 @@ def outputs_of(work: np.ndarray) -> np.ndarray:
 
 @njit
 def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_x, f_ext_y, f_rot, f_rot_phase,
-         f_ext_z, clearance, viscosity):
+         f_ext_z, clearance, viscosity, continues):
     """Advance ``s`` over the communication step ``duration`` [s] (n_steps solver steps, then
     h_last; see kernel.advance) and write OUTPUTS into ``work``; the interval's outputs hold
-    when it had no solver step.  Returns (status, steps done, the warnings due now: WARN_MINIMUM_LOAD
+    when it had no solver step, and cover the steps before it back to the last that did not
+    ``continue`` its interval (interval.write_interval).  Returns (status, steps done, the warnings due now: WARN_MINIMUM_LOAD
     and WARN_AXIAL_LOAD added); on a fault the outputs are left as they were."""
     n = int(packed[P_N_BALLS])
     ball_cos = packed[P_BALLS:P_BALLS + n]
     ball_sin = packed[P_BALLS + n:P_BALLS + 2 * n]
     c = packed[P_BEARING:P_BALLS]
     stats = work[:W_TOTALS]
-    totals = work[W_TOTALS:W_OUTPUTS]
+    totals = work[W_TOTALS:W_INTERVAL]
+    gathered = work[W_INTERVAL:W_OUTPUTS]
     out = work[W_OUTPUTS:W_SCRATCH]
     x_ref, y_ref = s[0], s[1]
     fix_x = packed[P_RADIAL_LOAD] + f_ext_x
@@ -111,14 +120,14 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
                                       ball_cos, ball_sin, packed[P_LIMIT], stats, fault)
     if status != stepping.OK:
         return status, done, 0
-    interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, out, _INTERVAL_AT)
-    interval.write_envelope(stats, omega, alpha, duration, viscosity, c, totals, out,
-                            _INTERVAL_AT + interval.ENVELOPE_AT)
+    interval.write_interval(stats, x_ref, y_ref, omega, alpha, duration, viscosity, c, totals, gathered, continues,
+                            out, _INTERVAL_AT)
+    interval.write_envelope(stats, gathered, viscosity, c, totals, out, _INTERVAL_AT + interval.ENVELOPE_AT)
     write_state_outputs(s, fault, packed, out, work[W_SCRATCH:], omega + alpha * duration, alpha, f_ext_x, f_ext_y,
                         f_rot, f_rot_phase, f_ext_z, clearance)
     warn = WARN_MINIMUM_LOAD if interval.minimum_load_warning_due(out[_INTERVAL_AT + interval.ENVELOPE_AT + 5],
-                                                                  stats, totals, c) else 0
-    if packed[P_CONTACT_MODEL] == 1.0 and interval.axial_load_warning_due(out[_AXIAL_FORCE_AT], stats, totals, c):
+                                                                  gathered, totals, c) else 0
+    if packed[P_CONTACT_MODEL] == 1.0 and interval.axial_load_warning_due(out[_AXIAL_FORCE_AT], gathered, totals, c):
         warn += WARN_AXIAL_LOAD
     return status, done, warn
 

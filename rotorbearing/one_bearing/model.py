@@ -106,15 +106,16 @@ class RotorBearingModel(SteppedModel):
 
     def advance_with_outputs(self, duration: float, omega: float, alpha: float, F_ext_x: float, F_ext_y: float,
                              F_rot: float, F_rot_phase: float, F_ext_z: float, viscosity: float, packed,
-                             work) -> int:
+                             work, continues: bool = False) -> int:
         """``advance`` with the inputs as numbers (those of ``Inputs``), and the FMU's outputs at its
         end and of the interval into ``work`` (see ``communication``: ``packed`` holds this model's
         constants), in one compiled call; the speed-dependent ones at the speed the step ends at,
-        ``viscosity`` [m^2/s] the oil's.  Returns the warnings due now (communication.WARN_*, added)."""
+        ``viscosity`` [m^2/s] the oil's; the interval outputs gather this step with those before it when it
+        ``continues`` their interval.  Returns the warnings due now (communication.WARN_*, added)."""
         n_steps, h_last = self.split(duration)
         status, done, warn = communication.step(self.state, self._fault, packed, work, n_steps, h_last, duration,
                                                 omega, alpha, F_ext_x, F_ext_y, F_rot, F_rot_phase, F_ext_z,
-                                                self._bearing[2], viscosity)
+                                                self._bearing[2], viscosity, continues)
         self.count(status, done, n_steps, h_last)
         return warn
 

@@ -12,7 +12,7 @@ import dataclasses
 import operator
 
 from ..bearing.interval_outputs import settling_time
-from ..bearing.run import CONDITIONS, BearingRun
+from ..bearing.run import CONDITIONS, BearingRun, restored_interval
 from ..stepping import restored_floats, restored_step_count
 from . import fmu_step
 from .model import TwoBearingInputs, TwoBearingRotorModel
@@ -25,7 +25,8 @@ OUTPUTS = fmu_step.OUTPUTS
 STATE_OUTPUTS = fmu_step.STATE_OUTPUTS
 INTERVAL_OUTPUTS = tuple(name for name in OUTPUTS if name not in STATE_OUTPUTS)
 #: what ``saved`` holds
-SAVED = ("state", "solver_steps", "extra_time", "speed", "totals", "clearances", "viscosities", "inputs")
+SAVED = ("state", "solver_steps", "extra_time", "speed", "totals", "intervals", "clearances", "viscosities",
+         "inputs")
 _STATE_AT = tuple(OUTPUTS.index(name) for name in STATE_OUTPUTS)
 _RATIO_AT = tuple(fmu_step.W_OUTPUTS + OUTPUTS.index(f"{b}.minimum_load_ratio") for b in BEARINGS)
 _INTEGER_OUTPUTS = tuple(f"{b}.n_loaded_balls" for b in BEARINGS)
@@ -112,7 +113,7 @@ class TwoBearingRotorRun:
                                           values[f"{b}.bearing_force_x"], values[f"{b}.bearing_force_y"],
                                           self.inputs[0])
             values.update({f"{b}.{n}": v for n, v in initial.items()})
-        values.update(friction_torque=0.0, power_loss=0.0, energy_loss=0.0)
+        values.update(friction_torque=0.0, power_loss=0.0, energy_loss=0.0, friction_torque_step=0.0)
         return values
 
     def state_outputs(self) -> dict:
@@ -124,14 +125,15 @@ class TwoBearingRotorRun:
             values[name] = int(values[name])
         return values
 
-    def step(self, duration: float, inputs: tuple) -> list[str]:
+    def step(self, duration: float, inputs: tuple, continues: bool = False) -> list[str]:
         """One communication step of ``duration`` [s] with ``inputs`` held (and the operating points
-        set last); the warnings it gives, each named by its bearing (DivergenceError if the run
-        diverged)."""
+        set last), its interval outputs gathered with the steps before it when it ``continues`` their
+        interval (the accumulate_interval input); the warnings it gives, each named by its bearing
+        (DivergenceError if the run diverged)."""
         self.inputs = inputs
         a, b = self.bearings
         warn_a, warn_b = self.model.advance_with_outputs(duration, inputs, self._constants,
-                                                         (a.viscosity, b.viscosity), self.work)
+                                                         (a.viscosity, b.viscosity), self.work, continues)
         self.speed = inputs[0] + inputs[1] * duration
         fits = [(name, run.fit_warning()) for name, run in zip(BEARINGS, self.bearings)]
         if not (warn_a or warn_b) and fits[0][1] is None and fits[1][1] is None:
@@ -146,6 +148,7 @@ class TwoBearingRotorRun:
         return {"state": [float(v) for v in model.state], "solver_steps": model.solver_steps,
                 "extra_time": model.extra_time, "speed": self.speed,
                 "totals": [run.totals.as_list() for run in self.bearings],
+                "intervals": [fmu_step.interval_of(self.work, i).tolist() for i in range(2)],
                 "clearances": [model.clearance(0), model.clearance(1)],
                 "viscosities": [run.viscosity for run in self.bearings], "inputs": list(self.inputs)}
 
@@ -173,6 +176,10 @@ class TwoBearingRotorRun:
         viscosities = restored_floats(data["viscosities"], 2, "the state's viscosities are not valid")
         for i, run in enumerate(self.bearings):
             run.restore(totals[i * size:(i + 1) * size], clearances[i], viscosities[i])
+        if not isinstance(data["intervals"], list) or len(data["intervals"]) != 2:
+            raise ValueError("the state's interval statistics are not valid")
+        for i, values in enumerate(data["intervals"]):
+            fmu_step.interval_of(self.work, i)[:] = restored_interval(values)
         model.state[:] = state
         model.solver_steps = solver_steps
         model.extra_time = extra_time

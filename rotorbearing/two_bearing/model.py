@@ -105,16 +105,17 @@ class TwoBearingRotorModel(SteppedModel):
         self.count(status, done, n_steps, h_last)
 
     def advance_with_outputs(self, duration: float, inputs: tuple, constants: tuple, viscosities: tuple,
-                             work) -> tuple[bool, bool]:
+                             work, continues: bool = False) -> tuple[bool, bool]:
         """``advance`` with the inputs as numbers (TwoBearingInputs' in its order), and the FMU's outputs
         at its end and of the interval into ``work`` (see ``fmu_step``: ``constants`` are each bearing's
-        interval.BearingConstants array, ``viscosities`` [m^2/s] its oil's), in one compiled call.
+        interval.BearingConstants array, ``viscosities`` [m^2/s] its oil's), in one compiled call; the
+        interval outputs gather this step with those before it when it ``continues`` their interval.
         Returns whether bearing a's and b's minimum-load warnings are due now."""
         n_steps, h_last = self.split(duration)
         p = self.params
         status, done, warn_a, warn_b = fmu_step.step(
             self.state, self.rotor, *self.bearings, *self.faults, *constants, work, n_steps, p.solver_step, h_last,
-            duration, inputs[0], inputs[1], *loads_of(p.radial_load, *inputs[2:]), *viscosities)
+            duration, inputs[0], inputs[1], *loads_of(p.radial_load, *inputs[2:]), *viscosities, continues)
         self.count(status, done, n_steps, h_last)
         return warn_a, warn_b
 

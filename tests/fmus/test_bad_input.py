@@ -26,8 +26,8 @@ SYSTEM = ("RotorBearing", "MotorLoad", "Unbalance")
 #: after initialization, per Integer parameter 3 + 2, per input 7 values before and 7
 #: while stepping + wrong type, per calculated parameter 1 (set), and 8 bad calls (5 bad
 #: steps, 2 too long, the unknown reference) and a tiny step; a variable added without its
-#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 2280)
-EXPECTED_CASES = {"RotorBearing": 728, "MotorLoad": 156, "Unbalance": 116, "TwoBearingRotor": 1280}
+#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 2294)
+EXPECTED_CASES = {"RotorBearing": 735, "MotorLoad": 156, "Unbalance": 116, "TwoBearingRotor": 1287}
 REAL_VALUES, INTEGER_VALUES = 7, 3
 
 

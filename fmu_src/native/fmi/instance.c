@@ -111,7 +111,8 @@ static int value_problem(const Instance *inst, unsigned int vr, double value, ch
         char range[64];
         if (!(value == floor(value))) allowed = "an integer";
         else if (!(value >= -2147483648.0 && value <= 2147483647.0)) allowed = "a 32-bit integer";
-        else if (v->structural && inst->fmi_version == 3 && !(v->lo <= value && value <= v->hi)) {
+        else if (((v->structural && inst->fmi_version == 3) || (v->causality == CAUSALITY_INPUT && v->checked))
+                 && !(v->lo <= value && value <= v->hi)) {
             snprintf(range, sizeof range, "an integer in [%.0f, %.0f]", v->lo, v->hi);    /* it sizes arrays at once */
             allowed = range;
         }

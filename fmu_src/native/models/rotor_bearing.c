@@ -206,7 +206,7 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
         return 1;
     }
     m->speed = V(omega) + V(alpha) * h;
-    rb_interval_outputs(inst, &BEARING, &m->run, x_ref, y_ref, V(omega), V(alpha), h);
+    rb_interval_outputs(inst, &BEARING, &m->run, x_ref, y_ref, V(omega), V(alpha), h, V(accumulate_interval) != 0.0);
     update_outputs(inst, rot_a, rot_b);
     rb_warn_minimum_load(inst, &BEARING, &m->run, "");
     if (m->three_dimensional) rb_warn_axial_load(inst, &m->run, V(bearing_force_z));
@@ -240,7 +240,8 @@ int model_restored(Instance *inst, char *msg, size_t size) {
         return 1;
     if (rb_restored_totals(&m->run, msg, size) != 0) return 1;
     /* the operating conditions of the last step, kept (set_up_bearing put radial_clearance back) */
-    return rb_restored_conditions(inst, &BEARING, &m->bearing, &m->run, clearance, msg, size);
+    if (rb_restored_conditions(inst, &BEARING, &m->bearing, &m->run, clearance, msg, size) != 0) return 1;
+    return rb_restored_interval(&m->run, msg, size);
 }
 
 long model_array(Instance *inst, unsigned int vr, double *values) {

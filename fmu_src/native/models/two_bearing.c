@@ -140,6 +140,7 @@ static void rotor_friction(Instance *inst) {
     V(friction_torque) = VALUE(inst, a[RB_OUT_FRICTION_TORQUE]) + VALUE(inst, b[RB_OUT_FRICTION_TORQUE]);
     V(power_loss) = VALUE(inst, a[RB_OUT_POWER_LOSS]) + VALUE(inst, b[RB_OUT_POWER_LOSS]);
     V(energy_loss) = VALUE(inst, a[RB_OUT_ENERGY_LOSS]) + VALUE(inst, b[RB_OUT_ENERGY_LOSS]);
+    V(friction_torque_step) = VALUE(inst, a[RB_OUT_FRICTION_TORQUE_STEP]) + VALUE(inst, b[RB_OUT_FRICTION_TORQUE_STEP]);
 }
 
 int model_initialize(Instance *inst, char *msg, size_t size) {
@@ -162,7 +163,7 @@ int model_initialize(Instance *inst, char *msg, size_t size) {
         rb_initial_outputs(inst, &BEARINGS[i], &m->run[i], VALUE(inst, station[TB_B_X]), VALUE(inst, station[TB_B_Y]),
                            VALUE(inst, station[TB_B_MAX_LOAD]), sqrt(pow(fx, 2.0) + pow(fy, 2.0)), V(omega));
     }
-    V(friction_torque) = V(power_loss) = V(energy_loss) = 0.0;
+    V(friction_torque) = V(power_loss) = V(energy_loss) = V(friction_torque_step) = 0.0;
     return 0;
 }
 
@@ -202,7 +203,8 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     }
     m->speed = V(omega) + V(alpha) * h;
     for (int i = 0; i < 2; i++)
-        rb_interval_outputs(inst, &BEARINGS[i], &m->run[i], refs[i][0], refs[i][1], V(omega), V(alpha), h);
+        rb_interval_outputs(inst, &BEARINGS[i], &m->run[i], refs[i][0], refs[i][1], V(omega), V(alpha), h,
+                            V(accumulate_interval) != 0.0);
     rotor_friction(inst);
     update_outputs(inst, loads);
     rb_warn_minimum_load(inst, &BEARINGS[0], &m->run[0], "bearing_a: ");
@@ -254,6 +256,8 @@ int model_restored(Instance *inst, char *msg, size_t size) {
     for (int i = 0; i < 2; i++)
         if (rb_restored_conditions(inst, &BEARINGS[i], &m->rotor.bearing[i], &m->run[i], clearances[i], msg, size))
             return 1;
+    for (int i = 0; i < 2; i++)
+        if (rb_restored_interval(&m->run[i], msg, size) != 0) return 1;
     return 0;
 }
 

@@ -308,6 +308,17 @@ int rb_restored_totals(const RbBearingRun *run, char *msg, size_t size) {
     return 0;
 }
 
+int rb_restored_interval(const RbBearingRun *run, char *msg, size_t size) {
+    int valid = 1;
+    for (int i = 0; i < RB_INTERVAL_SIZE; i++) valid = valid && isfinite(run->interval[i]);
+    double steps = run->interval[RB_I_STEPS];
+    if (!valid || !(steps >= 0.0 && steps == floor(steps))) {
+        snprintf(msg, size, "the state's interval statistics are not valid");
+        return 1;
+    }
+    return 0;
+}
+
 int rb_restored_conditions(Instance *inst, const RbBearingRefs *r, RbBearing *b, const RbBearingRun *run,
                            double clearance, char *msg, size_t size) {
     const VariableInfo *t_in = &VARIABLES[r->inner_ring_temperature], *t_out = &VARIABLES[r->outer_ring_temperature];

@@ -30,9 +30,14 @@ typedef struct {
  * computes k->value from them */
 int rb_kept(RbKept *k, const double *key, int n);
 
+/* interval_outputs.I_*: the interval accumulator's layout after its statistics (RB_ST_*) */
+enum { RB_I_X_REF = RB_STATS_SIZE, RB_I_Y_REF, RB_I_VISCOUS_TORQUE, RB_I_VISCOUS_POWER, RB_I_SLOWEST, RB_I_DURATION,
+       RB_I_STEPS, RB_INTERVAL_SIZE };
+
 /* what a bearing's outputs take from its parameters, its interval statistics and its run's totals */
 typedef struct {
-    double stats[RB_STATS_SIZE];    /* the last interval's statistics */
+    double stats[RB_STATS_SIZE];    /* the last step's statistics */
+    double interval[RB_INTERVAL_SIZE];   /* the interval's, gathered over its steps (interval_outputs.I_*) */
     /* the interval outputs' constants, derived from the parameters */
     double pitch_diameter, pressure, load_friction;
     double dynamic_rating, static_rating, fatigue_limit;   /* N, the ones used */
@@ -78,6 +83,8 @@ void rb_set_conditions(struct Instance *inst, const RbBearingRefs *r, RbBearing 
  * kept operating clearance (put into b, whose other fields rb_set_up_bearing rebuilt) and viscosity.  0, or 1
  * with the message in msg. */
 int rb_restored_totals(const RbBearingRun *run, char *msg, size_t size);
+/* A restored state's interval accumulator (run.restored_interval): finite, a whole count of steps of no less than 0. */
+int rb_restored_interval(const RbBearingRun *run, char *msg, size_t size);
 /* A restored state's progress: the state vector (n values, finite, the centre's x and y, its first two, within
  * the displacement limit, as the kernel keeps them), the step count, the speed and the time beyond whole steps. */
 int rb_restored_progress(const double *state, int n, double limit, int64_t solver_steps, double speed,

@@ -13,11 +13,12 @@ struct Instance;
 void rb_initial_outputs(struct Instance *inst, const RbBearingRefs *r, RbBearingRun *run, double x, double y,
                         double load, double radial_load, double omega);
 
-/* interval.write_interval, then interval.write_envelope: the outputs of the interval whose statistics are in
- * run->stats, x and y about (x_ref, y_ref), over a step of duration at the speed omega + alpha*t; the
- * run's totals updated.  Nothing when the interval had no solver step. */
+/* interval.write_interval, then interval.write_envelope: the step whose statistics are in run->stats, x and y
+ * about (x_ref, y_ref), over duration at the speed omega + alpha*t, into the run's totals and merged into its
+ * interval (run->interval; a new one unless it continues the one before: the accumulate_interval input); that
+ * interval's outputs.  Nothing when the step had no solver step. */
 void rb_interval_outputs(struct Instance *inst, const RbBearingRefs *r, RbBearingRun *run, double x_ref, double y_ref,
-                         double omega, double alpha, double duration);
+                         double omega, double alpha, double duration, int continues);
 
 /* interval.minimum_load_warning, once per run: logged with the prefix before the message */
 void rb_warn_minimum_load(struct Instance *inst, const RbBearingRefs *r, RbBearingRun *run, const char *prefix);
