@@ -21,7 +21,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from fmu_src.build_machinery import container_build, native_build
+from fmu_src.build_machinery import native_build, system_build
 from fmu_src.build_machinery.build_inputs import inputs_digest, recorded_digest, write_record
 from fmu_src.build_machinery.build_lock import build_lock
 from fmu_src.build_machinery.fmu_bundle import LOADER, core_module_name, stage_bundle
@@ -176,9 +176,8 @@ def build_native_fmus(names, dest: Path) -> int:
             if not _built(f"the native SSP {system}",
                           lambda: build_system(dest / "fmi2", dest / described.ssp_name, system)):
                 return 1
-        packed = f"{container_build.CONTAINER_NAME}.fmu"
-        if not _built(packed, lambda: build_container(dest / "fmi2", dest / packed)):
-            return 1
+            if not _built(f"{system}.fmu", lambda: build_system_fmu(dest / "fmi2", dest / f"{system}.fmu", system)):
+                return 1
     return 0
 
 
@@ -200,11 +199,13 @@ def attach_reference_results(dest: Path, names, native: bool) -> str:
         for fmu in flavours:
             ref.attach(fmu, ref.reference_files(fmu, experiment, reference))
             attached.append(fmu)
-    system = dest / "native" / f"{container_build.CONTAINER_NAME}.fmu"
-    if native and set(names) == set(FMUS) and system.is_file():
-        experiment = ref.Experiment(**container_build.REFERENCE_EXPERIMENT)
-        ref.attach(system, ref.reference_files(system, experiment, ref.run_experiment(system, experiment)))
-        attached.append(system)
+    from harness.engine.builtin_system import SYSTEMS
+    for name in SYSTEMS if native and set(names) == set(FMUS) else ():
+        system = dest / "native" / f"{name}.fmu"
+        if system.is_file():
+            experiment = ref.Experiment(**system_build.REFERENCE_EXPERIMENT)
+            ref.attach(system, ref.reference_files(system, experiment, ref.run_experiment(system, experiment)))
+            attached.append(system)
     return f"reference results ({ref.FOLDER}/) in {len(attached)} FMUs"
 
 
@@ -219,12 +220,13 @@ def _built(what: str, make) -> bool:
     return True
 
 
-def build_container(fmu_dir: Path, path: Path, starts: dict | None = None) -> Path:
-    """The built-in system on the native FMI 2.0 FMUs in ``fmu_dir`` as one FMU (see fmu_src/build_machinery/container_build.py)."""
-    from harness.engine.builtin_system import builtin_system
+def build_system_fmu(fmu_dir: Path, path: Path, name: str = "EVCompressor") -> Path:
+    """The built-in system ``name`` on the native FMI 2.0 FMUs in ``fmu_dir`` as one FMU (see
+    fmu_src/build_machinery/system_build.py)."""
+    from harness.engine.builtin_system import SYSTEMS, builtin_system
     from harness.engine.master import dependency_order
-    system = builtin_system(fmu_dir)
-    return container_build.build_container(system, dependency_order(system), "RotorBearing", path, starts=starts)
+    system = builtin_system(fmu_dir, name)
+    return system_build.build_system_fmu(system, dependency_order(system), SYSTEMS[name].rotor, path)
 
 
 def build_system(fmu_dir: Path, path: Path | None = None, name: str = "EVCompressor") -> Path:

@@ -428,10 +428,10 @@ def bench_native(path: str, quick: bool, numba_steps_per_s: float) -> dict:
 
 
 def bench_container(path: Path, quick: bool, native_coupled_rtf: float) -> dict:
-    """EVCompressor.fmu (the native system as one FMU, inner step 1e-4 s) in fmpy's doStep loop,
+    """EVCompressor.fmu (the native system as one FMU, coupling step 1e-4 s) in fmpy's doStep loop,
     by communication step; at 1e-4 s against the harness on the same FMUs (measured in the same
     run), and at 1e-2 s against the native RotorBearing alone (its floor: the bearing's kernel),
-    interleaved.  Skipped when the build made no container (no C compiler)."""
+    interleaved.  Skipped when the build made no system FMU (no C compiler)."""
     if not path.is_file():
         print(f"bench: {path} does not exist: evcompressor_fmu_rtf skipped", file=sys.stderr)
         return {}

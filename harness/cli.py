@@ -31,7 +31,7 @@ def _simulate(args) -> int:
     result = simulate(args.system, stop_time=args.stop_time, step=args.step, parameters=parameters,
                       outputs=outputs, algorithm=args.algorithm, out=args.out, native=args.native,
                       engine=args.engine, progress=args.progress if args.progress is not None else sys.stderr.isatty(),
-                      model=args.model)
+                      model=args.model, output_interval=args.output_interval)
     print(f"wrote {args.out / 'result.csv'} and {args.out / 'result.npz'}: {len(result)} rows, "
           f"{len(result.dtype.names) - 1} columns, t = {result['time'][0]:g} .. {result['time'][-1]:g} s")
     return 0
@@ -70,6 +70,10 @@ def build_parser(prog: str = "python -m harness") -> argparse.ArgumentParser:
                      help="end of the run [s] (default: the system's DefaultExperiment, else 0.5)")
     sim.add_argument("--step", dest="step", type=float, default=DEFAULT_STEP,
                      help=f"communication step [s] (default {DEFAULT_STEP:g})")
+    sim.add_argument("--output-interval", dest="output_interval", type=float, default=None, metavar="SECONDS",
+                     help="one row per interval of this length (a whole number of steps), the rotors' interval "
+                          "outputs over it: what the system FMU shows a host that steps it at this interval "
+                          "(default: every step)")
     sim.add_argument("--set", dest="set", action="append", default=[], metavar="Component.variable=VALUE",
                      help="override a parameter or input start value (repeatable)")
     sim.add_argument("--outputs", dest="outputs", action="append", default=None, metavar="C.v[,C.v...]",

@@ -52,6 +52,12 @@ def main():
         ex.add_local_slave(CosimLocalSlave(fmu_path=f"{fmu_dir}/{name}.fmu", instance_name=name))
         start = {("Unbalance", "unbalance"): 1e-6} if name == "Unbalance" else None
         out[f"alone_{name}"] = series(ex, name, variable, 20_000_000, step_ns, start)
+    # the system FMUs at a system tool's step of 10 ms: an interval output, over the whole step
+    for name in ("EVCompressor", "EVCompressor2B"):
+        ex = CosimExecution.from_step_size(step_size=10_000_000)
+        ex.add_local_slave(CosimLocalSlave(fmu_path=f"{fmu_dir}/native/{name}.fmu", instance_name=name))
+        variable = "x_p2p" if name == "EVCompressor" else "bearing_a.x_p2p"
+        out[f"system_fmu_{name}"] = series(ex, name, variable, 200_000_000, 10_000_000)
     print(json.dumps(out))
 
 

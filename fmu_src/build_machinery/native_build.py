@@ -31,7 +31,7 @@ NATIVE = Path(__file__).resolve().parents[1] / "native"
 #: the C sources' rooms: fmi/ (the FMI 2.0 and 3.0 glue and the instance), models/ (one file per
 #: model), physics/ (the kernels, the bearing, the envelope, the drive, the stepping); an FMU's
 #: sources/ holds them side by side
-ROOMS = ("fmi", "models", "physics")
+ROOMS = ("fmi", "models", "physics")   # and system/: the system FMUs' composite (system_build.py)
 #: each native model's C file stem (the registry's)
 MODEL_SOURCE = {m.name: m.native for m in registry.NATIVE}
 COMMON = ["stepping.c", "instance.c", "stepping.h", "units.h", "variables.h", "model.h", "instance.h"]
@@ -115,12 +115,13 @@ def compilers() -> dict[str, str | None]:
     return {"linux": shutil.which(LINUX_CC), "windows": shutil.which(WINDOWS_CC), "aarch64": shutil.which(AARCH64_CC)}
 
 
-def _compile(compiler: str, platform: str, sources: Path, headers: Path, target: Path, c_files) -> None:
+def _compile(compiler: str, platform: str, sources: Path, headers: Path, target: Path, c_files,
+             libraries=("m",)) -> None:
     files = [str(sources / f) for f in c_files]
     command = [compiler, *CFLAGS, "-shared", "-I", str(sources), "-I", str(headers), "-o", str(target), *files]
     if platform in ("linux", "aarch64"):
         command[1:1] = ["-fPIC", "-fvisibility=hidden"]
-        command.append("-lm")
+        command += [f"-l{name}" for name in libraries]
     else:   # no MinGW runtime DLLs beside the FMU: the C runtime is Windows' own msvcrt
         command += ["-static", "-static-libgcc", "-Wl,--no-insert-timestamp"]
     target.parent.mkdir(parents=True, exist_ok=True)

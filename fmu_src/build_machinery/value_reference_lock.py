@@ -25,8 +25,8 @@ from rotorbearing.interface.references import LOCK
 COMMAND = "python -m fmu_src.build_machinery.value_reference_lock"
 #: where each released FMU is found in dist/, and its FMI version
 FLAVOURS = (("", 2), ("native/fmi2/", 2), ("native/fmi3/", 3))
-#: the FMUs that are one system, apart from the models (dist/native/EVCompressor.fmu)
-SYSTEM_FMUS = ("native/EVCompressor.fmu",)
+#: the FMUs that are one system, apart from the models (dist/native/EVCompressor.fmu, EVCompressor2B.fmu)
+SYSTEM_FMUS = ("native/EVCompressor.fmu", "native/EVCompressor2B.fmu")
 
 
 def declared(fmu: Path) -> tuple[int, list[tuple[str, int]]]:

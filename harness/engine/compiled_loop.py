@@ -20,9 +20,10 @@ from rotorbearing._jit import JIT_DISABLED
 
 # operations of the per-step program; a row is
 # [op, function address, component address, vr offset, count, buffer offset, index offset, instance]
-EXTERNAL, DO_STEP, GET_REAL, GET_INTEGER, SET_REAL, SET_INTEGER = range(6)
+EXTERNAL, DO_STEP, GET_REAL, GET_INTEGER, SET_REAL, SET_INTEGER, EXTERNAL_INTEGER = range(7)
 FUNCTION = {EXTERNAL: "fmi2SetReal", DO_STEP: "fmi2DoStep", GET_REAL: "fmi2GetReal",
-            GET_INTEGER: "fmi2GetInteger", SET_REAL: "fmi2SetReal", SET_INTEGER: "fmi2SetInteger"}
+            GET_INTEGER: "fmi2GetInteger", SET_REAL: "fmi2SetReal", SET_INTEGER: "fmi2SetInteger",
+            EXTERNAL_INTEGER: "fmi2SetInteger"}
 #: a chunk of steps lasts about this long [s]: the latency of Ctrl-C and of the progress bar
 CHUNK_SECONDS = 0.05
 AVAILABLE = not JIT_DISABLED and ctypes.sizeof(ctypes.c_void_p) == 8
@@ -100,6 +101,8 @@ if AVAILABLE:
                 op, function, component, vo, count, bo, io, c = program[k]
                 if op == EXTERNAL:
                     reals[bo] = external[n - first, io]
+                elif op == EXTERNAL_INTEGER:
+                    integers[bo] = np.int32(external[n - first, io])
                 elif op == SET_REAL:
                     for j in range(count):
                         reals[bo + j] = values[index[io + j]]
@@ -109,7 +112,7 @@ if AVAILABLE:
                 start = _cycles() if timed else 0
                 if op == DO_STEP:
                     status = _call_step(function, component, t, h)
-                elif op == GET_INTEGER or op == SET_INTEGER:
+                elif op == GET_INTEGER or op == SET_INTEGER or op == EXTERNAL_INTEGER:
                     status = _call_values(function, component, vr_base + 4 * vo, count, integer_base + 4 * bo)
                 else:
                     status = _call_values(function, component, vr_base + 4 * vo, count, real_base + 8 * bo)
@@ -139,7 +142,7 @@ class Program:
         self.instances = []
         self._rows, self._vr, self._index, self._reals, self._integers = [], [], [], 0, 0
         for j, (batch, _) in enumerate(external):
-            self._add(EXTERNAL, batch.fmu, batch, j)
+            self._add(EXTERNAL if batch.kind == "Real" else EXTERNAL_INTEGER, batch.fmu, batch, j)
         if algorithm == "gauss-seidel":
             for name in order:
                 self._moves(SET_REAL, plans[name].input_moves)
@@ -172,9 +175,9 @@ class Program:
         if batch is not None:
             real = op in (EXTERNAL, GET_REAL, SET_REAL)
             row[3:7] = [len(self._vr), len(batch.infos), self._reals if real else self._integers,
-                        index if op == EXTERNAL else len(self._index)]
+                        index if op in (EXTERNAL, EXTERNAL_INTEGER) else len(self._index)]
             self._vr.extend(i.value_reference for i in batch.infos)
-            if op != EXTERNAL:
+            if op not in (EXTERNAL, EXTERNAL_INTEGER):
                 self._index.extend(int(i) for i in index)
             if real:
                 self._reals += len(batch.infos)

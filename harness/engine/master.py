@@ -228,7 +228,9 @@ def co_simulate(system: System, stop_time: float, step: float, parameters: dict 
                     raise KeyboardInterrupt
             run = plan_run(system, instances, grid, parameters, outputs, inputs)
             plans, signals = _plan(system, instances, run.recorded, order)
-            external = [(instances[comp].batch([var], "Real"), function) for comp, var, function in run.profiles]
+            # an Integer input's profile value is truncated to an integer
+            external = [(instances[comp].batch([var], instances[comp].info(var).type), function)
+                        for comp, var, function in run.profiles]
             for inst in instances.values():
                 inst.timed = timing is not None
             return _run(system, instances, plans, signals, run, order, algorithm, progress, timing, interrupt,
@@ -247,8 +249,8 @@ def _profile_inputs(inputs, system, descriptions):
     for key, function in (inputs or {}).items():
         comp, var = _split_name(key, system)
         info = descriptions[comp].info(var)
-        if info.causality != "input" or info.type != "Real":
-            raise UserError(f"{key} is not a Real input: only inputs can follow a profile")
+        if info.causality != "input" or info.type not in ("Real", "Integer"):
+            raise UserError(f"{key} is not a Real or Integer input: only inputs can follow a profile")
         if (comp, var) in connected:
             raise UserError(f"{key} is connected in the system: it cannot also follow a profile")
         profiles.append((comp, var, function))

@@ -327,7 +327,7 @@ def test_no_product_code_edits_the_import_path():
 
 
 # -- the native C in rooms ------------------------------------------------------------------------
-NATIVE_ROOMS = ("fmi", "models", "physics")
+NATIVE_ROOMS = ("fmi", "models", "physics", "system")
 
 
 def _c_includes(path: Path) -> list[str]:
@@ -336,8 +336,9 @@ def _c_includes(path: Path) -> list[str]:
 
 def test_the_native_sources_live_in_their_rooms():
     """fmu_src/native/: fmi/ (the FMI glue and the instance), models/ (one file per model), physics/ (the
-    kernels, the bearing, the envelope, the drive, the stepping); physics uses no model, a model no
-    other model, and each registered C model is in models/."""
+    kernels, the bearing, the envelope, the drive, the stepping), system/ (the system FMUs' composite, which
+    loads the model FMUs and includes none of their sources); physics uses no model, a model no other
+    model, and each registered C model is in models/."""
     from rotorbearing.interface import registry
     native = FMU_SRC / "native"
     assert sorted(p.name for p in native.iterdir()) == sorted(NATIVE_ROOMS)
@@ -350,6 +351,8 @@ def test_the_native_sources_live_in_their_rooms():
         own = path.name.rpartition(".")[0]
         for header in _c_includes(path):
             room = room_of.get(header)          # None: written by the build (model_config.h, bearing_config.h)
+            if room is not None and path.parent.name == "system":
+                wrong.append(f"{path.relative_to(native)} includes {header}")
             if room == "models" and (path.parent.name == "physics"
                                      or (path.parent.name == "models" and header.rpartition(".")[0] != own)):
                 wrong.append(f"{path.relative_to(native)} includes {header}")

@@ -10,8 +10,9 @@ import fmpy
 import numpy as np
 import pytest
 
-from fmu_src.build_machinery import container_build, native_build
+from fmu_src.build_machinery import native_build
 from harness.engine import reference_results as ref
+from harness.engine.builtin_system import SYSTEMS
 from rotorbearing.interface import registry
 
 HERE = Path(__file__).resolve().parents[1]
@@ -21,13 +22,13 @@ LOAD_LINE = "double load = b->stiffness * deflection * root;"
 
 
 def built_fmus(fmu_dir):
-    """Every FMU the build wrote: pythonfmu, native FMI 2.0 and 3.0, the system FMU."""
+    """Every FMU the build wrote: pythonfmu, native FMI 2.0 and 3.0, the system FMUs."""
     return sorted(fmu_dir.glob("*.fmu")) + sorted((fmu_dir / "native").rglob("*.fmu"))
 
 
 def test_every_fmu_carries_its_reference_in_the_layered_standards_folder(fmu_dir):
     fmus = built_fmus(fmu_dir)
-    assert len(fmus) == 3 * len(registry.MODELS) + 1
+    assert len(fmus) == 3 * len(registry.MODELS) + len(SYSTEMS)
     for fmu in fmus:
         with zipfile.ZipFile(fmu) as z:
             names = set(z.namelist())
@@ -119,7 +120,7 @@ def test_verify_fmu_command(fmu_dir, tmp_path):
     outputs = json.loads((tmp_path / "verdict.json").read_text())["outputs"]
     assert len(outputs) == len(ref.read_reference(fmu_dir / "native" / "EVCompressor.fmu")[2]) > 30
     assert run.stdout.splitlines()[-2] == f"PASS: {len(outputs)} of {len(outputs)} outputs within their tolerances"
-    assert run.stderr == ""                                           # the packer's start-up chatter kept inside
+    assert run.stderr == ""
     # a user's mistake: one line, exit 2, nothing written
     for bad, said in ((tmp_path / "missing.fmu", "does not exist"), (HERE / "conftest.py", "is not an FMU")):
         run = _cli(bad, "--json", tmp_path / "bad.json")
@@ -151,9 +152,9 @@ def _c_verify(exe, fmu, folder):
                           text=True, timeout=600, env=CLEAN_ENV)
 
 
-@pytest.mark.parametrize("name", [m.name for m in registry.NATIVE] + [container_build.CONTAINER_NAME])
+@pytest.mark.parametrize("name", [m.name for m in registry.NATIVE] + list(SYSTEMS))
 def test_the_c_host_verifies_the_native_fmus_with_no_python(name, verify_host, fmu_dir, tmp_path):
-    system = name == container_build.CONTAINER_NAME
+    system = name in SYSTEMS
     fmu = fmu_dir / "native" / f"{name}.fmu" if system else fmu_dir / "native" / "fmi2" / f"{name}.fmu"
     run = _c_verify(verify_host, fmu, tmp_path / name)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]

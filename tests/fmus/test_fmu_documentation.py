@@ -15,7 +15,7 @@ FLAVOURS = {"pythonfmu": ("", 2), "native-fmi2": ("native/fmi2/", 2), "native-fm
 #: (FMU file in dist/, FMI version) of every FMU the build writes
 FMUS = {f"{model}-{flavour}": (f"{folder}{model}.fmu", version)
         for model in MODELS for flavour, (folder, version) in FLAVOURS.items()}
-FMUS["EVCompressor-container"] = ("native/EVCompressor.fmu", 2)
+FMUS.update({f"{name}-system": (f"native/{name}.fmu", 2) for name in ("EVCompressor", "EVCompressor2B")})
 ICON = {2: "model.png", 3: "terminalsAndIcons/icon.png"}
 
 

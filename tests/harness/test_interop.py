@@ -104,6 +104,18 @@ def test_each_fmu_alone_in_libcosim(libcosim):
     assert_allclose(libcosim["alone_Unbalance"][1], 1e-6 * (5500 * rb.RPM) ** 2, rtol=1e-12)
 
 
+@pytest.mark.parametrize("name, variable", [("EVCompressor", "x_p2p"), ("EVCompressor2B", "bearing_a.x_p2p")])
+def test_the_system_fmus_in_libcosim_at_10_ms_are_fmpys_run(libcosim, fmu_dir, name, variable):
+    """Another master steps the composite at a system tool's step: the interval output over each 10 ms is
+    fmpy's, bit for bit (the same binaries, the same calls)."""
+    t, values = libcosim[f"system_fmu_{name}"]
+    fmu = fmpy.simulate_fmu(str(fmu_dir / "native" / f"{name}.fmu"), stop_time=0.2, step_size=1e-2,
+                            output_interval=1e-2, output=[variable])
+    a, b = on_common_times(fmu, variable, t, values)
+    assert len(a) >= 19 and np.array_equal(a, b)
+    assert np.all(a[1:] > 0.0)
+
+
 @pytest.fixture(scope="module")
 def c_host(tmp_path_factory):
     headers = Path(fmpy.__file__).parent / "c-code"       # the FMI 2.0 headers fmpy ships

@@ -266,6 +266,10 @@ def test_two_bearing_sweep_on_dask_stores_each_bearing_s_figures(tmp_path):
     (["sweep", "--model", "one-bearing", "--vary", "speed_rpm=5000:6000:2"],
      ["--model", "'one-bearing'", "rotor-bearing", "two-bearing"]),
     (["analyze", "result.npz", "--n-balls", "many"], ["--n-balls", "'many'"]),
+    (["simulate", "--output-interval", "1.5e-4"], ["output_interval = 0.00015 is not allowed",
+                                                   "whole number of steps (step = 0.0001 s)"]),
+    (["simulate", "--output-interval", "1e-3", "--engine", "libcosim"], ["output_interval is not allowed with "
+                                                                        "engine = 'libcosim'"]),
 ])
 def test_bad_options_are_one_line_naming_the_option_the_value_and_what_is_allowed(args, words, tmp_path):
     run = cli(*args, "--out", tmp_path / "o")
