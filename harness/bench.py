@@ -234,17 +234,20 @@ def bench_scipy(quick: bool, steps_per_s: float) -> dict:
             "scipy_agreement_rel_p2p": agreement}
 
 
-def _fmu_loop(path, step, span):
+def _fmu_loop(path, step, span, starts=None):
     import fmpy
     from fmpy.fmi2 import FMU2Slave
     md = fmpy.read_model_description(path)
     unzipped = fmpy.extract(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
+    integers = {v.name for v in md.modelVariables if v.type == "Integer"}
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
                     instanceName="bench")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
+    for name, value in (starts or {}).items():
+        (fmu.setInteger if name in integers else fmu.setReal)([vr[name]], [value])
     fmu.exitInitializationMode()
     wanted = [vr["x"], vr["y"]]
     n = int(round(span / step))
@@ -445,6 +448,28 @@ def bench_container(path: Path, quick: bool, native_coupled_rtf: float) -> dict:
             "evcompressor_fmu_ratio_to_rotor_bearing_0.01": alone}
 
 
+#: the quasi-static fidelity's run: a drive cycle's 0.1 s step, an unbalance turning with the rotor (every
+#: step solves ROTOR_SAMPLES x CAGE_SAMPLES equilibria)
+QUASI_STATIC = {"step": 0.1, "starts": {"fidelity": 1, "unbalance": 2e-6}}
+
+
+def bench_quasi_static(path: Path, quick: bool) -> dict:
+    """The native RotorBearing with fidelity 1 in fmpy's doStep loop at 0.1 s (simulated s per wall s), and
+    against the same FMU's ball dynamics at the same step (measured in the same run, interleaved)."""
+    if not path.is_file():
+        print(f"bench: {path} does not exist: quasi_static_rtf skipped", file=sys.stderr)
+        return {}
+    step, starts = QUASI_STATIC["step"], QUASI_STATIC["starts"]
+    span = 50.0 if quick else 200.0
+    fast, ratios = [], []
+    for _ in range(3 if quick else 5):
+        rtf = _fmu_loop(str(path), step, span, starts)
+        dynamic = _fmu_loop(str(path), step, 0.5 if quick else 2.0, {"unbalance": starts["unbalance"]})
+        fast.append(rtf)
+        ratios.append(rtf / dynamic)
+    return {"quasi_static_rtf": statistics.median(fast), "quasi_static_speedup_0.1": statistics.median(ratios)}
+
+
 def _engines() -> list[str]:
     """The engines that can run here (libcosim needs libcosimpy)."""
     import importlib.util
@@ -506,6 +531,7 @@ def run_bench(json_path=None, quick: bool = False, progress: bool = True) -> dic
              ("container", lambda: bench_container(dist_dir() / "native" / "EVCompressor.fmu", quick,
                                                    figures["native_coupled_rtf"])),
              ("native doStep in a C host", lambda: bench_native_dostep(native_fmu)),
+             ("quasi-static fidelity", lambda: bench_quasi_static(Path(native_fmu), quick)),
              ("drive cycle", lambda: bench_drive_cycle(quick)),
              ("faults", lambda: bench_faults(quick)), ("3D contact", lambda: bench_kernel_3d(quick)),
              ("timing noise", lambda: bench_fault_off_against_main(quick)),

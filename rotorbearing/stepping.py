@@ -14,6 +14,7 @@ from .errors import INT32_MAX, ParameterError
 OK = 0
 NOT_FINITE = 1
 BEYOND_LIMIT = 2
+NO_EQUILIBRIUM = 3     # the quasi-static fidelity's Newton did not reach the bearing's equilibrium
 
 #: Default of max_solver_steps_per_step: about 10 s of the native kernel's work (it does about
 #: 9.5 million RK4 steps a second), so that a host's mistake (a communication step of 1e10 s, or

@@ -36,6 +36,8 @@ DEFAULT_COUPLING_STEP = 1e-4      # s, the harness's default step
 #: MotorLoad's parameters exposed with its one unconnected input, speed_command: the switch that makes the
 #: drive follow it, and the compressor's load torque T0 + k*omega^2
 EXPOSED_PARAMETERS = ("use_speed_command", "load_torque_constant", "load_torque_coefficient")
+#: the rotor's parameters exposed, where it has them: the quasi-static fidelity for long drive cycles
+ROTOR_PARAMETERS = ("fidelity",)
 #: RotorBearing's outputs of the contact in three dimensions: the built-in system keeps contact_model 0 (its
 #: RotorBearing's parameters are not exposed), where they are always 0, so the system leaves them out
 THREE_DIMENSIONAL_OUTPUTS = ("z", "vz", "az", "bearing_force_z", "bearing_moment_x", "bearing_moment_y",
@@ -90,7 +92,9 @@ def _notes(rotor: str) -> dict:
         "limits": [
             "No FMU state get/set or serialization.",
             f"{rotor}'s and Unbalance's parameters are those of the built-in system; only MotorLoad's speed command, "
-            "its switch and the load torque's are exposed.",
+            "its switch and the load torque's are exposed" + (", and RotorBearing's fidelity (1: quasi-static, for "
+                                                             "long drive cycles at long steps)." if rotor == "RotorBearing"
+                                                             else "."),
             "The totals (energy_loss, the lives) cover the whole run and do not depend on the host's step.",
             "EVCompressor.fmu's local variables motorload.omega, motorload.alpha, motorload.rotor_angle and "
             "rotor.RotorBearing.friction_torque (the drive's signals and the rotor's friction, as its first packing "
@@ -110,6 +114,7 @@ def _exposed(system, order, rotor: str, tables: dict) -> list[tuple[str, Variabl
     connected = {(c.end_element, c.end_connector) for c in system.connections}
     exposed = [(drive, v) for v in tables[drive]
                if (v.causality == "input" and (drive, v.name) not in connected) or v.name in EXPOSED_PARAMETERS]
+    exposed += [(rotor, v) for v in tables[rotor] if v.causality == "parameter" and v.name in ROTOR_PARAMETERS]
     exposed += [(rotor, v) for v in tables[rotor] if v.causality == "output" and not (
         rotor == "RotorBearing" and v.name in THREE_DIMENSIONAL_OUTPUTS)]
     return signals + exposed

@@ -144,11 +144,12 @@ def check_profile(profile: np.ndarray, where: str = "profile") -> np.ndarray:
 def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade: float = 2.5, n_balls: int = 11,
                     progress: bool = True, native: bool = False, figure: bool = True,
                     viscosity_40: float = CYCLE_OIL[0], viscosity_100: float = CYCLE_OIL[1],
-                    engine: str = "harness") -> dict:
+                    engine: str = "harness", fidelity: int = 0) -> dict:
     """Run the cycle; write drive_cycle.csv, drive_cycle.json, drive_cycle.png into ``out``.
     The oil's viscosity follows its curve through ``viscosity_40`` and ``viscosity_100`` [m^2/s]
     at the profile's oil temperature (both 0: RotorBearing's lubricant_viscosity holds).
-    ``engine`` is one of ``harness.ENGINES``."""
+    ``engine`` is one of ``harness.ENGINES``; ``fidelity`` RotorBearing's (1: quasi-static, the cycle's
+    friction and lives without the balls' dynamics)."""
     from harness.engine.run import simulate
     profile = check_profile(default_profile() if profile is None else profile)
     if not (math.isfinite(step) and 1e-5 <= step <= 0.1):
@@ -167,7 +168,9 @@ def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade
     conditions = {f"RotorBearing.{name}": follows(2 + i, KELVIN if i < 3 else 0.0)
                   for i, name in enumerate(CONDITION_INPUTS)}
     top = float(np.max(np.abs(profile[:, 1]))) or 1.0
-    parameters = {"MotorLoad.use_speed_command": 1, "RotorBearing.n_balls": n_balls,
+    if fidelity not in (0, 1):
+        raise UserError(f"fidelity = {fidelity!r} is not allowed: must be 0 (the balls' dynamics) or 1 (quasi-static)")
+    parameters = {"MotorLoad.use_speed_command": 1, "RotorBearing.n_balls": n_balls, "RotorBearing.fidelity": fidelity,
                   "Unbalance.balance_grade": balance_grade, "Unbalance.service_speed_rpm": top,
                   "RotorBearing.viscosity_40": viscosity_40, "RotorBearing.viscosity_100": viscosity_100}
     from harness.engine.system import default_ssp
@@ -179,6 +182,7 @@ def run_drive_cycle(out, profile=None, step: float = DEFAULT_STEP, balance_grade
     wall = time.perf_counter() - start
     table = _table(result)
     summary = _summary(table, duration, step, wall, balance_grade, n_balls, native)
+    summary["fidelity"] = fidelity
     summary["viscosity_40_m2_s"], summary["viscosity_100_m2_s"] = viscosity_40, viscosity_100
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -269,6 +273,9 @@ def add_parser(commands) -> argparse.ArgumentParser:
     cycle.add_argument("--quiet", dest="quiet", action="store_true", help="no progress display")
     cycle.add_argument("--native", dest="native", action="store_true", help=NATIVE_HELP)
     cycle.add_argument("--engine", dest="engine", choices=ENGINES, default="harness", help=ENGINE_HELP)
+    cycle.add_argument("--fidelity", dest="fidelity", type=int, choices=(0, 1), default=0,
+                       help="RotorBearing's fidelity: 0 the balls' dynamics (default), 1 quasi-static (the friction "
+                            "and lives without the vibration, for long cycles at steps up to 0.1 s)")
     cycle.set_defaults(run=run)
     return cycle
 
@@ -278,7 +285,8 @@ def run(args) -> int:
     profile = read_profile(args.profile) if args.profile is not None else None
     s = run_drive_cycle(args.out, profile=profile, step=args.step, balance_grade=args.balance_grade,
                         n_balls=args.n_balls, progress=not args.quiet, native=args.native,
-                        viscosity_40=args.viscosity_40, viscosity_100=args.viscosity_100, engine=args.engine)
+                        viscosity_40=args.viscosity_40, viscosity_100=args.viscosity_100, engine=args.engine,
+                        fidelity=args.fidelity)
     print(f"drive cycle of {s['duration_s']:g} s: friction energy {s['energy_loss_j']:.1f} J (mean "
           f"{s['mean_power_loss_w']:.2f} W), vibration up to {s['max_displacement_rms_um']:.3f} µm rms, contact "
           f"pressure up to {s['max_contact_pressure_mpa']:.0f} MPa, L10 {s['l10_life_h']:.3g} h, L10m "

@@ -41,7 +41,7 @@ BEARING_C = c_pair("contact", "faults", "kinematics", "envelope", "bearing_run",
 
 MODELS = (
     Model("RotorBearing", "rotor_bearing", "rotor_bearing", BEARING_C + c_pair("contact_3d", "one_bearing_kernel",
-                                                                            "one_bearing_kernel_3d")),
+                                                                            "one_bearing_kernel_3d", "static_contact")),
     Model("MotorLoad", "motor_load", "motor_load", c_pair("drive")),
     Model("Unbalance", "unbalance", "unbalance", c_pair("drive")),
     Model("TwoBearingRotor", "two_bearing_rotor", "two_bearing", BEARING_C + c_pair("two_bearing_kernel")),

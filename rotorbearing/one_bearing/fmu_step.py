@@ -19,7 +19,7 @@ from .._jit import njit
 from ..bearing import contact, contact_3d, interval_outputs as interval
 from ..bearing.kinematics import ball_passage_frequency, cage_ratio
 from ..bearing.limits import MAX_BALLS
-from . import kernel, kernel_3d
+from . import kernel, kernel_3d, kernel_quasi_static
 
 #: the outputs at the communication point (a kernel record, then f_vc), then the interval's, then the
 #: axial motion's and the three-dimensional contact's at the communication point (0 with contact_model 0)
@@ -36,8 +36,8 @@ _RECORD_SIZE = len(kernel.RECORD_COLUMNS)
 #: ``pack``'s layout: the model's constants, the bearing's (interval.C_*), the ball tables (cos, sin), the
 #: life's weights (contact_3d.life_weights)
 (P_SOLVER_STEP, P_CAGE_RATIO, P_MASS, P_DAMPING, P_STIFFNESS, P_RADIAL_LOAD, P_UNBALANCE, P_LIMIT,
- P_N_BALLS, P_CONTACT_MODEL, P_GROOVE_DISTANCE, P_LEVER, P_SPRING_STIFFNESS, P_AXIAL_FORCE) = range(14)
-P_BEARING = 14
+ P_N_BALLS, P_CONTACT_MODEL, P_GROOVE_DISTANCE, P_LEVER, P_SPRING_STIFFNESS, P_AXIAL_FORCE, P_FIDELITY) = range(15)
+P_BEARING = 15
 P_BALLS = P_BEARING + interval.C_SIZE
 
 #: the work array's layout: kernel statistics, the run's totals (interval.T_*), the interval accumulator
@@ -59,7 +59,7 @@ def pack(p, constants: interval.BearingConstants, axial: tuple) -> np.ndarray:
     ball_cos, ball_sin = contact.ball_tables(p.n_balls)
     model = (p.solver_step, cage_ratio(p.inner_race_radius, p.outer_race_radius), p.rotor_mass, p.damping,
              p.contact_stiffness, p.radial_load, p.unbalance, p.displacement_limit, float(p.n_balls),
-             float(p.contact_model), *axial, p.axial_load + p.axial_preload)
+             float(p.contact_model), *axial, p.axial_load + p.axial_preload, float(p.fidelity))
     weights = contact_3d.life_weights(p.ball_diameter / constants.pitch_diameter)
     return np.concatenate((np.array(model), constants.as_array(), ball_cos, ball_sin, weights))
 
@@ -104,7 +104,14 @@ def step(s, fault, packed, work, n_steps, h_last, duration, omega, alpha, f_ext_
     rot_a = f_rot * math.cos(f_rot_phase)
     rot_b = f_rot * math.sin(f_rot_phase)
     contact.reset_stats(stats)
-    if packed[P_CONTACT_MODEL] == 1.0:
+    if packed[P_FIDELITY] == 1.0:
+        status = kernel_quasi_static.quasi_static_advance(s, duration, omega, alpha, packed[P_CAGE_RATIO], clearance,
+                                                          packed[P_STIFFNESS], fix_x, f_ext_y, rot_a, rot_b,
+                                                          packed[P_UNBALANCE], ball_cos, ball_sin, packed[P_LIMIT],
+                                                          stats)
+        # the step is taken whole or not at all: as many solver steps as its dynamic run would count
+        done = (n_steps + (1 if h_last > 0.0 else 0)) if status == stepping.OK else 0
+    elif packed[P_CONTACT_MODEL] == 1.0:
         status, done = kernel_3d.advance_3d(s, n_steps, packed[P_SOLVER_STEP], h_last, omega, alpha,
                                             packed[P_CAGE_RATIO], packed[P_MASS], packed[P_DAMPING], clearance,
                                             packed[P_STIFFNESS], packed[P_GROOVE_DISTANCE], packed[P_LEVER],

@@ -127,6 +127,10 @@ class RotorBearingModel(SteppedModel):
     def divergence_message(self, status: int, t_fail: float) -> str:
         p = self.params
         x, y = self.state[0], self.state[1]
+        if status == stepping.NO_EQUILIBRIUM:
+            return (f"the bearing's quasi-static equilibrium was not found in the step from {t_fail:.9g} s after the "
+                    f"start (fidelity = 1; last state x = {x:.6g} m, y = {y:.6g} m; operating clearance = "
+                    f"{self.clearance:.6g} m): set fidelity = 0 to run the balls' dynamics")
         why = ("the state became non-finite" if status == stepping.NOT_FINITE else
                f"the displacement exceeded displacement_limit = {p.displacement_limit:.6g} m")
         axial = f", z = {self.state[6]:.6g} m" if self.three_dimensional else ""

@@ -109,6 +109,13 @@ class RotorBearingParameters:
                                            "rotor moves along +z (contact_model 1)"))
     z_start: float = field(default=0.0, metadata=_meta("m", "initial axial displacement (contact_model 1)"))
     vz_start: float = field(default=0.0, metadata=_meta("m/s", "initial axial velocity (contact_model 1)"))
+    # -- the quasi-static fidelity (rotorbearing/one_bearing/kernel_quasi_static.py): off by default
+    fidelity: int = field(
+        default=0, metadata=_meta("", "0: the balls' dynamics, RK4 at solver_step (the paper's model); 1: "
+                                      "quasi-static, each communication step the rotor in its bearing's equilibrium "
+                                      "under the step's loads over the angles it sweeps (friction, film, kappa, "
+                                      "lives and the minimum load as before; no vibration: acceleration_rms 0, the "
+                                      "displacement's spread the equilibrium's), for long drive cycles at long steps"))
 
     def __post_init__(self):
         validate(self)
@@ -172,6 +179,7 @@ _ROTOR_RANGES = {
 _ROTOR_INTEGER_RANGES = {
     "max_solver_steps_per_step": STEP_LIMIT_RANGE,
     "contact_model": (0, 1),
+    "fidelity": (0, 1),
 }
 #: what only the three-dimensional contact acts on: 0 with the radial one
 AXIAL_ONLY = ("axial_load", "axial_preload", "preload_spring_stiffness", "z_start", "vz_start")
@@ -191,6 +199,7 @@ def validate(p: RotorBearingParameters) -> None:
     check_fields(p, RANGES, INTEGER_RANGES, unit_of)
     p.bearing    # its own checks: geometry, defect, envelope
     check_contact_model(p)
+    check_fidelity(p)
     for name in ("x_start", "y_start", "z_start"):
         if abs(getattr(p, name)) >= p.displacement_limit:
             raise ParameterError(
@@ -220,6 +229,21 @@ def check_contact_model(p) -> None:
             f"radial_clearance = {p.radial_clearance!r} is not allowed with contact_model = 1: must be smaller than "
             f"the grooves' curvature centres' distance (f_i + f_o - 1) ball_diameter = {groove_distance:.6g} [m] "
             f"(f_i, f_o the races' groove conformities)")
+
+
+#: what the quasi-static fidelity does not solve: the three-dimensional contact, the surface faults
+QUASI_STATIC_EXCLUDES = ("contact_model", "defect_location", "outer_waviness_amplitude", "inner_waviness_amplitude")
+
+
+def check_fidelity(p) -> None:
+    """fidelity 1 solves the paper's radial contact without faults (their effect is the balls' dynamics)."""
+    if p.fidelity == 0:
+        return
+    for name in QUASI_STATIC_EXCLUDES:
+        if getattr(p, name) != 0:
+            raise ParameterError(
+                f"{name} = {getattr(p, name)!r} is not allowed with fidelity = 1: must be 0 (the quasi-static "
+                f"equilibrium is that of the radial contact without surface faults; set fidelity = 0)")
 
 
 _FIELDS = {f.name: f for f in dataclasses.fields(RotorBearingParameters)}

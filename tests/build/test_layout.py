@@ -52,7 +52,8 @@ CORE_FLOORS = {"rotorbearing._jit": 0, "rotorbearing.errors": 0, "rotorbearing.u
                "rotorbearing.bearing": 2, "rotorbearing.drive": 2,
                "rotorbearing.analysis": 8, "rotorbearing.reference": 8, "rotorbearing.interface": 8}
 ROTOR_MODELS = ("rotorbearing.one_bearing", "rotorbearing.two_bearing")
-ROTOR_MODEL_FLOORS = {"parameters": 3, "kernel": 4, "kernel_3d": 4, "fmu_step": 5, "model": 6, "fmu_run": 7, "": 7}
+ROTOR_MODEL_FLOORS = {"parameters": 3, "kernel": 4, "kernel_3d": 4, "kernel_quasi_static": 4, "fmu_step": 5,
+                      "model": 6, "fmu_run": 7, "": 7}
 
 
 def core_floor(name: str) -> int | None:

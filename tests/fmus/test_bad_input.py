@@ -26,8 +26,8 @@ SYSTEM = ("RotorBearing", "MotorLoad", "Unbalance")
 #: after initialization, per Integer parameter 3 + 2, per input 7 values before and 7
 #: while stepping + wrong type, per calculated parameter 1 (set), and 8 bad calls (5 bad
 #: steps, 2 too long, the unknown reference) and a tiny step; a variable added without its
-#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 2294)
-EXPECTED_CASES = {"RotorBearing": 735, "MotorLoad": 156, "Unbalance": 116, "TwoBearingRotor": 1287}
+#: cases, or cases lost, changes these (docs/rotorbearing-fmu.md gives the total, 2299)
+EXPECTED_CASES = {"RotorBearing": 740, "MotorLoad": 156, "Unbalance": 116, "TwoBearingRotor": 1287}
 REAL_VALUES, INTEGER_VALUES = 7, 3
 
 
@@ -188,4 +188,4 @@ def test_the_harness_refuses_bad_values_for_every_parameter(fmu_dir):
                                      outputs=["RotorBearing.x"])
                 assert names_the_refused_value(str(info.value), v.name, value), (component, v.name, value,
                                                                                  str(info.value))
-    assert tried == 358, tried      # 3 non-finite or absurd values per parameter, plus 0 and -1 where excluded
+    assert tried == 362, tried      # 3 non-finite or absurd values per parameter, plus 0 and -1 where excluded

@@ -221,6 +221,24 @@ def test_drive_cycle_writes_its_files_and_its_summary_is_the_tables(fmu_dir, tmp
         np.count_nonzero(table["minimum_load_ratio_1"][stepping] < 1.0) * 0.01)
 
 
+def test_the_built_in_drive_cycle_quasi_static_has_the_dynamic_runs_friction_energy(fmu_dir, tmp_path, monkeypatch):
+    """The built-in 60 s cycle (cold start, the paper's 6 N load, balance grade 2.5) on the native FMUs at
+    1e-2 s: with fidelity 1 the friction energy is the dynamic run's to 1e-3 (measured 3.8e-5), the run
+    faster; the lives longer, by the load the balls' dynamics add at the paper's light load (see
+    docs/rotorbearing-fmu.md), and no vibration: no acceleration."""
+    from harness.studies.drive_cycle import run_drive_cycle
+    monkeypatch.setenv("ROTORBEARING_DIST", str(fmu_dir))
+    runs = {f: run_drive_cycle(tmp_path / str(f), progress=False, native=True, figure=False, fidelity=f)
+            for f in (0, 1)}
+    dynamic, static = runs[0], runs[1]
+    assert static["fidelity"] == 1 and dynamic["fidelity"] == 0
+    assert static["energy_loss_j"] == pytest.approx(dynamic["energy_loss_j"], rel=1e-3)
+    assert static["mean_power_loss_w"] == pytest.approx(dynamic["mean_power_loss_w"], rel=1e-3)
+    assert static["l10m_life_h"] > dynamic["l10m_life_h"] and static["l10r_life_h"] > dynamic["l10r_life_h"]
+    assert static["max_acceleration_rms_m_s2"] == 0.0 < dynamic["max_acceleration_rms_m_s2"]
+    assert static["min_lambda"] == pytest.approx(dynamic["min_lambda"], rel=2e-2)
+
+
 def test_drive_cycle_conditions_reach_the_bearing(fmu_dir, tmp_path, monkeypatch):
     from harness.studies.drive_cycle import read_profile, run_drive_cycle
     from rotorbearing.bearing import clearance, lubrication

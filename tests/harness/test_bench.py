@@ -14,7 +14,7 @@ KEYS = {"kernel_steps_per_s", "scipy_ratio", "fmu_rtf_dostep_1e-05", "fmu_rtf_do
         "sweep_points_per_s_1", "sweep_points_per_s_2", "sweep_scaling_efficiency", "fmu_start_cold_s",
         "fmu_start_warm_s", "evcompressor_fmu_rtf", "machine", "native_coupled_rtf", "native_coupled_rtf_0.01",
         "two_bearing_kernel_steps_per_s", "two_bearing_kernel_ratio_to_rotorbearing", "kernel_3d_ratio",
-        "kernel_3d_preloaded_ratio", "kernel_3d_steps_per_s"}
+        "kernel_3d_preloaded_ratio", "kernel_3d_steps_per_s", "quasi_static_rtf", "quasi_static_speedup_0.1"}
 
 
 def test_quick_bench_writes_every_figure(tmp_path, fmu_dir):

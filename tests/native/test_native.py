@@ -92,6 +92,13 @@ ROTOR_CASES = {
                                      1e-4),
     "3D contact, hybrid bearing, own grooves": ({"n_balls": 10, "contact_model": 1, "axial_preload": 40.0, **HYBRID},
                                                 None, 1e-4),
+    # the quasi-static fidelity: the equilibria at long steps, a rotating load and a ramp, the envelope changing
+    "quasi-static, ramp with unbalance and F_rot, long steps": (
+        {"n_balls": 9, "fidelity": 1, "unbalance": 2e-6},
+        lambda k, t: {"omega": 300.0 + 400.0 * t, "alpha": 400.0, "F_rot": 2.0, "F_rot_phase": 0.4 + t,
+                      "oil_temperature": 293.15 + 20.0 * t}, 1e-2),
+    "quasi-static, no rotating load, a step not a whole number of solver steps": (
+        {"fidelity": 1, "radial_load": 60.0}, None, 1.23e-2),
 }
 MOTOR_CASES = {
     "ramped profile": ({"ramp_start": 0.02, "ramp_time": 0.1, "speed_start_rpm": 1000.0, "speed_end_rpm": 6000.0},
@@ -245,7 +252,8 @@ def test_unbalance_native_equals_pythonfmu(case, fmu_dir, native):
                                           "defect and both wavinesses, ramp with forces",
                                           "preload (a warm inner ring)", "viscosity curve with dilution",
                                           "3D contact, ramp with F_ext_z and forces",
-                                          "3D contact, step not a whole number of solver steps")),
+                                          "3D contact, step not a whole number of solver steps",
+                                          "quasi-static, ramp with unbalance and F_rot, long steps")),
     *(("TwoBearingRotor", case) for case in ("9 and 10 balls, the load off the centre, static and couple unbalance",
                                              "ramp (alpha != 0) with F_rot and M_rot",
                                              "bearing a: ball defect and outer-race waviness",

@@ -143,6 +143,17 @@ def test_a_larger_coupling_step_is_a_parameter_and_bad_values_are_refused(fmu_di
         system_run(fmu, system, 1e-2, start_values={"coupling_step": 0.0})
 
 
+def test_the_quasi_static_fidelity_at_a_long_host_step_keeps_the_friction(fmu_dir):
+    """EVCompressor.fmu stepped at 0.1 s with the rotor's fidelity 1 (the bearing's equilibrium each
+    inner step): the friction energy over 0.2 s is the dynamic run's at the same host step to 1e-3."""
+    fmu = fmu_of(fmu_dir, "EVCompressor")
+    dynamic = system_run(fmu, "EVCompressor", 0.1)
+    static = system_run(fmu, "EVCompressor", 0.1, start_values={"fidelity": 1})
+    assert static["energy_loss"][-1] == pytest.approx(dynamic["energy_loss"][-1], rel=1e-3)
+    assert static["friction_torque"][-1] == pytest.approx(dynamic["friction_torque"][-1], rel=1e-3)
+    assert not np.array_equal(static["x_p2p"], dynamic["x_p2p"])
+
+
 def test_it_validates_clean_with_the_drives_input_and_the_rotors_outputs(fmu_dir, system):
     fmu = fmu_of(fmu_dir, system)
     assert validate_fmu(str(fmu)) == []
@@ -153,8 +164,10 @@ def test_it_validates_clean_with_the_drives_input_and_the_rotors_outputs(fmu_dir
     for v in md.modelVariables:
         by_causality.setdefault(v.causality, []).append(v.name)
     assert by_causality["input"] == ["speed_command"]
-    assert sorted(by_causality["parameter"]) == ["coupling_step", "load_torque_coefficient", "load_torque_constant",
-                                                 "use_speed_command"]
+    rotor_parameters = ["fidelity"] if system == "EVCompressor" else []
+    assert sorted(by_causality["parameter"]) == sorted(["coupling_step", "load_torque_coefficient",
+                                                        "load_torque_constant", "use_speed_command",
+                                                        *rotor_parameters])
     rotor_name = SYSTEMS[system].rotor
     rotor = fmpy.read_model_description(str(fmu_dir / "native" / "fmi2" / f"{rotor_name}.fmu"))
     outputs = [v.name for v in rotor.modelVariables if v.causality == "output"

@@ -52,10 +52,29 @@ static int check_contact_model(Instance *inst, char *msg, size_t size) {
     return 0;
 }
 
+/* parameters.check_fidelity: the quasi-static equilibrium is the radial contact's, without surface faults */
+static int check_fidelity(Instance *inst, char *msg, size_t size) {
+    if ((int)V(fidelity) == 0) return 0;
+    const char *names[4] = {"contact_model", "defect_location", "outer_waviness_amplitude", "inner_waviness_amplitude"};
+    double values[4] = {V(contact_model), V(defect_location), V(outer_waviness_amplitude), V(inner_waviness_amplitude)};
+    for (int i = 0; i < 4; i++) {
+        if (values[i] != 0.0) {
+            char a[64];
+            if (i < 2) snprintf(a, sizeof a, "%d", (int)values[i]);
+            else format_value(a, sizeof a, values[i]);
+            snprintf(msg, size, "%s = %s is not allowed with fidelity = 1: must be 0 (the quasi-static equilibrium is "
+                     "that of the radial contact without surface faults; set fidelity = 0)", names[i], a);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* the relations between parameters (parameters.validate): the bearing's, then the rotor's */
 static int check_geometry(Instance *inst, char *msg, size_t size) {
     if (rb_check_bearing_geometry(inst, &BEARING, msg, size) != 0
-        || rb_check_bearing_envelope(inst, &BEARING, msg, size) != 0 || check_contact_model(inst, msg, size) != 0)
+        || rb_check_bearing_envelope(inst, &BEARING, msg, size) != 0 || check_contact_model(inst, msg, size) != 0
+        || check_fidelity(inst, msg, size) != 0)
         return 1;
     const char *names[3] = {"x_start", "y_start", "z_start"};
     double starts[3] = {V(x_start), V(y_start), V(z_start)};
@@ -187,14 +206,25 @@ int model_step(Instance *inst, double h, char *msg, size_t size) {
     double x_ref = m->state[0], y_ref = m->state[1];
     rb_set_conditions(inst, &BEARING, &m->bearing, &m->run);
     rb_reset_stats(m->run.stats);
-    int status = m->three_dimensional
+    int status = (int)V(fidelity) == 1
+        ? rb_quasi_static_advance(m->state, h, V(omega), V(alpha), &m->bearing, V(radial_load) + V(F_ext_x), V(F_ext_y),
+                                  rot_a, rot_b, m->run.stats)
+        : m->three_dimensional
         ? rb_advance_3d(m->state, n_steps, solver_step, h_last, V(omega), V(alpha), &m->bearing,
                         V(preload_spring_stiffness), V(radial_load) + V(F_ext_x), V(F_ext_y), axial_force(inst), rot_a,
                         rot_b, m->run.stats, &done)
         : rb_advance(m->state, n_steps, solver_step, h_last, V(omega), V(alpha), &m->bearing,
                      V(radial_load) + V(F_ext_x), V(F_ext_y), rot_a, rot_b, m->run.stats, &done);
+    /* the quasi-static step is taken whole or not at all: as many solver steps as its dynamic run would count */
+    if ((int)V(fidelity) == 1) done = status == RB_OK ? n_steps + (h_last > 0.0 ? 1 : 0) : 0;
     double t_fail;
     if (rb_count_steps(&m->solver_steps, &m->extra_time, status, done, n_steps, h_last, solver_step, &t_fail)) {
+        if (status == RB_NO_EQUILIBRIUM) {
+            snprintf(msg, size, "the bearing's quasi-static equilibrium was not found in the step from %.9g s after "
+                     "the start (fidelity = 1; last state x = %.6g m, y = %.6g m; operating clearance = %.6g m): set "
+                     "fidelity = 0 to run the balls' dynamics", t_fail, m->state[0], m->state[1], m->bearing.clearance);
+            return 1;
+        }
         char why[128];
         if (status == RB_NOT_FINITE) snprintf(why, sizeof why, "the state became non-finite");
         else snprintf(why, sizeof why, "the displacement exceeded displacement_limit = %.6g m", m->bearing.limit);

@@ -8,6 +8,7 @@
 #include "interval_outputs.h"
 #include "one_bearing_kernel.h"
 #include "one_bearing_kernel_3d.h"
+#include "static_contact.h"
 
 typedef struct {
     int initialized;

@@ -6,8 +6,8 @@
 
 #include <stdint.h>
 
-/* a kernel's status codes, as stepping.OK, NOT_FINITE, BEYOND_LIMIT */
-enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2 };
+/* a kernel's status codes, as stepping.OK, NOT_FINITE, BEYOND_LIMIT, NO_EQUILIBRIUM (the quasi-static fidelity) */
+enum { RB_OK = 0, RB_NOT_FINITE = 1, RB_BEYOND_LIMIT = 2, RB_NO_EQUILIBRIUM = 3 };
 
 /* A duration as whole steps of solver_step plus a shortened last one.  The caller keeps
  * duration/solver_step representable (the FMUs refuse more than max_solver_steps_per_step). */
