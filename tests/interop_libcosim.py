@@ -3,6 +3,7 @@ in libcosim (the Open Simulation Platform's co-simulation library), results
 as JSON on stdout.  libcosim's times and steps are integer nanoseconds."""
 import json
 import sys
+from pathlib import Path
 
 from libcosimpy.CosimEnums import CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
@@ -54,6 +55,8 @@ def main():
         out[f"alone_{name}"] = series(ex, name, variable, 20_000_000, step_ns, start)
     # the system FMUs at a system tool's step of 10 ms: an interval output, over the whole step
     for name in ("EVCompressor", "EVCompressor2B"):
+        if not Path(f"{fmu_dir}/native/{name}.fmu").is_file():    # a folder of native FMUs only
+            continue
         ex = CosimExecution.from_step_size(step_size=10_000_000)
         ex.add_local_slave(CosimLocalSlave(fmu_path=f"{fmu_dir}/native/{name}.fmu", instance_name=name))
         variable = "x_p2p" if name == "EVCompressor" else "bearing_a.x_p2p"

@@ -80,7 +80,7 @@ def test_the_rotors_bearing_fields_are_the_ball_bearings_own():
     assert set(flat) - set(own) == set(rotor.ROTOR_LEVEL) == {
         "rotor_mass", "radial_load", "unbalance", "omega", "solver_step", "x_start", "y_start", "vx_start", "vy_start",
         "displacement_limit", "max_solver_steps_per_step", "contact_model", "axial_load", "axial_preload",
-        "preload_spring_stiffness", "z_start", "vz_start"}
+        "preload_spring_stiffness", "z_start", "vz_start", "fidelity"}
     for name, f in own.items():
         assert (flat[name].default, flat[name].metadata) == (f.default, f.metadata), name
     assert {**bearing.RANGES, **bearing.INTEGER_RANGES}.items() <= {**rotor.RANGES, **rotor.INTEGER_RANGES}.items()

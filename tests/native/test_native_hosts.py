@@ -157,6 +157,8 @@ def test_libcosim_runs_the_native_system_as_it_runs_the_pythonfmu_one(fmu_dir):
     native = _libcosim(fmu_dir / "native" / "EVCompressor.ssp", fmu_dir / "native" / "fmi2")
     python = _libcosim(fmu_dir / "EVCompressor.ssp", fmu_dir)
     for key, (times, values) in python.items():
+        if key.startswith("system_fmu_"):     # the system FMUs are native only: test_interop's
+            continue
         assert np.array_equal(native[key][0], times), key
         scale = np.ptp(values) or abs(values).max()
         assert np.max(np.abs(native[key][1] - values)) <= 1e-12 * scale, key

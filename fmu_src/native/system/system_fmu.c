@@ -129,13 +129,13 @@ static void part_logger(fmi2ComponentEnvironment environment, fmi2String instanc
     s->host.logger(s->host.componentEnvironment, s->name, status, category, "%s: %s", p->name, message);
 }
 
-/* the path of a file: URI (file:///C:/x, file:///x, file:/x), percent-decoded; 0 if it is none */
+/* the path of a file: URI, percent-decoded: file:///x, file:/x, file://localhost/x -> /x; on Windows also
+ * file:///C:/x and file://C:\x (hosts write both) -> C:/x; 0 if it is no file: URI */
 static int uri_path(const char *uri, char *path, size_t size) {
-    const char *rest;
-    if (strncmp(uri, "file:///", 8) == 0) rest = uri + 7;
-    else if (strncmp(uri, "file://localhost/", 17) == 0) rest = uri + 16;
-    else if (strncmp(uri, "file:/", 6) == 0) rest = uri + 5;
-    else return 0;
+    if (strncmp(uri, "file:", 5) != 0) return 0;
+    const char *rest = uri + 5;
+    if (strncmp(rest, "//localhost/", 12) == 0) rest += 11;
+    while (rest[0] == '/' && rest[1] == '/') rest++;      /* one slash before the path */
 #ifdef _WIN32
     if (rest[0] == '/' && rest[1] && rest[2] == ':') rest++;    /* /C:/... */
 #endif
