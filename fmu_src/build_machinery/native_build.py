@@ -157,20 +157,31 @@ def build_native(name: str, fmi_version: int, dest: Path, toolchains=None) -> tu
         else:
             (root / "modelDescription.xml").write_bytes(md.fmi3_native(interface))
             (sources / "buildDescription.xml").write_bytes(md.fmi3_build_description(interface, files))
-        for path, data in extra_files(interface, fmi_version, "native C (no Python needed)").items():
-            (root / path).parent.mkdir(parents=True, exist_ok=True)
-            (root / path).write_bytes(data)
+        write_files(root, extra_files(interface, fmi_version, "native C (no Python needed)"))
         for platform, folder, suffix in PLATFORMS[fmi_version]:
             if toolchains.get(platform):
                 _compile(toolchains[platform], platform, sources, headers, root / "binaries" / folder / f"{name}{suffix}",
                          [f for f in files if f.endswith(".c")])
                 built.append(folder)
-        final = dest / f"{name}.fmu"
-        partial = dest / f".{name}.fmu.partial"
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            for path in sorted(root.rglob("*")):
-                if path.is_file():
-                    z.write(path, path.relative_to(root).as_posix())
-        os.replace(partial, final)      # atomic: never a half-written FMU in dist/
+        final = pack_fmu(root, dest / f"{name}.fmu")
     return final, built
+
+
+def write_files(root: Path, files: dict[str, bytes]) -> None:
+    """Each archive path's content under the folder ``root``."""
+    for path, data in files.items():
+        (root / path).parent.mkdir(parents=True, exist_ok=True)
+        (root / path).write_bytes(data)
+
+
+def pack_fmu(root: Path, path: Path) -> Path:
+    """The folder ``root`` zipped as the FMU ``path``, which appears whole or not at all."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(f".{path.name}.partial")
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+        for file in sorted(root.rglob("*")):
+            if file.is_file():
+                z.write(file, file.relative_to(root).as_posix())
+    os.replace(partial, path)      # atomic: never a half-written FMU in dist/
+    return path
 

@@ -17,7 +17,6 @@ order, the rotor's accumulate_interval and the variables the FMU exposes, by the
 from __future__ import annotations
 
 import dataclasses
-import os
 import tempfile
 import zipfile
 from pathlib import Path
@@ -29,7 +28,8 @@ from rotorbearing.interface.variables import AUTHOR, PARAMETER, Variable
 
 from . import model_description as md
 from .fmu_documentation import extra_files
-from .native_build import LINUX_CC, NATIVE, WINDOWS_CC, NativeBuildError, _compile, compilers, fmi_headers
+from .native_build import (LINUX_CC, NATIVE, PLATFORMS, WINDOWS_CC, NativeBuildError, _compile, compilers, fmi_headers,
+                           pack_fmu, write_files)
 
 SOURCE = NATIVE / "system" / "system_fmu.c"
 DEFAULT_COUPLING_STEP = 1e-4      # s, the harness's default step
@@ -217,20 +217,11 @@ def build_system_fmu(system, order, rotor: str, path: Path, toolchains=None) -> 
         (root / "modelDescription.xml").write_bytes(_model_description(interface))
         documented = dataclasses.replace(interface, variables=tuple(    # as every FMU's page: no time, no locals
             v for v in interface.variables if v.causality not in ("local", "independent")))
-        for file, data in extra_files(documented, 2, "native C: the project's composite over the native FMUs "
-                                      "in resources/ (no Python needed)").items():
-            (root / file).parent.mkdir(parents=True, exist_ok=True)
-            (root / file).write_bytes(data)
-        for platform, folder, suffix in (("linux", "linux64", ".so"), ("windows", "win64", ".dll")):
+        write_files(root, extra_files(documented, 2, "native C: the project's composite over the native FMUs in "
+                                      "resources/ (no Python needed)"))
+        for platform, folder, suffix in PLATFORMS[2]:
             if toolchains.get(platform):
                 _compile(toolchains[platform], platform, root / "sources", fmi_headers(),
                          root / "binaries" / folder / f"{system.name}{suffix}", [SOURCE.name],
                          libraries=("dl", "m"))
-        path.parent.mkdir(parents=True, exist_ok=True)
-        partial = path.with_name(f".{path.name}.partial")
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            for file in sorted(root.rglob("*")):
-                if file.is_file():
-                    z.write(file, file.relative_to(root).as_posix())
-        os.replace(partial, path)     # atomic: never a half-written FMU in dist/
-    return path
+        return pack_fmu(root, path)

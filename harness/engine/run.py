@@ -50,9 +50,9 @@ def steps_per_interval(step: float, output_interval: float) -> int:
 
 def _has_input(component, name: str) -> bool:
     """Whether the component's FMU declares the input ``name`` (its SSD may list only its connected ones)."""
-    import fmpy
-    return any(v.name == name and v.causality == "input"
-               for v in fmpy.read_model_description(str(component.fmu_path)).modelVariables)
+    from harness.engine import fmu_cache     # the master reads the same description, parsed once
+    md = fmu_cache.model_description(component.fmu_path, fmu_cache.digest(component.fmu_path))
+    return any(v.name == name and v.causality == "input" for v in md.modelVariables)
 
 
 def on_intervals(result, every: int):
